@@ -1,0 +1,1 @@
+"""Pure numpy geometry shared by every stage; imports nothing else of linework."""

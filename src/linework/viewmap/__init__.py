@@ -1,0 +1,1 @@
+"""From a Scene to the view map: feature lines, their graph and their visibility."""
