@@ -169,3 +169,44 @@ def test_edge_marks_and_material_boundaries():
     assert sorted(np.round(vm.sv_point3d[vm.fe_vertices[marked][0]], 6).tolist()) == sorted(
         np.round(box.vertices[[0, 1]], 6).tolist()
     )
+
+
+def bumped_grid(n=80, amplitude=0.1, freq=3.0):
+    x, y = np.meshgrid(np.linspace(-2, 2, n), np.linspace(-2, 2, n), indexing="ij")
+    z = amplitude * np.sin(freq * x) * np.sin(freq * y)
+    verts = np.stack([x, y, z], -1).reshape(-1, 3)
+    i, j = np.meshgrid(np.arange(n - 1), np.arange(n - 1), indexing="ij")
+    a = (i * n + j).ravel()
+    faces = np.concatenate([np.stack([a, a + n, a + n + 1], 1), np.stack([a, a + n + 1, a + 1], 1)])
+    return trimesh.Trimesh(verts, faces, process=False)
+
+
+def test_suggestive_contours_on_bumps_and_not_on_a_sphere(sphere):
+    on_sphere = build_viewmap(
+        make_scene([inline(sphere, "ball")], eye=(0, -6, 1), smooth=True, suggestive=True)
+    )
+    assert not np.any(on_sphere.ve_nature & N.SUGGESTIVE_CONTOUR)
+    bumps = build_viewmap(
+        make_scene(
+            [inline(bumped_grid(), "bumps")], eye=(0.3, -5, 2.5), smooth=True, suggestive=True
+        )
+    )
+    sc = (bumps.fe_nature & N.SUGGESTIVE_CONTOUR) != 0
+    assert sc.sum() > 20
+    # off unless asked for, as in Blender
+    plain = build_viewmap(
+        make_scene([inline(bumped_grid(), "bumps")], eye=(0.3, -5, 2.5), smooth=True)
+    )
+    assert not np.any(plain.fe_nature & N.SUGGESTIVE_CONTOUR)
+
+
+def test_ridges_and_valleys_on_bumps():
+    vm = build_viewmap(
+        make_scene(
+            [inline(bumped_grid(amplitude=0.3), "bumps")],
+            eye=(0.3, -5, 2.5),
+            smooth=True,
+            ridges=True,
+        )
+    )
+    assert np.any(vm.fe_nature & N.RIDGE) and np.any(vm.fe_nature & N.VALLEY)

@@ -33,7 +33,7 @@ class Camera:
 
     eye: tuple = (0.0, 0.0, 5.0)
     target: tuple = (0.0, 0.0, 0.0)
-    up: tuple = (0.0, 0.0, 1.0)
+    up: tuple = (0.0, 1.0, 0.0)
     fov: float = 40.0
     ortho_scale: float | None = None
     near: float = 0.01

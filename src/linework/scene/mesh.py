@@ -86,16 +86,20 @@ class Mesh:
         lo = np.minimum(a, b).ravel()
         hi = np.maximum(a, b).ravel()
         key = lo * np.int64(max(self.n_vertices, 1)) + hi
-        uniq, first, inverse, counts = np.unique(
-            key, return_index=True, return_inverse=True, return_counts=True
-        )
-        edges = np.stack([lo[first], hi[first]], axis=1)
-        face_edges = inverse.reshape(-1, 3)
-        # the first two faces of each edge, in face order
-        order = np.argsort(inverse, kind="stable")
-        starts = np.concatenate([[0], np.cumsum(counts)[:-1]])
-        edge_faces = np.full((len(uniq), 2), -1, np.int64)
-        edge_faces[:, 0] = order[starts] // 3
+        # one sort gives the unique edges, each face edge's index and the faces of each edge
+        order = np.argsort(key)
+        sorted_key = key[order]
+        is_first = np.r_[True, sorted_key[1:] != sorted_key[:-1]] if len(key) else np.zeros(0, bool)
+        starts = np.nonzero(is_first)[0]
+        counts = np.diff(np.r_[starts, len(key)])
+        edge_of_sorted = np.cumsum(is_first) - 1
+        face_edges = np.empty(len(key), np.int64)
+        face_edges[order] = edge_of_sorted.astype(np.int64)
+        face_edges = face_edges.reshape(-1, 3)
+        first = order[starts]
+        edges = np.stack([lo[first], hi[first]], axis=1).reshape(-1, 2)
+        edge_faces = np.full((len(starts), 2), -1, np.int64)
+        edge_faces[:, 0] = first // 3
         two = counts >= 2
         edge_faces[two, 1] = order[starts[two] + 1] // 3
         return edges, face_edges, edge_faces, counts
@@ -112,7 +116,10 @@ class Mesh:
 
     @property
     def edge_faces(self):
-        """The first two faces of each edge, ndarray of shape (E, 2); -1 where absent."""
+        """Two faces of each edge, ndarray of shape (E, 2); -1 where absent.
+
+        Non-manifold edges (more than two faces) keep two of them.
+        """
         return self._edge_topology[2]
 
     @property
@@ -207,13 +214,13 @@ class Mesh:
     def corner_angles(self):
         """Interior angle at each face corner, ndarray of shape (F, 3), radians."""
         v = self.vertices[self.faces]
-        out = np.empty((self.n_faces, 3))
-        for k in range(3):
-            a = v[:, (k + 1) % 3] - v[:, k]
-            b = v[:, (k + 2) % 3] - v[:, k]
-            cross = np.linalg.norm(np.cross(a, b), axis=1)
-            out[:, k] = np.arctan2(cross, np.einsum("ij,ij->i", a, b))
-        return out
+        # unit edge vectors: edge k runs from corner k to corner k + 1
+        e = np.roll(v, -1, axis=1) - v
+        length = np.linalg.norm(e, axis=2, keepdims=True)
+        e = np.divide(e, length, out=np.zeros_like(e), where=length > 0)
+        # the angle at corner k lies between edge k and the reversed edge k - 1
+        cos = -np.einsum("fki,fki->fk", e, np.roll(e, 1, axis=1))
+        return np.arccos(np.clip(cos, -1.0, 1.0))
 
     @cached_property
     def vertex_normals(self):

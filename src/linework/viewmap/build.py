@@ -11,6 +11,7 @@ The stages, timed apart (``ViewMap.timings``):
 from __future__ import annotations
 
 import time
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -48,14 +49,20 @@ def build_viewmap(scene):
     timings = dict(scene.timings)
     t0 = time.perf_counter()
     mesh, opt = scene.mesh, scene.options
-    split = mesh.crease_mask(opt.crease_angle) | (mesh.edge_face_count != 2)
-    corner_normals = mesh.corner_normals(split) if opt.smooth else None
-    RayCaster.for_mesh(mesh)
-    curvature = None
-    if opt.suggestive or opt.ridges:
-        from linework.viewmap.curvature import principal_curvatures
+    # Embree builds its BVH mostly outside the GIL: overlap it with the topology work
+    bvh = ThreadPoolExecutor(max_workers=1)
+    caster = bvh.submit(RayCaster.for_mesh, mesh)
+    try:
+        split = mesh.crease_mask(opt.crease_angle) | (mesh.edge_face_count != 2)
+        corner_normals = mesh.corner_normals(split) if opt.smooth else None
+        curvature = None
+        if opt.suggestive or opt.ridges:
+            from linework.viewmap.curvature import principal_curvatures
 
-        curvature = principal_curvatures(mesh, sphere_radius=opt.sphere_radius)
+            curvature = principal_curvatures(mesh, sphere_radius=opt.sphere_radius)
+    finally:
+        caster.result()
+        bvh.shutdown()
     timings["prepare"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()

@@ -48,28 +48,16 @@ def facing(mesh, camera, points=None):
 def silhouette_edge_mask(mesh, camera):
     """Polygonal silhouettes: interior edges between a front- and a back-facing face.
 
-    Both faces are tested from the same point (the edge's first vertex) so that the test is
-    exact for the edge itself, as in Bénard & Hertzmann's tutorial.
+    A face's facing ``n · (eye − p)`` is the same for every point ``p`` of its plane, so one
+    test per face decides every edge exactly.
 
     Returns
     -------
     ndarray of shape (E,), bool
     """
+    front = facing(mesh, camera) > 0
     ef = mesh.edge_faces
-    inner = ef[:, 1] >= 0
-    out = np.zeros(len(ef), bool)
-    if not inner.any():
-        return out
-    idx = np.nonzero(inner)[0]
-    p = mesh.vertices[mesh.edges[idx, 0]]
-    n0 = mesh.face_normals[ef[idx, 0]]
-    n1 = mesh.face_normals[ef[idx, 1]]
-    if camera.is_orthographic:
-        v = np.broadcast_to(-camera.forward, p.shape)
-    else:
-        v = camera.eye_array - p
-    out[idx] = (dot(n0, v) > 0) != (dot(n1, v) > 0)
-    return out
+    return (ef[:, 1] >= 0) & (front[ef[:, 0]] != front[np.maximum(ef[:, 1], 0)])
 
 
 def border_edge_mask(mesh):
@@ -145,10 +133,11 @@ def edge_segments(mesh, camera, edge_nature, front_first=None):
     forward = fv[np.arange(len(idx)), (pos_a + 1) % 3] == b
     start = np.where(forward, a, b)
     end = np.where(forward, b, a)
-    vn = mesh.vertex_normals
     points = np.stack([mesh.vertices[start], mesh.vertices[end]], axis=1)
     keys = np.stack([vertex_keys(start), vertex_keys(end)], axis=1)
-    normals = np.stack([vn[start], vn[end]], axis=1)
+    # the reference face's normal, as Freestyle's FEdgeSharp carries its faces' normals
+    fn = mesh.face_normals[ref]
+    normals = np.stack([fn, fn], axis=1)
     faces = np.stack([ref, other], axis=1)
     return FeatureSegments(
         points, keys, normals, edge_nature[idx].astype(np.int64), faces, np.zeros(len(idx), bool)

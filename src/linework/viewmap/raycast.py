@@ -31,6 +31,9 @@ class RayCaster:
         verts = ((mesh.vertices - self.origin) * self.scale).astype(np.float32)
         if mesh.n_faces:
             TriangleMesh(scene=self._scene, vertices=verts, indices=mesh.faces.astype(np.int32))
+            # Embree builds its BVH on the first query: do it now, so that the cost lands
+            # in the preparation stage and not in the first visibility test
+            self._scene.run(np.zeros((1, 3), np.float32), np.ones((1, 3), np.float32))
 
     @classmethod
     def for_mesh(cls, mesh):
