@@ -53,9 +53,8 @@ def main():
     import compare_strokes
     import truth
 
-    print(
-        f"{'scene':14} {'F vs Blender':>12} {'P':>6} {'R':>6} | {'truth: linework':>15} {'Blender':>8}"
-    )
+    head = f"{'scene':14} {'F vs Blender':>12} {'P':>6} {'R':>6}"
+    print(head + f" | {'truth: linework':>15} {'Blender':>8}")
     with tempfile.TemporaryDirectory() as tmp:
         for name in args.names:
             scene = args.scenes / f"{name}.json"

@@ -72,16 +72,15 @@ def main():
         if "blender" in row:
             bl = row["blender"]
             mem = row["memory_ratio"]
-            line += (
-                f" | {bl['fv']:6.3f} {bl['pfv']:6.3f} {bl.get('peak_rss_mb', float('nan')):7.0f}"
-                f" | {row['ratio_fv']:6.2f} {row['ratio_pfv']:6.2f} {mem if mem else float('nan'):5.2f}"
-            )
+            bl_rss = bl.get("peak_rss_mb", float("nan"))
+            mem = mem if mem else float("nan")
+            line += f" | {bl['fv']:6.3f} {bl['pfv']:6.3f} {bl_rss:7.0f}"
+            line += f" | {row['ratio_fv']:6.2f} {row['ratio_pfv']:6.2f} {mem:5.2f}"
         print(line)
     if "blob7" in results and "blob8" in results:
         a, b = results["blob7"]["linework"], results["blob8"]["linework"]
-        print(
-            f"growth blob8/blob7: f+v {b['fv'] / a['fv']:.2f}, p+f+v {b['pfv'] / a['pfv']:.2f} (faces 4.00)"
-        )
+        growth_fv, growth_pfv = b["fv"] / a["fv"], b["pfv"] / a["pfv"]
+        print(f"growth blob8/blob7: f+v {growth_fv:.2f}, p+f+v {growth_pfv:.2f} (faces 4.00)")
     if args.json:
         args.json.write_text(json.dumps(results, indent=1))
 
