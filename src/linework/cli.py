@@ -63,9 +63,14 @@ def build_parser():
     vm.add_argument("--timings", action="store_true", help="print the time of each stage")
     vm.add_argument("--maps", action="store_true", help="also build the auxiliary maps (timed)")
 
-    render = sub.add_parser("render", help="draw the scene's visible lines")
+    render = sub.add_parser("render", help="draw the scene with style modules")
     _add_scene_arguments(render)
+    render.add_argument(
+        "-s", "--style", action="append", default=[], metavar="STYLE.py",
+        help="a style module (Blender Freestyle's API); repeat for layers, run in order",
+    )  # fmt: skip
     render.add_argument("-o", "--output", default="linework.svg", help=".svg, .png or .json")
+    render.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     render.add_argument("--timings", action="store_true", help="print the time of each stage")
     return parser
 
@@ -157,29 +162,39 @@ def _print_report(report, timings, source):
 
 def _render(args):
     from linework.atomic import write_atomic
-    from linework.viewmap.export import viewmap_to_dict, viewmap_to_svg
+    from linework.marks.drawing import drawing_from_layers
+    from linework.style.runner import run_style_modules
 
     _check_output(args.output, OUTPUT_SUFFIXES)
+    styles = args.style or [_default_style()]
     vm = _build(args)
+    layers, vm.timings["style"] = run_style_modules(vm, styles, seed=args.seed)
+    drawing = drawing_from_layers(vm.width, vm.height, layers)
     out = args.output
     suffix = os.path.splitext(out)[1].lower()
     t0 = time.perf_counter()
     if suffix == ".json":
-        data = viewmap_to_dict(vm)
-        data["layers"][0]["strokes"] = [s for s in data["layers"][0]["strokes"] if s["qi"] == 0]
-        write_atomic(out, json.dumps(data))
+        write_atomic(out, drawing.to_json())
     elif suffix == ".svg":
-        write_atomic(out, viewmap_to_svg(vm, hidden=False))
-    else:
-        from linework.viewmap.export import viewmap_to_png
+        from linework.marks.simple import drawing_to_svg
 
-        write_atomic(out, viewmap_to_png(vm))
+        write_atomic(out, drawing_to_svg(drawing))
+    else:
+        from linework.marks.simple import drawing_to_png
+
+        write_atomic(out, drawing_to_png(drawing))
     vm.timings["write"] = time.perf_counter() - t0
     if args.timings:
         for k, v in vm.timings.items():
             print(f"{k:>10}: {v:.3f} s")
-    print(f"wrote {out}")
+    print(f"wrote {out} ({drawing.n_strokes} strokes in {len(drawing.layers)} layers)")
     return 0
+
+
+def _default_style():
+    from pathlib import Path
+
+    return str(Path(__file__).resolve().parent / "style" / "default_style.py")
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -377,12 +377,38 @@ def read_mesh_file(path):
     v = np.concatenate(vertices)
     f = np.concatenate(faces)
     fm = np.concatenate(face_mat)
-    if len(vertices) > 1:
-        # trimesh splits a file by material: weld the copies so that topology survives
-        v, inverse = np.unique(v, axis=0, return_inverse=True)
-        f = inverse.reshape(-1)[f]
     _validate(path, v, f)
+    v, f = weld(v, f)
     return v, f, fm, materials
+
+
+def weld(vertices, faces):
+    """Merge vertices at exactly the same position.
+
+    STL files are triangle soups, and trimesh splits other files by material and at texture
+    seams: without welding, every such seam would become a border line.
+
+    Parameters
+    ----------
+    vertices : ndarray of shape (V, 3)
+    faces : ndarray of shape (F, 3)
+
+    Returns
+    -------
+    vertices : ndarray of shape (U, 3)
+    faces : ndarray of shape (F, 3)
+    """
+    v = np.ascontiguousarray(vertices, dtype=np.float64)
+    v = v + 0.0  # -0.0 and 0.0 are one position
+    rows = v.view(np.dtype((np.void, 24))).ravel()
+    _, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
+    if len(first) == len(v):
+        return vertices, faces
+    # keep the first occurrence order so that vertex indices stay as close to the file's
+    order = np.argsort(first)
+    rank = np.empty_like(order)
+    rank[order] = np.arange(len(order))
+    return v[first[order]], rank[inverse.ravel()][faces]
 
 
 def _material_of(geom, fallback_name):

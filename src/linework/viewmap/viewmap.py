@@ -172,6 +172,11 @@ class ViewMap:
         """2D polyline of ViewEdge ``i``, ndarray of shape (k + 1, 2)."""
         return self.sv_point2d[self.viewedge_svertices(i), :2]
 
+    @cached_property
+    def viewedge_lengths2d(self):
+        """2D length of every ViewEdge, ndarray of shape (n,) (cached)."""
+        return self.viewedge_length2d()
+
     def viewedge_length2d(self):
         """2D length of every ViewEdge, ndarray of shape (n,)."""
         p = self.sv_point2d[:, :2]

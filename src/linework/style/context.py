@@ -1,0 +1,117 @@
+"""The explicit context that style-module operators work on.
+
+It holds the view map, the *active set* (ViewEdges before chaining, chains after), the time
+stamps that keep an edge from being chained twice in one operation, the strokes made so far,
+the finished layers, and the random generator that every noisy shader draws from.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from linework.errors import StyleError
+
+
+@dataclass
+class Layer:
+    """The strokes one style module made."""
+
+    name: str
+    strokes: list = field(default_factory=list)
+
+
+class StyleContext:
+    """State shared by the operators while style modules run.
+
+    Parameters
+    ----------
+    viewmap : ViewMap
+    seed : int
+        Seed of :attr:`rng`, the generator of every random choice.
+    density : object, optional
+        Provides causal density (``density(x, y, sigma)``) from what was drawn so far.
+    """
+
+    def __init__(self, viewmap, seed=0, density=None):
+        self.viewmap = viewmap
+        self.seed = int(seed)
+        self.rng = np.random.default_rng(self.seed)
+        self.layers = []
+        self.density = density
+        self.operation = None  # what is running now, for error messages
+        self.max_chain_steps = 10 * max(viewmap.n_viewedges, 1) + 1000
+        self.begin_layer("layer")
+
+    # --- layers -------------------------------------------------------------------------
+
+    def begin_layer(self, name):
+        """Start a new style module: everything but the view map and the drawing is reset."""
+        vm = self.viewmap
+        self.layer = Layer(name)
+        self.time_stamp = 1
+        vm.ve_time_stamp[:] = 0
+        self.selected = np.ones(vm.n_viewedges, bool)
+        self.active_kind = "viewedges"
+        self.active = [_viewedge(vm, i) for i in range(vm.n_viewedges)]
+        self.chains = []
+        self.strokes = []
+
+    def end_layer(self):
+        self.layer.strokes = list(self.strokes)
+        self.layers.append(self.layer)
+        if self.density is not None:
+            self.density.commit(self.layer.strokes)
+
+    # --- selection and visits -----------------------------------------------------------
+
+    def in_selection(self, viewedge_index):
+        return bool(self.selected[viewedge_index])
+
+    def visited(self, viewedge_index):
+        return bool(self.viewmap.ve_time_stamp[viewedge_index] >= self.time_stamp)
+
+    def visit(self, viewedge_index):
+        self.viewmap.ve_time_stamp[viewedge_index] = self.time_stamp
+
+    def next_time_stamp(self):
+        self.time_stamp += 1
+
+    @contextlib.contextmanager
+    def running(self, what):
+        """Name the operator or shader that runs, for error messages."""
+        outer = self.operation
+        self.operation = what
+        try:
+            yield
+        finally:
+            self.operation = outer
+
+
+def _viewedge(vm, i):
+    from linework.style.elements import ViewEdge
+
+    return ViewEdge(vm, i)
+
+
+_current = None
+
+
+def current_context():
+    """The context of the style module that runs now."""
+    if _current is None:
+        raise StyleError("no style module is running: Operators need a view map")
+    return _current
+
+
+@contextlib.contextmanager
+def using_context(ctx):
+    global _current
+    outer = _current
+    _current = ctx
+    try:
+        yield ctx
+    finally:
+        _current = outer

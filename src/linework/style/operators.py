@@ -1,0 +1,357 @@
+"""The operators of §3.1 (select, chain, split, sort, create) over the current context.
+
+``Operators`` exposes them with Blender's names and signatures as static methods; each works
+on the context of the style module that runs (see :mod:`linework.style.context`).
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+from linework.errors import StyleError
+from linework.style.context import current_context
+from linework.style.curve import Chain, Stroke, _PointSequence, _sample
+from linework.style.elements import Id, ViewEdge
+
+
+class DeleteStroke(Exception):  # noqa: N818 - a signal, not an error
+    """Raised by a shader to drop the stroke it shades."""
+
+
+def _name(obj):
+    return getattr(obj, "name", None) or type(obj).__name__
+
+
+def _call_predicate(pred, *args):
+    result = pred(*args)
+    if result is None:
+        raise StyleError(f"{_name(pred)} returned None instead of True or False")
+    return bool(result)
+
+
+def select(pred):
+    """Keep the elements of the active set that satisfy a unary 1D predicate."""
+    ctx = current_context()
+    with ctx.running(f"Operators.select({_name(pred)})"):
+        fast = getattr(pred, "_evaluate_viewedges", None)
+        if ctx.active_kind == "viewedges" and fast is not None and ctx.active:
+            idx = np.array([e._i for e in ctx.active], np.int64)
+            keep = np.asarray(fast(ctx, idx), bool)
+            ctx.active = [e for e, k in zip(ctx.active, keep.tolist(), strict=True) if k]
+        else:
+            ctx.active = [e for e in ctx.active if _call_predicate(pred, e)]
+        if ctx.active_kind == "viewedges":
+            ctx.selected[:] = False
+            ctx.selected[[e._i for e in ctx.active]] = True
+
+
+def _chain_one(ctx, it, start, pred, forward_only):
+    """One chain from ``start``: forwards, then (bidirectional) backwards."""
+    chain = Chain(Id(start.id))
+    steps = 0
+    limit = ctx.max_chain_steps
+
+    def walk(orientation, push):
+        nonlocal steps
+        it._context = ctx
+        it.begin = start
+        it.current_edge = start
+        it.orientation = orientation
+        it.init()
+        if orientation:  # the forward walk holds the start edge; the backward one leaves it
+            push(start, True)
+            ctx.visit(start._i)
+        while True:
+            it.increment()
+            edge = it.current_edge
+            if edge is None or _call_predicate(pred, edge):
+                return
+            push(edge, it.orientation)
+            ctx.visit(edge._i)
+            steps += 1
+            if steps > limit:
+                raise StyleError(
+                    f"chaining iterator {_name(it)} did not stop after {limit} steps "
+                    "(does it revisit edges forever?)"
+                )
+
+    walk(True, chain.push_viewedge_back)
+    if not forward_only:
+        walk(False, lambda e, o: chain.push_viewedge_front(e, not o))
+    return chain
+
+
+def _chain(it, pred, forward_only, modifier=None):
+    ctx = current_context()
+    with ctx.running(
+        f"Operators.{'chain' if forward_only else 'bidirectional_chain'}({_name(it)})"
+    ):
+        if ctx.active_kind != "viewedges":
+            raise StyleError("chaining needs ViewEdges: chain once, before splitting or sorting")
+        chains = []
+        for edge in list(ctx.active):
+            if ctx.visited(edge._i):
+                continue
+            chain = _chain_one(ctx, it, edge, pred, forward_only)
+            if modifier is not None:
+                modifier(chain)
+            chains.append(chain)
+        ctx.next_time_stamp()
+        ctx.chains = chains
+        ctx.active = list(chains)
+        ctx.active_kind = "chains"
+
+
+class _NeverTrue:
+    name = "NotUP1D(TrueUP1D)"
+
+    def __call__(self, inter):
+        return False
+
+
+def chain(it, pred=None, modifier=None):
+    """Chain forwards only, stopping where the unary 1D predicate ``pred`` holds."""
+    _chain(it, pred if pred is not None else _NeverTrue(), True, modifier)
+
+
+def bidirectional_chain(it, pred=None):
+    """Chain in both directions from each selected edge (``pred`` stops it)."""
+    _chain(it, pred if pred is not None else _NeverTrue(), False)
+
+
+# --- splitting -----------------------------------------------------------------------------
+
+
+def _points_of(chain, sampling):
+    seq = chain._sequence()
+    if sampling > 0 and len(seq) >= 2:
+        a, b, t = _sample(chain._vm, seq.a, seq.b, seq.t, seq.abscissa, sampling)
+        seq = _PointSequence(chain._vm, a, b, t)
+    return seq
+
+
+def _sub_chain(chain, seq, lo, hi):
+    """The chain made of points lo..hi (inclusive) of ``seq``."""
+    out = Chain(Id(chain.id))
+    out._vm = chain._vm
+    out._nature = chain._nature
+    out._edges = list(chain._edges)
+    out._a = seq.a[lo : hi + 1].tolist()
+    out._b = seq.b[lo : hi + 1].tolist()
+    out._t = seq.t[lo : hi + 1].tolist()
+    return out
+
+
+def sequential_split(*args):
+    """Split chains where a 0D predicate holds.
+
+    Forms: ``sequential_split(pred, sampling=0.0)`` cuts at every point where ``pred``
+    holds; ``sequential_split(starting_pred, stopping_pred, sampling=0.0)`` starts a piece
+    where ``starting_pred`` holds and ends it where ``stopping_pred`` holds, both traversed in
+    parallel so pieces may overlap.
+    """
+    from linework.style.iterators import Interface0DIterator
+
+    ctx = current_context()
+    preds = [a for a in args if not isinstance(a, (int, float))]
+    numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
+    sampling = float(numbers[0]) if numbers else 0.0
+    with ctx.running(f"Operators.sequential_split({', '.join(_name(p) for p in preds)})"):
+        out = []
+        for ch in _active_chains(ctx):
+            seq = _points_of(ch, sampling)
+            n = len(seq)
+            if n < 2:
+                out.append(ch)
+                continue
+
+            def holds(pred, k, seq=seq):
+                return _call_predicate(pred, Interface0DIterator(seq, position=k))
+
+            if len(preds) == 1:
+                cut = [0] + [k for k in range(1, n - 1) if holds(preds[0], k)] + [n - 1]
+                for lo, hi in zip(cut[:-1], cut[1:], strict=True):
+                    out.append(_sub_chain(ch, seq, lo, hi))
+            else:
+                start_pred, stop_pred = preds
+                starts = [k for k in range(n - 1) if holds(start_pred, k)]
+                for s in starts:
+                    e = next((k for k in range(s + 1, n) if holds(stop_pred, k)), n - 1)
+                    out.append(_sub_chain(ch, seq, s, e))
+        ctx.active = out
+        ctx.chains = out
+
+
+def _active_chains(ctx):
+    if ctx.active_kind == "viewedges":
+        # split and create may act on unchained ViewEdges: each is its own chain
+        chains = []
+        for e in ctx.active:
+            c = Chain(Id(e.id))
+            c.push_viewedge_back(e, True)
+            chains.append(c)
+        ctx.active_kind = "chains"
+        return chains
+    return list(ctx.active)
+
+
+def recursive_split(func, *args):
+    """Split chains recursively at the point where a 0D function is smallest.
+
+    Forms: ``recursive_split(func, pred_1d, sampling=0.0)`` and
+    ``recursive_split(func, pred_0d, pred_1d, sampling=0.0)``: a chain is split while
+    ``pred_1d`` holds for it; the split point is an interior point where ``func`` is minimal
+    (and, with ``pred_0d``, where ``pred_0d`` holds).
+    """
+    from linework.style.iterators import Interface0DIterator
+
+    ctx = current_context()
+    numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
+    preds = [a for a in args if not isinstance(a, (int, float))]
+    sampling = float(numbers[0]) if numbers else 0.0
+    pred0 = preds[0] if len(preds) == 2 else None
+    pred1 = preds[-1]
+    with ctx.running(f"Operators.recursive_split({_name(func)})"):
+        out = []
+
+        def split(ch, depth):
+            if depth > 64 or not _call_predicate(pred1, ch):
+                out.append(ch)
+                return
+            seq = _points_of(ch, sampling)
+            n = len(seq)
+            best, best_k = None, None
+            for k in range(1, n - 1):
+                it = Interface0DIterator(seq, position=k)
+                if pred0 is not None and not _call_predicate(pred0, it):
+                    continue
+                value = float(func(Interface0DIterator(seq, position=k)))
+                if best is None or value < best:
+                    best, best_k = value, k
+            if best_k is None:
+                out.append(ch)
+                return
+            split(_sub_chain(ch, seq, 0, best_k), depth + 1)
+            split(_sub_chain(ch, seq, best_k, n - 1), depth + 1)
+
+        for ch in _active_chains(ctx):
+            split(ch, 0)
+        ctx.active = out
+        ctx.chains = out
+
+
+def sort(pred):
+    """Sort the active set with a binary 1D predicate (``pred(a, b)``: a comes first)."""
+    ctx = current_context()
+    with ctx.running(f"Operators.sort({_name(pred)})"):
+
+        def cmp(a, b):
+            if _call_predicate(pred, a, b):
+                return -1
+            if _call_predicate(pred, b, a):
+                return 1
+            return 0
+
+        ctx.active = sorted(ctx.active, key=functools.cmp_to_key(cmp))
+        if ctx.active_kind == "chains":
+            ctx.chains = list(ctx.active)
+
+
+def _stroke_from(inter):
+    """A stroke with one vertex per point of a chain (or ViewEdge), duplicates skipped."""
+    if isinstance(inter, ViewEdge):
+        c = Chain(Id(inter.id))
+        c.push_viewedge_back(inter, True)
+        inter = c
+    seq = inter._sequence()
+    vm = inter._vm
+    if vm is None or len(seq) == 0:
+        return Stroke._from_points(vm, [], [], [], np.zeros((0, 2)), inter.id, int(inter.nature))
+    p = seq.points2d()
+    keep = np.ones(len(p), bool)
+    if len(p) > 1:
+        step = np.linalg.norm(np.diff(p, axis=0), axis=1)
+        keep[1:] = step > 1e-6
+        keep[-1] = True
+    return Stroke._from_points(
+        vm, seq.a[keep], seq.b[keep], seq.t[keep], p[keep], inter.id, int(inter.nature)
+    )
+
+
+def create(pred, shaders):
+    """Make a stroke of every element of the active set that satisfies ``pred``.
+
+    The shaders run in order on each stroke; a shader may move vertices, change attributes
+    or drop the stroke (``raise DeleteStroke``).
+    """
+    ctx = current_context()
+    with ctx.running(f"Operators.create({_name(pred)})"):
+        made = []
+        for inter in list(ctx.active):
+            if not _call_predicate(pred, inter):
+                continue
+            stroke = _stroke_from(inter)
+            try:
+                for shader in shaders:
+                    with ctx.running(f"shader {_name(shader)}"):
+                        shader.shade(stroke)
+            except DeleteStroke:
+                continue
+            if getattr(stroke, "_deleted", False):
+                continue
+            made.append(stroke)
+        ctx.strokes.extend(made)
+
+
+def reset(delete_strokes=True):
+    """Back to the whole view map as the active set (and no strokes, by default)."""
+    ctx = current_context()
+    vm = ctx.viewmap
+    ctx.selected = np.ones(vm.n_viewedges, bool)
+    ctx.active = [ViewEdge(vm, i) for i in range(vm.n_viewedges)]
+    ctx.active_kind = "viewedges"
+    ctx.chains = []
+    vm.ve_time_stamp[:] = 0
+    ctx.time_stamp = 1
+    if delete_strokes:
+        ctx.strokes = []
+
+
+class Operators:
+    """Freestyle's operators, as static methods over the running style module's context."""
+
+    select = staticmethod(select)
+    chain = staticmethod(chain)
+    bidirectional_chain = staticmethod(bidirectional_chain)
+    sequential_split = staticmethod(sequential_split)
+    recursive_split = staticmethod(recursive_split)
+    sort = staticmethod(sort)
+    create = staticmethod(create)
+    reset = staticmethod(reset)
+
+    @staticmethod
+    def get_viewedge_from_index(i):
+        ctx = current_context()
+        return ViewEdge(ctx.viewmap, int(i))
+
+    @staticmethod
+    def get_chain_from_index(i):
+        return current_context().chains[int(i)]
+
+    @staticmethod
+    def get_stroke_from_index(i):
+        return current_context().strokes[int(i)]
+
+    @staticmethod
+    def get_view_edges_size():
+        return current_context().viewmap.n_viewedges
+
+    @staticmethod
+    def get_chains_size():
+        return len(current_context().chains)
+
+    @staticmethod
+    def get_strokes_size():
+        return len(current_context().strokes)
