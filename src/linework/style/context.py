@@ -42,6 +42,7 @@ class StyleContext:
         self.layers = []
         self.density = density
         self.operation = None  # what is running now, for error messages
+        self.failed_in = []  # where the last error happened, innermost first
         self.max_chain_steps = 10 * max(viewmap.n_viewedges, 1) + 1000
         self.begin_layer("layer")
 
@@ -86,6 +87,9 @@ class StyleContext:
         self.operation = what
         try:
             yield
+        except BaseException:
+            self.failed_in.append(what)
+            raise
         finally:
             self.operation = outer
 

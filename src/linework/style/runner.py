@@ -112,19 +112,16 @@ def run_style_module(ctx, path, source=None):
     except LineworkError:
         raise
     except Exception as exc:  # a user's module may raise anything: report where, not swallow
-        where = ctx.operation
-        ctx.operation = None
-        message = f"{type(exc).__name__}: {exc}"
-        if where:
-            message = f"in {where}: {message}"
+        message = _with_operation(f"{type(exc).__name__}: {exc}", ctx)
         raise StyleError(message, path, _module_line(exc, path)) from None
     ctx.end_layer()
 
 
 def _with_operation(message, ctx):
-    where = ctx.operation
-    ctx.operation = None
-    return f"in {where}: {message}" if where else message
+    """Prefix ``message`` with the operators and shaders it happened in, outermost first."""
+    where = list(reversed(ctx.failed_in))
+    ctx.failed_in.clear()
+    return f"in {', '.join(where)}: {message}" if where else message
 
 
 def run_style_modules(viewmap, paths, seed=0, density=None):
