@@ -1,43 +1,1962 @@
-"""``freestyle.shaders``: stroke shaders (geometry, thickness, colour, marks)."""
+"""``freestyle.shaders``: stroke shaders (geometry, thickness, colour, marks).
+
+Every shader works on the stroke's arrays (``stroke.points``, ``stroke.thickness_array``,
+``stroke.color_array``, ``stroke.alpha_array``, ``stroke.curvilinear_abscissa()``) where it
+can. Thickness is (right, left); a thickness ``t`` given to a shader is split evenly, ``t / 2``
+on each side, as in Freestyle. Every random choice comes from the running style module's
+generator (``current_context().rng``), so that one ``--seed`` gives one drawing.
+
+Shaders run on any stroke, even an empty or a one-vertex one: those they cannot change they
+leave as they are (where Blender's Python shaders would raise IndexError or
+ZeroDivisionError).
+
+Where this differs from Blender 5.0 on purpose:
+
+- ``BlenderTextureShader`` has no Blender texture to apply: it records its argument on the
+  stroke (``stroke.blender_texture``; a string also becomes ``stroke.texture``).
+- ``BezierCurveShader`` fits cubic pieces as Freestyle does (Schneider's algorithm, whose
+  error bound Freestyle compares with squared distances) and samples each piece 12 times;
+  the new vertices take the attributes at their fraction of the stroke's length.
+- ``PolygonalizationShader`` cuts the stroke into straight pieces as Freestyle does and puts
+  each vertex on its piece at its fraction of the piece's length. Freestyle places it at its
+  fraction of the whole stroke's length, shifted sideways by the piece's error, which bunches
+  the vertices of a piece together and draws lines that are not the pieces.
+- ``SmoothingShader`` also smooths a closed stroke across its seam (Freestyle only moves the
+  seam along its normal).
+- The noise shaders use value noise drawn from the context's generator, not Freestyle's
+  global table; ``ThicknessNoiseShader`` keeps the thickness at or above 0;
+  ``pyRandomColorShader`` draws its colour from the context's generator (Blender sets
+  ``random.seed = s``, which seeds nothing).
+- Cap shaders extend each end by the stroke's half-thickness there, a round cap being a half
+  disc of that radius (Blender's reaches a whole thickness out, its tip flattened);
+  ``pyHLRShader`` starts from the visibility of the first segment;
+  ``pySLERPThicknessShader`` divides by ``sin(omega)`` as slerp does (Blender's ``sinh``);
+  ``pyBluePrint*Shader`` remove every vertex left over (Blender keeps one stray vertex).
+"""
 
 from __future__ import annotations
 
-import numpy as np
+import math
+from math import pi
 
-from linework.freestyle.types import StrokeShader
+import numpy as np
+from scipy.signal import lfilter
+
+from linework.errors import StyleError
+from linework.freestyle import functions as _functions
+from linework.freestyle.functions import (
+    Curvature2DAngleF0D,
+    DensityF0D,
+    GetProjectedZF0D,
+    MaterialF0D,
+    Normal2DF0D,
+    Orientation2DF1D,
+    ZDiscontinuityF0D,
+)
+from linework.freestyle.predicates import pyUEqualsUP0D, pyVertexNatureUP0D
+from linework.freestyle.types import (
+    Interface0DIterator,
+    Nature,
+    Noise,
+    StrokeAttribute,
+    StrokeShader,
+    StrokeVertex,
+    StrokeVertexIterator,
+)
+from linework.freestyle.utils import BoundingBox, bound, pairwise, phase_to_direction
+from linework.style import context as _context
+from linework.style import curve as _curve
+from linework.style.vector import Vector, as_array
+
+# --- helpers on arrays ---------------------------------------------------------------------
+
+
+def _rng():
+    """The running style module's generator (a fixed one outside a style module)."""
+    ctx = _context._current
+    return ctx.rng if ctx is not None else np.random.default_rng(0)
+
+
+def _num(owner, what, value):
+    """``value`` as a float, or a StyleError that names the shader and the argument."""
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise StyleError(f"{owner}: {what} must be a number, got {value!r}") from None
+    if not math.isfinite(out):
+        raise StyleError(f"{owner}: {what} must be finite, got {value!r}")
+    return out
+
+
+def _int(owner, what, value):
+    return int(round(_num(owner, what, value)))
+
+
+def _unit(v):
+    """Rows of ``v`` (ndarray of shape (n, d)) scaled to length 1; zero rows stay zero."""
+    norm = np.linalg.norm(v, axis=-1, keepdims=True)
+    return np.divide(v, norm, out=np.zeros_like(v), where=norm > 0)
+
+
+def _perp(v):
+    """Rows of ``v`` (n, 2) turned by +90 degrees (the left side of the direction)."""
+    return np.stack([-v[..., 1], v[..., 0]], axis=-1)
+
+
+def _tangents(p):
+    """Unit tangent at each point of a polyline (n, 2): mean of the unit edges around it.
+
+    As Freestyle's VertexOrientation2DF0D: the sum of the unit incoming and outgoing edge
+    directions, normalised; an end uses its one edge.
+    """
+    t = np.zeros_like(p)
+    if len(p) >= 2:
+        d = _unit(np.diff(p, axis=0))
+        t[:-1] += d
+        t[1:] += d
+    return _unit(t)
+
+
+def _normals(p):
+    """Unit 2D normal (left of the direction of travel) at each point, shape (n, 2)."""
+    return _perp(_tangents(p))
+
+
+def _index_param(n):
+    """i / (n - 1) for i in 0..n-1 (0 for a single vertex), shape (n,)."""
+    return np.arange(n) / (n - 1) if n > 1 else np.zeros(n)
+
+
+def _set_thickness(stroke, total):
+    """Give each vertex ``total`` (shape (n,) or scalar), split evenly between its sides."""
+    stroke.thickness_array[:] = np.asarray(total, float).reshape(-1, 1) / 2.0
+
+
+def _projected_z(stroke):
+    """Projected depth of each vertex from the SVertices it lies between, shape (n,)."""
+    vm = stroke._vm
+    n = len(stroke)
+    if vm is None or n == 0:
+        return np.zeros(n)
+    a = np.maximum(stroke._a, 0)
+    b = np.where(stroke._b >= 0, stroke._b, a)
+    za, zb = vm.sv_point2d[a, 2], vm.sv_point2d[b, 2]
+    return za + stroke._t * (zb - za)
+
+
+def _nature_at(stroke, k):
+    """The Nature of vertex ``k`` (0 for a stroke outside any view map)."""
+    if stroke._vm is None or stroke._a[k] < 0:
+        return 0
+    return int(stroke[k].nature)
+
+
+def _rebuild(stroke, seg, w):
+    """Give the stroke new samples, interpolated between its current ones.
+
+    New sample ``k`` lies at ``w[k]`` between old samples ``seg[k]`` and ``seg[k] + 1``; every
+    per-sample array (position, thickness, colour, alpha, visibility, extra attributes) is
+    interpolated, visibility taken from the nearer sample. A new sample that is exactly an old
+    one keeps that vertex's identity (the first time it appears).
+
+    Parameters
+    ----------
+    stroke : Stroke
+    seg : ndarray of shape (m,), int
+    w : ndarray of shape (m,), float in [0, 1]
+    """
+    n = len(stroke)
+    seg = np.asarray(seg, np.int64).reshape(-1)
+    w = np.asarray(w, float).reshape(-1)
+    if n == 0:
+        return
+    i0 = np.clip(seg, 0, n - 1)
+    i1 = np.minimum(i0 + 1, n - 1)
+    w = np.where(i1 == i0, 0.0, np.clip(w, 0.0, 1.0))
+
+    def lerp(arr):
+        if arr.dtype == bool:
+            return np.where(w < 0.5, arr[i0], arr[i1])
+        shape = (-1,) + (1,) * (arr.ndim - 1)
+        return arr[i0] + w.reshape(shape) * (arr[i1] - arr[i0])
+
+    new = {name: lerp(arr) for name, arr in stroke._arr.items()}
+    extra = {name: lerp(arr) for name, arr in stroke._extra.items()}
+    a, b, t = stroke._a, stroke._b, stroke._t
+    near = np.where(w < 0.5, i0, i1)
+    # between two samples on one pair of SVertices the 2D parameter interpolates exactly;
+    # otherwise the nearer sample's point stands in (it only serves 3D look-ups)
+    same = (a[i0] == a[i1]) & (b[i0] == b[i1])
+    new_t = np.where(same, t[i0] + w * (t[i1] - t[i0]), t[near])
+    exact = np.where(w == 0.0, i0, np.where(w == 1.0, i1, -1))
+    uid = np.full(len(seg), -1, np.int64)
+    seen = set()
+    for k, e in enumerate(exact.tolist()):
+        if e >= 0 and e not in seen:
+            uid[k] = stroke._uid[e]
+            seen.add(e)
+    fresh = uid < 0
+    uid[fresh] = [next(_curve._uids) for _ in range(int(fresh.sum()))]
+    stroke._arr = new
+    stroke._extra = extra
+    stroke._a, stroke._b, stroke._t = a[near].copy(), b[near].copy(), new_t
+    stroke._uid = uid
+    stroke._structure_changed()
+
+
+def _keep(stroke, index):
+    """Keep only the samples ``index`` (in that order)."""
+    index = np.asarray(index, np.int64)
+    _rebuild(stroke, index, np.zeros(len(index)))
+
+
+def _drop_repeats(stroke, epsilon=1e-6):
+    """Remove each vertex that lies within ``epsilon`` of the one before it."""
+    p = stroke.points
+    if len(p) < 2:
+        return
+    keep = np.ones(len(p), bool)
+    keep[1:] = np.linalg.norm(np.diff(p, axis=0), axis=1) > epsilon
+    if not keep.all():
+        _keep(stroke, np.nonzero(keep)[0])
+
+
+def _resample_every(stroke, spacing):
+    """Freestyle's ``Stroke.resample(float)``: add vertices every ``spacing`` pixels.
+
+    Inside each segment longer than ``spacing`` new vertices go at multiples of ``spacing``
+    from its start (up to 99 % of it); the stroke's vertices stay. As in Freestyle, nothing
+    happens unless ``spacing`` is finer than the stroke's sampling so far.
+    """
+    current = stroke._sampling if stroke._sampling > 0 else math.inf
+    if not 0 < spacing < current:
+        return
+    stroke._sampling = spacing
+    n = len(stroke)
+    if n < 2:
+        return
+    length = np.diff(stroke._abscissa())
+    ratio = np.divide(0.99 * length, spacing)
+    inserts = np.where(length > spacing, np.ceil(ratio).astype(np.int64) - 1, 0)
+    seg = np.repeat(np.arange(n - 1), inserts + 1)
+    k = np.arange(len(seg)) - np.repeat(np.cumsum(inserts + 1) - (inserts + 1), inserts + 1)
+    w = np.divide(k * spacing, length[seg], out=np.zeros(len(seg)), where=length[seg] > 0)
+    _rebuild(stroke, np.r_[seg, n - 1], np.r_[w, 0.0])
+
+
+def _at_abscissa(stroke, s):
+    """(segment, weight) of the points at arc lengths ``s`` (shape (m,)) of the stroke."""
+    acc = stroke._abscissa()
+    n = len(acc)
+    if n < 2:
+        return np.zeros(len(s), np.int64), np.zeros(len(s))
+    seg = np.clip(np.searchsorted(acc, s, side="right") - 1, 0, n - 2)
+    length = acc[seg + 1] - acc[seg]
+    w = np.divide(s - acc[seg], length, out=np.zeros(len(s)), where=length > 0)
+    return seg, np.clip(w, 0.0, 1.0)
+
+
+def _end_direction(p, end):
+    """Unit direction out of the stroke at its first (end=0) or last (end=-1) vertex.
+
+    The nearest vertex that is not on top of the end gives it (zero if there is none).
+    """
+    q = p if end == 0 else p[::-1]
+    d = q[0] - q[1:]
+    far = np.nonzero(np.abs(d).sum(1) > 0)[0]
+    if not len(far):
+        return np.zeros(2)
+    v = d[far[0]]
+    return v / np.linalg.norm(v)
+
+
+def _stop(x, sigma):
+    """Edge-stopping weight exp(-x^2 / sigma^2); 1 everywhere when sigma is 0."""
+    if sigma == 0.0:
+        return np.ones_like(x)
+    return np.exp(-(x * x) / (sigma * sigma))
+
+
+class _ValueNoise:
+    """1D value noise as Freestyle's PseudoNoise: 512 random values in [-1, 1], one per unit
+    of the lattice coordinate (which wraps round), interpolated linearly or smoothly.
+
+    The values are drawn from the running style module's generator when the noise is made,
+    as Freestyle draws its table from its seed.
+    """
+
+    SIZE = 512
+
+    def __init__(self):
+        self._values = _rng().uniform(-1.0, 1.0, self.SIZE)
+
+    def noise(self, x, smooth=True):
+        """Noise at lattice coordinates ``x`` (ndarray), about [-1, 1].
+
+        Smooth noise interpolates four values with a windowed sinc (Lanczos, a = 2), weights
+        normalised; linear noise interpolates two.
+        """
+        i = np.floor(x)
+        t = x - i
+        i = i.astype(np.int64)
+        v = self._values
+        if not smooth:
+            v1, v2 = v[i % self.SIZE], v[(i + 1) % self.SIZE]
+            return v1 + t * (v2 - v1)
+        total = np.zeros_like(t)
+        weights = np.zeros_like(t)
+        for j in (-1, 0, 1, 2):
+            d = j - t
+            w = np.sinc(d) * np.sinc(d / 2.0)  # zero outside |d| < 2, and d stays within it
+            total = total + w * v[(i + j) % self.SIZE]
+            weights = weights + w
+        return total / weights
+
+    def turbulence(self, x, octaves, smooth=True):
+        """Octaves of noise at frequencies 1, 1/2, 1/4 … with amplitudes 1, 1/2, 1/4 …"""
+        out = np.zeros_like(np.asarray(x, float))
+        k = 1.0
+        for _ in range(max(int(octaves), 1)):
+            out = out + k * self.noise(x * k, smooth)
+            k *= 0.5
+        return out
+
+
+def _turbulence1(noise, x, freq, amp, octaves):
+    """Noise.turbulence1 over an array of floats (same values, vectorised)."""
+    out = np.zeros_like(x)
+    f, a = float(freq), float(amp)
+    for _ in range(max(int(octaves), 1)):
+        out = out + a * np.abs(noise._noise1(x * f))
+        f *= 2.0
+        a *= 0.5
+    return out
+
+
+def _turbulence2(noise, p, freq, amp, octaves):
+    """Noise.turbulence2 over an (n, 2) array of points, shape (n,)."""
+    out = np.zeros(len(p))
+    f, a = float(freq), float(amp)
+    for _ in range(max(int(octaves), 1)):
+        out = out + a * np.abs(noise._noise2(p * f))
+        f *= 2.0
+        a *= 0.5
+    return out
+
+
+def _along(func, stroke):
+    """Values of the 0D function ``func`` at every vertex of ``stroke``.
+
+    Returns
+    -------
+    ndarray of shape (n,) or (n, d)
+    """
+    n = len(stroke)
+    it = Interface0DIterator(stroke)
+    geom, values = getattr(_functions, "_Geom", None), getattr(func, "_values", None)
+    if geom is not None and values is not None:  # the functions' whole-element evaluation
+        return np.asarray(values(geom.of(it, func.name), np.arange(n)), float)
+    out = [func(it) for _ in it]
+    return np.array([as_array(v) if isinstance(v, Vector) else float(v) for v in out])
+
+
+# --- cubic Bézier fitting (Schneider, Graphics Gems 1990) ------------------------------------
+
+
+def _bernstein(u):
+    mu = 1.0 - u
+    return mu**3, 3.0 * mu * mu * u, 3.0 * mu * u * u, u**3
+
+
+def _bezier(ctrl, u):
+    return np.stack(_bernstein(u), axis=1) @ ctrl
+
+
+def _bezier_d1(ctrl, u):
+    mu = 1.0 - u
+    return 3.0 * (np.stack([mu * mu, 2.0 * mu * u, u * u], axis=1) @ np.diff(ctrl, axis=0))
+
+
+def _bezier_d2(ctrl, u):
+    dd = ctrl[2] - 2 * ctrl[1] + ctrl[0], ctrl[3] - 2 * ctrl[2] + ctrl[1]
+    return 6.0 * ((1.0 - u)[:, None] * dd[0] + u[:, None] * dd[1])
+
+
+def _chord_params(d):
+    s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(d, axis=0), axis=1))]
+    return s / s[-1] if s[-1] > 0 else np.linspace(0.0, 1.0, len(d))
+
+
+def _heuristic_piece(p0, p3, t1, t2):
+    third = np.linalg.norm(p3 - p0) / 3.0
+    return np.array([p0, p0 + t1 * third, p3 + t2 * third, p3])
+
+
+def _least_squares_piece(d, u, t1, t2):
+    """The cubic through d[0] and d[-1] with end tangents t1, t2 closest to the points."""
+    p0, p3 = d[0], d[-1]
+    b0, b1, b2, b3 = _bernstein(u)
+    a1, a2 = b1[:, None] * t1, b2[:, None] * t2
+    c00, c01, c11 = (a1 * a1).sum(), (a1 * a2).sum(), (a2 * a2).sum()
+    rest = d - (np.outer(b0 + b1, p0) + np.outer(b2 + b3, p3))
+    x0, x1 = (a1 * rest).sum(), (a2 * rest).sum()
+    det = c00 * c11 - c01 * c01
+    length = np.linalg.norm(p3 - p0)
+    if abs(det) > 1e-12 * max(c00 * c11, 1e-300):
+        alpha1 = (x0 * c11 - x1 * c01) / det
+        alpha2 = (c00 * x1 - c01 * x0) / det
+        if alpha1 >= 1e-6 * length and alpha2 >= 1e-6 * length:
+            return np.array([p0, p0 + t1 * alpha1, p3 + t2 * alpha2, p3])
+    return _heuristic_piece(p0, p3, t1, t2)
+
+
+def _newton(d, ctrl, u):
+    """One Newton-Raphson step moving each parameter towards its point's closest one."""
+    q = _bezier(ctrl, u) - d
+    q1, q2 = _bezier_d1(ctrl, u), _bezier_d2(ctrl, u)
+    num = (q * q1).sum(1)
+    den = (q1 * q1).sum(1) + (q * q2).sum(1)
+    step = np.divide(num, den, out=np.zeros_like(num), where=np.abs(den) > 1e-12)
+    return np.clip(u - step, 0.0, 1.0)
+
+
+def _fit_bezier(d, error):
+    """Cubic pieces fitting the points ``d`` (m, 2), m >= 2, within squared distance ``error``.
+
+    Returns
+    -------
+    pieces : list of ndarray of shape (4, 2)
+        Control points, in order along the points.
+    """
+    t_first = _end_direction(d, 0) * -1.0
+    t_last = _end_direction(d, -1) * -1.0
+    pieces = []
+    stack = [(0, len(d) - 1, t_first, t_last)]
+    while stack:
+        lo, hi, t1, t2 = stack.pop()
+        part = d[lo : hi + 1]
+        if hi - lo == 1:
+            pieces.append(_heuristic_piece(part[0], part[1], t1, t2))
+            continue
+        u = _chord_params(part)
+        ctrl = _least_squares_piece(part, u, t1, t2)
+        err = ((_bezier(ctrl, u) - part) ** 2).sum(1)
+        worst = 1 + int(np.argmax(err[1:-1]))
+        if err[worst] >= error and err[worst] < 4.0 * error:
+            # close: better parameters may be enough
+            for _ in range(4):
+                u = _newton(part, ctrl, u)
+                ctrl = _least_squares_piece(part, u, t1, t2)
+                err = ((_bezier(ctrl, u) - part) ** 2).sum(1)
+                worst = 1 + int(np.argmax(err[1:-1]))
+                if err[worst] < error:
+                    break
+        if err[worst] < error:
+            pieces.append(ctrl)
+            continue
+        split = lo + worst
+        centre = _unit((d[split - 1] - d[split + 1])[None])[0]
+        if not centre.any():
+            centre = _unit((d[split - 1] - d[split])[None])[0]
+        # the left half is fitted first: push it last
+        stack.append((split, hi, -centre, t2))
+        stack.append((lo, split, t1, centre))
+    return pieces
+
+
+def _polygon_corners(p, tolerance):
+    """Indices of the corners of Freestyle's polygonal approximation of ``p`` (n, 2).
+
+    From the piece joining the first and last vertices, a piece of more than two vertices
+    whose vertices stray farther than ``tolerance`` from its chord is cut in two at its middle
+    vertex (by count), until every piece fits.
+    """
+    n = len(p)
+    corners = {0, n - 1}
+    stack = [(0, n - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j - i < 2:
+            continue
+        a, b = p[i], p[j]
+        ab = b - a
+        den = float(ab @ ab)
+        q = p[i:j] - a
+        t = np.clip(q @ ab / den, 0.0, 1.0) if den > 0 else np.zeros(len(q))
+        if np.linalg.norm(q - t[:, None] * ab, axis=1).max() > tolerance:
+            m = i + (j - i) // 2
+            corners.add(m)
+            stack.append((i, m))
+            stack.append((m, j))
+    return np.array(sorted(corners))
+
+
+# --- Freestyle's C++ shaders: geometry ---------------------------------------------------------
 
 
 class SamplingShader(StrokeShader):
-    """Resample the stroke every ``sampling`` pixels (original vertices are kept)."""
+    """Add vertices every ``sampling`` pixels along each segment (the vertices stay).
+
+    As Freestyle's resampling: new vertices at multiples of ``sampling`` from each segment's
+    start, and nothing when the stroke is already sampled as finely.
+
+    Parameters
+    ----------
+    sampling : float
+    """
 
     def __init__(self, sampling=5.0):
-        self._sampling = float(sampling)
+        self._sampling = _num("SamplingShader", "sampling", sampling)
 
     def shade(self, stroke):
-        stroke.resample(self._sampling)
+        _resample_every(stroke, self._sampling)
         stroke.update_length()
+
+
+class BackboneStretcherShader(StrokeShader):
+    """Move both end vertices outwards by ``amount`` pixels, along v(1)v(0) and v(n-1)v(n).
+
+    Parameters
+    ----------
+    amount : float
+    """
+
+    def __init__(self, amount=2.0):
+        self._amount = _num("BackboneStretcherShader", "amount", amount)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if len(p) < 2 or stroke.length_2d <= 1e-6:
+            return
+        first, last = _end_direction(p, 0), _end_direction(p, -1)
+        p[0] += self._amount * first
+        p[-1] += self._amount * last
+        stroke.update_length()
+
+
+class TipRemoverShader(StrokeShader):
+    """Remove the vertices closer than ``tip_length`` to either end (arc length).
+
+    The stroke is then resampled back to its vertex count, and the vertices get the old
+    attributes in order, as in Freestyle. Strokes of fewer than 4 vertices, or that would keep
+    fewer than 2, are left alone.
+
+    Parameters
+    ----------
+    tip_length : float
+    """
+
+    def __init__(self, tip_length):
+        self._length = _num("TipRemoverShader", "tip_length", tip_length)
+
+    def shade(self, stroke):
+        _remove_tips(stroke, self._length)
+
+
+def _remove_tips(stroke, length):
+    n = len(stroke)
+    if n < 4:
+        return
+    s = stroke._abscissa()
+    total = s[-1]
+    keep = (s >= length) & (total - s >= length)
+    if keep.sum() < 2:
+        return
+    old = {k: stroke._arr[k].copy() for k in ("thickness", "color", "alpha", "visible")}
+    old_extra = {k: v.copy() for k, v in stroke._extra.items()}
+    _keep(stroke, np.nonzero(keep)[0])
+    stroke.resample(n)
+    m = min(n, len(stroke))
+    for k, v in old.items():
+        stroke._arr[k][:m] = v[:m]
+    for k, v in old_extra.items():
+        if k in stroke._extra:
+            stroke._extra[k][:m] = v[:m]
+    stroke.update_length()
+
+
+class BezierCurveShader(StrokeShader):
+    """Replace the backbone by a piecewise cubic Bézier approximation of it.
+
+    The pieces are fitted as in Freestyle (Schneider's algorithm; ``error`` bounds the
+    squared distance of the stroke's vertices to the curve, so the default 4.0 allows 2 px)
+    and each is sampled 12 times, so the stroke gets ``1 + 12 * pieces`` vertices, whose
+    attributes are interpolated from the old stroke at the same fraction of the length. The
+    end points stay where they are. Strokes of fewer than 4 vertices are left alone.
+
+    Parameters
+    ----------
+    error : float
+    """
+
+    SAMPLES_PER_PIECE = 12
+
+    def __init__(self, error=4.0):
+        self._error = _num("BezierCurveShader", "error", error)
+
+    def shade(self, stroke):
+        if len(stroke) < 4:
+            return
+        p = stroke.points
+        keep = np.ones(len(p), bool)
+        keep[1:] = np.abs(np.diff(p, axis=0)).max(1) >= 1e-6
+        d = p[keep]
+        if len(d) < 2:
+            return
+        pieces = _fit_bezier(d, max(self._error, 1e-12))
+        k = self.SAMPLES_PER_PIECE
+        u = np.arange(1, k + 1) / k
+        curve = np.concatenate([pieces[0][:1]] + [_bezier(c, u) for c in pieces])
+        # each new vertex takes the attributes at its fraction of the length
+        s_new = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))]
+        frac = s_new / s_new[-1] if s_new[-1] > 0 else _index_param(len(curve))
+        seg, w = _at_abscissa(stroke, frac * stroke.length_2d)
+        _rebuild(stroke, seg, w)
+        stroke.points[:] = curve
+        stroke.update_length()
+
+
+class PolygonalizationShader(StrokeShader):
+    """Make the stroke polygonal: straight pieces that stay within ``error`` pixels of it.
+
+    Starting from the line joining the first and last vertices, a piece is split at its
+    middle vertex while some vertex lies farther than ``error`` from it (as Freestyle does);
+    every vertex is then moved onto its piece, at its fraction of the piece's arc length.
+
+    Parameters
+    ----------
+    error : float
+    """
+
+    def __init__(self, error):
+        self._error = _num("PolygonalizationShader", "error", error)
+
+    def shade(self, stroke):
+        p = stroke.points
+        n = len(p)
+        if n < 3:
+            return
+        key = _polygon_corners(p, self._error)
+        s = stroke._abscissa()
+        j = np.clip(np.searchsorted(key, np.arange(n), side="right") - 1, 0, len(key) - 2)
+        k0, k1 = key[j], key[j + 1]
+        span = s[k1] - s[k0]
+        f = np.divide(s - s[k0], span, out=np.zeros(n), where=span > 0)
+        stroke.points[:] = p[k0] + f[:, None] * (p[k1] - p[k0])
+        stroke.update_length()
+
+
+class GuidingLinesShader(StrokeShader):
+    """Replace the stroke by its main direction line.
+
+    The line runs parallel to the chord from the first to the last vertex, through the middle
+    of the stroke's extent across that chord (the middle of its bounding box in the chord's
+    frame), then moves ``offset`` pixels along its normal (the side the stroke's normals
+    point to on average). Each vertex goes to its arc-length fraction of the line, as in
+    Freestyle. Meant to follow a split at high curvature: short pieces give close lines.
+
+    Parameters
+    ----------
+    offset : float
+    """
+
+    def __init__(self, offset):
+        self._offset = _num("GuidingLinesShader", "offset", offset)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if len(p) < 2 or stroke.length_2d <= 0:
+            return
+        chord = p[-1] - p[0]
+        if not np.linalg.norm(chord) > 1e-12:
+            return
+        normal = np.array([chord[1], -chord[0]]) / np.linalg.norm(chord)
+        if normal @ -_perp(_tangents(p)).sum(0) < 0:  # towards the stroke's right normals
+            normal = -normal
+        across = (p - p[0]) @ normal
+        shift = (across.min() + across.max()) / 2.0 + self._offset
+        u = stroke._abscissa() / stroke.length_2d
+        stroke.points[:] = p[0] + u[:, None] * chord + shift * normal
+        stroke.update_length()
+
+
+class SmoothingShader(StrokeShader):
+    """Smooth the backbone by anisotropic diffusion (Freestyle's Smoother).
+
+    Each iteration moves the inner vertices one after the other, as Freestyle does (the ends
+    stay; a closed stroke also moves its seam):
+
+    - towards its neighbours by ``factor_point`` of each edge, each weighted by the
+      edge-stopping function exp(-length^2 / aniso_point^2) of the other edge;
+    - along its normal by ``factor_curvature`` times its curvature (weighted by
+      exp(-curvature^2 / aniso_normal^2)), a curvature flow;
+    - along its normal by ``factor_curvature_difference`` times its curvature's differences
+      with its neighbours (each weighted by exp(-difference^2 / aniso_curvature^2)), which
+      drives the line towards a constant curvature without diffusing across corners.
+
+    A sigma of 0 turns its stopping off. The two normal moves apply only to strokes of more
+    than 4 vertices. At the end each vertex moves ``carricature_factor`` of the way from where
+    it was to where smoothing took it (above 1 exaggerates, below 1 holds back).
+
+    Parameters
+    ----------
+    num_iterations : int
+    factor_point, factor_curvature, factor_curvature_difference : float
+    aniso_point, aniso_normal, aniso_curvature : float
+    carricature_factor : float
+    """
+
+    def __init__(self, num_iterations=100, factor_point=0.1, factor_curvature=0.0,
+                 factor_curvature_difference=0.2, aniso_point=0.0, aniso_normal=0.0,
+                 aniso_curvature=0.0, carricature_factor=1.0):  # fmt: skip
+        name = "SmoothingShader"
+        self._iterations = max(_int(name, "num_iterations", num_iterations), 0)
+        self._fp = _num(name, "factor_point", factor_point)
+        self._fc = _num(name, "factor_curvature", factor_curvature)
+        self._fcd = _num(name, "factor_curvature_difference", factor_curvature_difference)
+        self._ap = _num(name, "aniso_point", aniso_point)
+        self._an = _num(name, "aniso_normal", aniso_normal)
+        self._ac = _num(name, "aniso_curvature", aniso_curvature)
+        self._carricature = _num(name, "carricature_factor", carricature_factor)
+
+    def shade(self, stroke):
+        p = stroke.points
+        n = len(p)
+        if n < 3 or self._iterations == 0:
+            return
+        closed = n >= 4 and np.linalg.norm(p[0] - p[-1]) < 1e-6
+        q = p.copy()
+        for _ in range(self._iterations):
+            self._iteration(q, closed, normal_moves=n > 4)
+        stroke.points[:] = p + self._carricature * (q - p)
+        stroke.update_length()
+
+    @staticmethod
+    def _curvature(q, closed):
+        """Signed curvature and unit normal at every vertex, shapes (n,) and (n, 2).
+
+        The curvature is the bend (sum of the unit vectors to both neighbours) along the
+        normal, divided by half the previous edge plus the next one, as Freestyle divides;
+        an open stroke's ends take their neighbours' curvature.
+        """
+        if closed:  # vertex 0 (and its copy n - 1) between n - 2 and 1
+            prev, cur, nxt = np.r_[q[-2:-1], q[:-2]], q[:-1], q[1:]
+        else:
+            prev, cur, nxt = q[:-2], q[1:-1], q[2:]
+        ba, bc = prev - cur, nxt - cur
+        lba, lbc = np.linalg.norm(ba, axis=1), np.linalg.norm(bc, axis=1)
+        uba, ubc = _unit(ba), _unit(bc)
+        normal = _unit(_perp(ubc - uba))
+        bend = np.einsum("ij,ij->i", uba + ubc, normal)
+        den = 0.5 * lba + lbc
+        k = np.divide(bend, den, out=bend.copy(), where=lba + lbc > 1e-12)
+        if closed:
+            return np.r_[k, k[:1]], np.r_[normal, normal[:1]]
+        return np.r_[k[:1], k, k[-1:]], np.r_[normal[:1], normal, normal[-1:]]
+
+    def _iteration(self, q, closed, normal_moves):
+        """One smoothing step of the vertices ``q`` (n, 2), in place."""
+        k, normal = self._curvature(q, closed)
+        m = q[1:-1].copy()
+        if normal_moves:
+            kc = k[1:-1]
+            dc1, dc2 = kc - k[:-2], kc - k[2:]
+            move = self._fc * kc * _stop(kc, self._an) + self._fcd * (
+                _stop(dc1, self._ac) * dc1 + _stop(dc2, self._ac) * dc2
+            )
+            m += move[:, None] * normal[1:-1]
+        q[1:-1] = self._diffuse(q[0], m, q[2:])
+        if closed:
+            # the seam, between the updated vertices on either side of it
+            m0 = q[0].copy()
+            if normal_moves:
+                dc1, dc2 = k[0] - k[-2], k[0] - k[1]
+                move = self._fc * k[0] * _stop(k[0], self._an) + self._fcd * (
+                    _stop(dc1, self._ac) * dc1 + _stop(dc2, self._ac) * dc2
+                )
+                m0 += move * normal[0]
+            q[0] = self._diffuse(q[-2], m0[None], q[1:2])[0]
+            q[-1] = q[0]
+
+    def _diffuse(self, first, m, nxt):
+        """Move each of the points ``m`` (k, 2) towards its neighbours, one after the other.
+
+        Point i moves towards point i - 1 as already moved (``first`` before point 0) and
+        towards ``nxt[i]`` (not moved yet), by ``factor_point`` of each edge, weighted by the
+        edge-stopping function of the other edge's length, as Freestyle's Gauss-Seidel sweep.
+        """
+        fp = self._fp
+        if self._ap == 0.0:
+            # every weight is fp: y_i = fp y_(i-1) + (1 - 2 fp) m_i + fp nxt_i, a linear filter
+            c = (1.0 - 2.0 * fp) * m + fp * nxt
+            c[0] += fp * first
+            return lfilter([1.0], [1.0, -fp], c, axis=0)
+        out = np.empty_like(m)
+        px, py = float(first[0]), float(first[1])
+        sigma2 = self._ap * self._ap
+        for i, ((mx, my), (nx, ny)) in enumerate(zip(m.tolist(), nxt.tolist(), strict=True)):
+            ax, ay, bx, by = px - mx, py - my, nx - mx, ny - my
+            w_prev = fp * math.exp(-(bx * bx + by * by) / sigma2)
+            w_next = fp * math.exp(-(ax * ax + ay * ay) / sigma2)
+            px, py = mx + w_prev * ax + w_next * bx, my + w_prev * ay + w_next * by
+            out[i] = px, py
+        return out
+
+
+class SpatialNoiseShader(StrokeShader):
+    """Move the vertices along their normals by smooth noise of the arc length.
+
+    Each vertex moves by ``amount`` times a turbulence (``num_octaves`` octaves, sum of
+    amplitudes below 2) of its arc length divided by ``scale``, across the direction from the
+    previous vertex. With ``pure_random`` False the noise depends only on the stroke's length
+    (strokes of one length are displaced alike); True adds a random offset from the context's
+    generator. ``smooth`` chooses cosine rather than linear interpolation of the noise.
+
+    Parameters
+    ----------
+    amount, scale : float
+    num_octaves : int
+    smooth, pure_random : bool
+    """
+
+    def __init__(self, amount, scale, num_octaves, smooth, pure_random):
+        name = "SpatialNoiseShader"
+        self._amount = _num(name, "amount", amount)
+        self._scale = _num(name, "scale", scale)
+        self._octaves = max(_int(name, "num_octaves", num_octaves), 1)
+        self._smooth = bool(smooth)
+        self._pure_random = bool(pure_random)
+        self._noise = _ValueNoise()
+
+    def shade(self, stroke):
+        p = stroke.points
+        n = len(p)
+        if n < 2:
+            return
+        size = _ValueNoise.SIZE
+        offset = (stroke.length_2d * size) % size
+        if self._pure_random:
+            offset += _rng().uniform(0.0, size)
+        s = stroke._abscissa()
+        x = (s / self._scale if self._scale != 0 else np.zeros(n)) + offset
+        bruit = self._noise.turbulence(x, self._octaves, self._smooth)
+        # across the direction from the previous vertex (the first uses its next edge)
+        d = np.empty_like(p)
+        d[1:] = np.diff(p, axis=0)
+        d[0] = p[1] - p[0]
+        normal = _perp(_unit(d))
+        stroke.points[:] = p + (self._amount * bruit)[:, None] * normal
+        stroke.update_length()
+
+
+# --- Freestyle's C++ shaders: thickness -------------------------------------------------------
 
 
 class ConstantThicknessShader(StrokeShader):
     """The same thickness everywhere, split evenly between the two sides."""
 
     def __init__(self, thickness):
-        self._t = float(thickness)
+        self._t = _num("ConstantThicknessShader", "thickness", thickness)
 
     def shade(self, stroke):
         stroke.thickness_array[:] = self._t / 2.0
+
+
+def _rise_and_fall(n, t_a, t_b):
+    """Freestyle's increasing profile: A to (A + B) / 2 at the middle vertex, back to A.
+
+    Vertex i of n, c = i / (n - 1): (1 - c) A + c B before the middle, (1 - c) B + c A
+    after, shape (n,).
+    """
+    c = _index_param(n)
+    first_half = np.arange(n) < (n - 1) / 2.0
+    return np.where(first_half, (1 - c) * t_a + c * t_b, (1 - c) * t_b + c * t_a)
+
+
+class IncreasingThicknessShader(StrokeShader):
+    """Thickness rising from ``thickness_A`` at the ends towards ``thickness_B`` at the middle.
+
+    As Freestyle computes it (by vertex index): linear from A at the first vertex to
+    (A + B) / 2 at the middle one, and back to A at the last.
+
+    Parameters
+    ----------
+    thickness_A, thickness_B : float
+    """
+
+    def __init__(self, thickness_A, thickness_B):  # noqa: N803 - Blender's argument names
+        self._a = _num("IncreasingThicknessShader", "thickness_A", thickness_A)
+        self._b = _num("IncreasingThicknessShader", "thickness_B", thickness_B)
+
+    def shade(self, stroke):
+        _set_thickness(stroke, _rise_and_fall(len(stroke), self._a, self._b))
+
+
+class ConstrainedIncreasingThicknessShader(StrokeShader):
+    """IncreasingThicknessShader whose maximum is at most ``ratio`` times the stroke length.
+
+    Parameters
+    ----------
+    thickness_min, thickness_max, ratio : float
+    """
+
+    def __init__(self, thickness_min, thickness_max, ratio):
+        name = "ConstrainedIncreasingThicknessShader"
+        self._min = _num(name, "thickness_min", thickness_min)
+        self._max = _num(name, "thickness_max", thickness_max)
+        self._ratio = _num(name, "ratio", ratio)
+
+    def shade(self, stroke):
+        top = min(self._ratio * stroke.length_2d, self._max)
+        t = _rise_and_fall(len(stroke), self._min, top)
+        if len(t):
+            t[-1] = self._min
+        _set_thickness(stroke, t)
+
+
+class CalligraphicShader(StrokeShader):
+    """Thickness of a broad nib: thickest across ``orientation``, thinnest along it.
+
+    At each vertex the thickness is ``thickness_min + |n . o| (thickness_max -
+    thickness_min)``, n the stroke's unit 2D normal and o the unit orientation. With
+    ``clamp``, vertices whose normal faces away from the orientation (n . o < 0) get the
+    minimum thickness and are coloured white, the others black; without it every vertex is
+    black.
+
+    Parameters
+    ----------
+    thickness_min, thickness_max : float
+    orientation : Vector
+        2D main direction.
+    clamp : bool
+    """
+
+    def __init__(self, thickness_min, thickness_max, orientation, clamp):
+        name = "CalligraphicShader"
+        self._min = _num(name, "thickness_min", thickness_min)
+        self._max = _num(name, "thickness_max", thickness_max)
+        try:
+            o = np.array(as_array(orientation)[:2], float)
+        except (TypeError, ValueError):
+            raise StyleError(f"{name}: orientation must be a 2D vector") from None
+        if len(o) != 2 or not np.linalg.norm(o) > 0:
+            raise StyleError(f"{name}: orientation must be a non-zero 2D vector")
+        self._orientation = o / np.linalg.norm(o)
+        self._clamp = bool(clamp)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if not len(p):
+            return
+        scal = _normals(p) @ self._orientation
+        if self._clamp:
+            back = scal < 0
+            scal = np.where(back, 0.0, scal)
+            stroke.color_array[:] = np.where(back[:, None], 1.0, 0.0)
+        else:
+            scal = np.abs(scal)
+            stroke.color_array[:] = 0.0
+        t = np.maximum(self._min + scal * (self._max - self._min), 0.0)
+        _set_thickness(stroke, t)
+
+
+class ThicknessNoiseShader(StrokeShader):
+    """Add smooth noise of amplitude ``amplitude`` and period ``period`` (pixels of arc
+    length) to the thickness; each side gets its own noise (kept at or above 0).
+
+    Parameters
+    ----------
+    amplitude, period : float
+    """
+
+    def __init__(self, amplitude, period):
+        self._amplitude = _num("ThicknessNoiseShader", "amplitude", amplitude)
+        self._period = _num("ThicknessNoiseShader", "period", period)
+        self._noise = _ValueNoise()
+
+    def shade(self, stroke):
+        n = len(stroke)
+        if not n:
+            return
+        s = stroke._abscissa()
+        x = s / self._period if self._period != 0 else np.zeros(n)
+        offsets = _rng().uniform(0.0, _ValueNoise.SIZE, 2)
+        for side in (0, 1):
+            bruit = self._noise.turbulence(x + offsets[side], 2)
+            th = stroke.thickness_array[:, side]
+            stroke.thickness_array[:, side] = np.maximum(th + self._amplitude * bruit, 0.0)
+
+
+# --- Freestyle's C++ shaders: colour ----------------------------------------------------------
 
 
 class ConstantColorShader(StrokeShader):
     """The same colour and alpha everywhere."""
 
     def __init__(self, red, green, blue, alpha=1.0):
-        self._c = np.array([red, green, blue], float)
-        self._a = float(alpha)
+        name = "ConstantColorShader"
+        rgb = zip("rgb", (red, green, blue), strict=True)
+        self._c = np.array([_num(name, k, v) for k, v in rgb])
+        self._a = _num(name, "alpha", alpha)
 
     def shade(self, stroke):
         stroke.color_array[:] = self._c
         stroke.alpha_array[:] = self._a
 
 
-__all__ = ["ConstantColorShader", "ConstantThicknessShader", "SamplingShader", "StrokeShader"]
+class IncreasingColorShader(StrokeShader):
+    """Colour and alpha changing linearly from the first colour (first vertex) to the second
+    (last vertex), by vertex index.
+
+    Parameters
+    ----------
+    red_min, green_min, blue_min, alpha_min, red_max, green_max, blue_max, alpha_max : float
+    """
+
+    def __init__(self, red_min, green_min, blue_min, alpha_min,
+                 red_max, green_max, blue_max, alpha_max):  # fmt: skip
+        name = "IncreasingColorShader"
+        self._c1 = np.array([_num(name, "colour", v) for v in (red_min, green_min, blue_min,
+                                                               alpha_min)])  # fmt: skip
+        self._c2 = np.array([_num(name, "colour", v) for v in (red_max, green_max, blue_max,
+                                                               alpha_max)])  # fmt: skip
+
+    def shade(self, stroke):
+        c = _index_param(len(stroke))[:, None]
+        rgba = (1 - c) * self._c1 + c * self._c2
+        stroke.color_array[:] = rgba[:, :3]
+        stroke.alpha_array[:] = rgba[:, 3]
+
+
+class ColorNoiseShader(StrokeShader):
+    """Add smooth noise of amplitude ``amplitude`` and period ``period`` (pixels of arc
+    length) to the colour (the same noise on red, green and blue).
+
+    Parameters
+    ----------
+    amplitude, period : float
+    """
+
+    def __init__(self, amplitude, period):
+        self._amplitude = _num("ColorNoiseShader", "amplitude", amplitude)
+        self._period = _num("ColorNoiseShader", "period", period)
+        self._noise = _ValueNoise()
+
+    def shade(self, stroke):
+        n = len(stroke)
+        if not n:
+            return
+        s = stroke._abscissa()
+        x = s / self._period if self._period != 0 else np.zeros(n)
+        offset = _rng().uniform(0.0, _ValueNoise.SIZE)
+        bruit = self._noise.turbulence(x + offset, 2)
+        stroke.color_array[:] += self._amplitude * bruit[:, None]
+
+
+# --- Freestyle's C++ shaders: texture -----------------------------------------------------------
+
+
+class BlenderTextureShader(StrokeShader):
+    """Record a texture for the stroke's marks.
+
+    linework has no Blender textures: the argument is stored on the stroke as
+    ``stroke.blender_texture`` (and, when it is a string naming a texture, as
+    ``stroke.texture``); nothing else changes.
+
+    Parameters
+    ----------
+    texture : object
+        A line style texture slot or shader node tree in Blender; anything here.
+    """
+
+    def __init__(self, texture):
+        self._texture = texture
+
+    def shade(self, stroke):
+        stroke.blender_texture = self._texture
+        if isinstance(self._texture, str):
+            stroke.texture = self._texture
+
+
+class StrokeTextureStepShader(StrokeShader):
+    """Set the spacing factor of the stroke's texture coordinates (``stroke.texture_step``).
+
+    Parameters
+    ----------
+    step : float
+    """
+
+    def __init__(self, step):
+        self._step = _num("StrokeTextureStepShader", "step", step)
+
+    def shade(self, stroke):
+        stroke.texture_step = self._step
+
+
+# --- thickness shaders written in Python in Blender --------------------------------------------
+
+
+class pyDepthDiscontinuityThicknessShader(StrokeShader):  # noqa: N801 - Blender's names
+    """Thickness ``min + (max - min) z`` (each side), z the depth discontinuity at the
+    vertex (ZDiscontinuityF0D)."""
+
+    def __init__(self, min, max):  # noqa: A002 - Blender's argument names
+        self._a = _num(self.name, "max", max) - _num(self.name, "min", min)
+        self._b = _num(self.name, "min", min)
+        self._func = None
+
+    def shade(self, stroke):
+        if not len(stroke):
+            return
+        if self._func is None:
+            self._func = ZDiscontinuityF0D()
+        z = _along(self._func, stroke)
+        stroke.thickness_array[:] = (self._a * z + self._b)[:, None]
+
+
+class pyConstantThicknessShader(StrokeShader):  # noqa: N801
+    """The same thickness everywhere, half on each side."""
+
+    def __init__(self, thickness):
+        self._t = _num(self.name, "thickness", thickness) / 2.0
+
+    def shade(self, stroke):
+        stroke.thickness_array[:] = self._t
+
+
+class pyFXSVaryingThicknessWithDensityShader(StrokeShader):  # noqa: N801
+    """Thickness from ``thicknessMax`` (density at or below ``threshold_min``) down to
+    ``thicknessMin`` (at or above ``threshold_max``), the density measured in a window of
+    ``wsize`` pixels (DensityF0D)."""
+
+    def __init__(self, wsize, threshold_min, threshold_max, thicknessMin, thicknessMax):  # noqa: N803
+        self._wsize = _num(self.name, "wsize", wsize)
+        self._lo = _num(self.name, "threshold_min", threshold_min)
+        self._hi = _num(self.name, "threshold_max", threshold_max)
+        self._tmin = _num(self.name, "thicknessMin", thicknessMin)
+        self._tmax = _num(self.name, "thicknessMax", thicknessMax)
+        self._func = None
+
+    def shade(self, stroke):
+        if not len(stroke):
+            return
+        if self._func is None:
+            self._func = DensityF0D(self._wsize)
+        c = np.clip(_along(self._func, stroke), self._lo, self._hi)
+        span = self._hi - self._lo
+        f = (self._hi - c) / span if span != 0 else np.zeros_like(c)
+        _set_thickness(stroke, f * (self._tmax - self._tmin) + self._tmin)
+
+
+def _py_profile(n):
+    """(i, c = i / n) for vertex i of n, as Blender's Python thickness shaders index."""
+    i = np.arange(n)
+    return i, i / n if n else np.zeros(0)
+
+
+class pyIncreasingThicknessShader(StrokeShader):  # noqa: N801
+    """Thickness from ``thicknessMin`` at the ends towards ``thicknessMax`` at the middle
+    (c = i / n: it reaches their mean)."""
+
+    def __init__(self, thicknessMin, thicknessMax):  # noqa: N803
+        self._min = _num(self.name, "thicknessMin", thicknessMin)
+        self._max = _num(self.name, "thicknessMax", thicknessMax)
+
+    def shade(self, stroke):
+        n = len(stroke)
+        i, c = _py_profile(n)
+        t = np.where(i < n * 0.5, (1 - c) * self._min + c * self._max,
+                     (1 - c) * self._max + c * self._min)  # fmt: skip
+        _set_thickness(stroke, t)
+
+
+class pyConstrainedIncreasingThicknessShader(StrokeShader):  # noqa: N801
+    """pyIncreasingThicknessShader with its maximum at most ``ratio`` times the length; the
+    last vertex gets ``thicknessMin``."""
+
+    def __init__(self, thicknessMin, thicknessMax, ratio):  # noqa: N803
+        self._min = _num(self.name, "thicknessMin", thicknessMin)
+        self._max = _num(self.name, "thicknessMax", thicknessMax)
+        self._ratio = _num(self.name, "ratio", ratio)
+
+    def shade(self, stroke):
+        n = len(stroke)
+        top = min(self._ratio * stroke.length_2d, self._max)
+        i, c = _py_profile(n)
+        t = np.where(i < n * 0.5, (1 - c) * self._min + c * top, (1 - c) * top + c * self._min)
+        if n:
+            t[-1] = self._min
+        _set_thickness(stroke, t)
+
+
+class pyDecreasingThicknessShader(StrokeShader):  # noqa: N801
+    """Thickness decreasing from ``thicknessMax`` to ``thicknessMin`` (each capped by a share
+    of the stroke's length: 33 % and 10 %)."""
+
+    def __init__(self, thicknessMin, thicknessMax):  # noqa: N803
+        self._min = _num(self.name, "thicknessMin", thicknessMin)
+        self._max = _num(self.name, "thicknessMax", thicknessMax)
+
+    def shade(self, stroke):
+        length = stroke.length_2d
+        t_max, t_min = min(self._max, 0.33 * length), min(self._min, 0.10 * length)
+        _, c = _py_profile(len(stroke))
+        _set_thickness(stroke, (1 - c) * t_max + c * t_min)
+
+
+class pyNonLinearVaryingThicknessShader(StrokeShader):  # noqa: N801
+    """Thickness ``thicknessExtremity`` at the ends and ``thicknessMiddle`` at the middle,
+    varying as a power ``exponent`` of the distance (in vertices) to the nearer end."""
+
+    def __init__(self, thicknessExtremity, thicknessMiddle, exponent):  # noqa: N803
+        self._ext = _num(self.name, "thicknessExtremity", thicknessExtremity)
+        self._mid = _num(self.name, "thicknessMiddle", thicknessMiddle)
+        self._exp = _num(self.name, "exponent", exponent)
+
+    def shade(self, stroke):
+        n = len(stroke)
+        i, c = _py_profile(n)
+        c = np.where(i < n / 2.0, c, (n - i) / max(n, 1))
+        c = np.power(c, self._exp) * 2.0**self._exp
+        _set_thickness(stroke, (1 - c) * self._ext + c * self._mid)
+
+
+class pySLERPThicknessShader(StrokeShader):  # noqa: N801
+    """Thickness from ``thicknessMin`` at the ends towards ``thicknessMax`` (capped at 33 %
+    of the length) by spherical linear interpolation of angle ``omega``."""
+
+    def __init__(self, thicknessMin, thicknessMax, omega=1.2):  # noqa: N803
+        self._min = _num(self.name, "thicknessMin", thicknessMin)
+        self._max = _num(self.name, "thicknessMax", thicknessMax)
+        self._omega = _num(self.name, "omega", omega)
+
+    def shade(self, stroke):
+        n = len(stroke)
+        top = min(self._max, 0.33 * stroke.length_2d)
+        w = self._omega
+        s = math.sin(w)
+        if abs(s) < 1e-12:  # slerp's limit: linear interpolation
+            i, c = _py_profile(n)
+            a, b = 1 - c, c
+        else:
+            i, c = _py_profile(n)
+            a, b = np.sin((1 - c) * w) / s, np.sin(c * w) / s
+        t = np.where(i < n * 0.5, a * self._min + b * top, a * top + b * self._min)
+        _set_thickness(stroke, t)
+
+
+class pyTVertexThickenerShader(StrokeShader):  # noqa: N801
+    """Thicken the ``n`` vertices next to an end that is a T-vertex, up to ``a`` times at
+    the end itself."""
+
+    def __init__(self, a=1.5, n=3):
+        self._a = _num(self.name, "a", a)
+        self._n = max(_int(self.name, "n", n), 1)
+
+    def shade(self, stroke):
+        size = len(stroke)
+        if not size:
+            return
+        n, a = self._n, self._a
+        term = (a - 1.0) / (n - 1.0) if n > 1 else 0.0
+        count = np.arange(min(n, size))
+        r = term * (n / (count + 1.0) - 1.0) + 1.0
+        th = stroke.thickness_array
+        if _nature_at(stroke, 0) & Nature.T_VERTEX:
+            th[: len(r)] *= r[:, None]
+        if _nature_at(stroke, size - 1) & Nature.T_VERTEX:
+            th[size - len(r) :] *= r[::-1, None]
+
+
+class pyImportance2DThicknessShader(StrokeShader):  # noqa: N801
+    """Scale the thickness by ``kmax`` at the 2D point (x, y), falling linearly to ``kmin``
+    at distance ``w`` and beyond, then halve it."""
+
+    def __init__(self, x, y, w, kmin, kmax):
+        self._origin = np.array([_num(self.name, "x", x), _num(self.name, "y", y)])
+        self._w = _num(self.name, "w", w)
+        self._kmin, self._kmax = _num(self.name, "kmin", kmin), _num(self.name, "kmax", kmax)
+
+    def shade(self, stroke):
+        d = np.linalg.norm(stroke.points - self._origin, axis=1)
+        stroke.thickness_array[:] *= (_importance(d, self._w, self._kmin, self._kmax) / 2.0)[
+            :, None
+        ]
+
+
+def _importance(d, w, kmin, kmax):
+    """kmax at distance 0, linear to kmin at ``w``, kmin beyond, shape of ``d``."""
+    if w <= 0:
+        return np.full_like(d, kmin)
+    return np.where(d > w, kmin, (kmax * (w - d) + kmin * d) / w)
+
+
+class pyImportance3DThicknessShader(StrokeShader):  # noqa: N801
+    """pyImportance2DThicknessShader with the distance measured in 3D from (x, y, z)."""
+
+    def __init__(self, x, y, z, w, kmin, kmax):
+        xyz = zip("xyz", (x, y, z), strict=True)
+        self._origin = np.array([_num(self.name, k, v) for k, v in xyz])
+        self._w = _num(self.name, "w", w)
+        self._kmin, self._kmax = _num(self.name, "kmin", kmin), _num(self.name, "kmax", kmax)
+
+    def shade(self, stroke):
+        if stroke._vm is None or not len(stroke):
+            return
+        p3 = np.array([as_array(v.point_3d) for v in stroke])
+        d = np.linalg.norm(p3 - self._origin, axis=1)
+        k = _importance(d, self._w, self._kmin, self._kmax)
+        stroke.thickness_array[:] *= (k / 2.0)[:, None]
+
+
+class pyZDependingThicknessShader(StrokeShader):  # noqa: N801
+    """Thickness (each side) from ``max`` at the nearest vertex to ``min`` at the farthest,
+    by projected depth."""
+
+    def __init__(self, min, max):  # noqa: A002
+        self._min = _num(self.name, "min", min)
+        self._max = _num(self.name, "max", max)
+
+    def shade(self, stroke):
+        if not len(stroke):
+            return
+        z = _projected_z(stroke)
+        lo, hi = min(1.0, float(z.min())), max(0.0, float(z.max()))
+        f = (z - lo) / (hi - lo) if hi > lo else np.zeros_like(z)
+        stroke.thickness_array[:] = ((1 - f) * self._max + f * self._min)[:, None]
+
+
+# --- colour and alpha shaders written in Python in Blender --------------------------------------
+
+
+class pyConstantColorShader(StrokeShader):  # noqa: N801
+    """The same colour and alpha everywhere."""
+
+    def __init__(self, r, g, b, a=1):
+        self._c = np.array([_num(self.name, k, v) for k, v in zip("rgb", (r, g, b), strict=True)])
+        self._a = _num(self.name, "a", a)
+
+    def shade(self, stroke):
+        stroke.color_array[:] = self._c
+        stroke.alpha_array[:] = self._a
+
+
+class _TwoColors(StrokeShader):
+    def __init__(self, r1, g1, b1, a1, r2, g2, b2, a2):
+        self._c1 = np.array([_num(self.name, "colour", v) for v in (r1, g1, b1, a1)])
+        self._c2 = np.array([_num(self.name, "colour", v) for v in (r2, g2, b2, a2)])
+
+    def _paint(self, stroke, c):
+        rgba = (1 - c[:, None]) * self._c1 + c[:, None] * self._c2
+        stroke.color_array[:] = rgba[:, :3]
+        stroke.alpha_array[:] = rgba[:, 3]
+
+
+class pyIncreasingColorShader(_TwoColors):  # noqa: N801
+    """Colour and alpha fading from the first colour to the second along the stroke."""
+
+    def shade(self, stroke):
+        self._paint(stroke, _index_param(len(stroke)))
+
+
+class pyInterpolateColorShader(_TwoColors):  # noqa: N801
+    """Colour and alpha fading from the first colour (ends) to the second (middle)."""
+
+    def shade(self, stroke):
+        c = 1.0 - 2.0 * np.abs(_index_param(len(stroke)) - 0.5)
+        self._paint(stroke, c)
+
+
+class pyModulateAlphaShader(StrokeShader):  # noqa: N801
+    """Alpha times 0.0025 y (brighter higher up), kept within [min, max]."""
+
+    def __init__(self, min=0, max=1):  # noqa: A002
+        self._min = _num(self.name, "min", min)
+        self._max = _num(self.name, "max", max)
+
+    def shade(self, stroke):
+        a = stroke.alpha_array * stroke.points[:, 1] * 0.0025
+        stroke.alpha_array[:] = np.minimum(np.maximum(a, self._min), self._max)
+
+
+# sRGB primaries (D65) to CIE XYZ, and back
+_RGB_TO_XYZ = np.array(
+    [[0.412453, 0.35758, 0.180423], [0.212671, 0.71516, 0.072169], [0.019334, 0.11919, 0.950227]]
+)
+_XYZ_TO_RGB = np.array(
+    [[3.240479, -1.53715, -0.498535], [-0.969256, 1.875991, 0.041556],
+     [0.055648, -0.204043, 1.057311]]
+)  # fmt: skip
+
+
+class pyMaterialColorShader(StrokeShader):  # noqa: N801
+    """The colour of the material under each vertex, adjusted in CIE L*u*v*: materials
+    lighter than ``threshold`` (L*) are darkened and reddened, darker ones lightened and
+    desaturated."""
+
+    def __init__(self, threshold=50):
+        self._threshold = _num(self.name, "threshold", threshold)
+        self._func = None
+
+    def shade(self, stroke):
+        if not len(stroke):
+            return
+        if self._func is None:
+            self._func = MaterialF0D()
+        it = Interface0DIterator(stroke)
+        rgb = np.array([as_array(self._func(it).diffuse)[:3] for _ in it])
+        stroke.color_array[:] = self._adjust(rgb)
+
+    def _adjust(self, rgb):
+        """Colours (n, 3) after the L*u*v* adjustment, shape (n, 3)."""
+        xn, yn = 0.312713, 0.329016
+        un = 4.0 * xn / (-2.0 * xn + 12.0 * yn + 3.0)
+        vn = 9.0 * yn / (-2.0 * xn + 12.0 * yn + 3.0)
+        xyz = rgb @ _RGB_TO_XYZ.T
+        xyz[~xyz.any(axis=1)] = 0.01
+        x, y, z = xyz.T
+        den = x + 15.0 * y + 3.0 * z
+        u = np.divide(4.0 * x, den, out=np.full_like(x, un), where=den != 0)
+        v = np.divide(9.0 * y, den, out=np.full_like(x, vn), where=den != 0)
+        lum = 116.0 * np.cbrt(y) - 16.0
+        big_u, big_v = 13.0 * lum * (u - un), 13.0 * lum * (v - vn)
+        light = lum > self._threshold
+        lum = np.where(light, lum / 1.3, lum + 2.5 * (100.0 - lum) * 0.2)
+        big_u = np.where(light, big_u + 10.0, big_u / 3.0)
+        big_v = np.where(light, big_v, big_v / 3.0)
+        scale = 13.0 * lum
+        u = np.divide(big_u, scale, out=np.zeros_like(u), where=scale != 0) + un
+        v = np.divide(big_v, scale, out=np.zeros_like(v), where=scale != 0) + vn
+        y = ((lum + 16.0) / 116.0) ** 3
+        ok = v != 0
+        x = np.divide(9.0 * y * u, 4.0 * v, out=np.zeros_like(y), where=ok)
+        z = np.divide(9.0 * y - 15.0 * v * y - v * x, 3.0 * v, out=np.zeros_like(y), where=ok)
+        return np.maximum(np.stack([x, y, z], 1) @ _XYZ_TO_RGB.T, 0.0)
+
+
+class pyRandomColorShader(StrokeShader):  # noqa: N801
+    """One random colour per stroke (each component in [0.15, 0.75]).
+
+    The colour comes from the running style module's generator (``--seed``); ``s`` is kept
+    for Blender's signature.
+    """
+
+    def __init__(self, s=1):
+        self._seed = s
+
+    def shade(self, stroke):
+        stroke.color_array[:] = _rng().uniform(0.15, 0.75, 3)
+
+
+class py2DCurvatureColorShader(StrokeShader):  # noqa: N801
+    """Grey level 10 a / pi, a the 2D turning angle at the vertex: brighter where it bends."""
+
+    def shade(self, stroke):
+        if not len(stroke):
+            return
+        c = 10.0 * _along(Curvature2DAngleF0D(), stroke) / pi
+        stroke.color_array[:] = c[:, None]
+
+
+class pyTimeColorShader(StrokeShader):  # noqa: N801
+    """Grey level ``i * step`` at vertex i: brightening along the stroke."""
+
+    def __init__(self, step=0.01):
+        self._step = _num(self.name, "step", step)
+
+    def shade(self, stroke):
+        stroke.color_array[:] = (np.arange(len(stroke)) * self._step)[:, None]
+
+
+# --- geometry shaders written in Python in Blender ----------------------------------------------
+
+
+class pySamplingShader(StrokeShader):  # noqa: N801
+    """Resample the stroke every ``sampling`` pixels."""
+
+    def __init__(self, sampling):
+        self._sampling = _num(self.name, "sampling", sampling)
+
+    def shade(self, stroke):
+        _resample_every(stroke, self._sampling)
+        stroke.update_length()
+
+
+def _stretch(stroke, amount, ends=(True, True)):
+    p = stroke.points
+    if len(p) < 2:
+        return
+    if ends[0]:
+        p[0] += amount * _end_direction(p, 0)
+    if ends[1]:
+        p[-1] += amount * _end_direction(p, -1)
+    stroke.update_length()
+
+
+class pyBackboneStretcherShader(StrokeShader):  # noqa: N801
+    """Move both end vertices outwards by ``l`` pixels."""
+
+    def __init__(self, l):  # noqa: E741 - Blender's argument name
+        self._l = _num(self.name, "l", l)
+
+    def shade(self, stroke):
+        _stretch(stroke, self._l)
+
+
+class pyLengthDependingBackboneStretcherShader(StrokeShader):  # noqa: N801
+    """Move both end vertices outwards by ``l`` times the stroke's length."""
+
+    def __init__(self, l):  # noqa: E741
+        self._l = _num(self.name, "l", l)
+
+    def shade(self, stroke):
+        _stretch(stroke, self._l * stroke.length_2d)
+
+
+class pyBackboneStretcherNoCuspShader(StrokeShader):  # noqa: N801
+    """Move the end vertices outwards by ``l`` pixels, except an end whose two last vertices
+    are both cusps."""
+
+    def __init__(self, l):  # noqa: E741
+        self._l = _num(self.name, "l", l)
+
+    def shade(self, stroke):
+        n = len(stroke)
+        if n < 2:
+            return
+        cusp = int(Nature.CUSP)
+        first = not (_nature_at(stroke, 0) & _nature_at(stroke, 1) & cusp)
+        last = not (_nature_at(stroke, n - 1) & _nature_at(stroke, n - 2) & cusp)
+        _stretch(stroke, self._l, (first, last))
+
+
+class pyGuidingLineShader(StrokeShader):  # noqa: N801
+    """Lay the stroke on the straight line joining its ends, through its middle vertex.
+
+    Vertices keep their arc-length parameter u: each lies at ``middle + (u - u_mid) (last -
+    first)``.
+    """
+
+    def shade(self, stroke):
+        p = stroke.points
+        if len(p) < 2 or stroke.length_2d <= 0:
+            return
+        u = stroke._abscissa() / stroke.length_2d
+        t = p[-1] - p[0]
+        mid = int(np.argmax(u >= 0.5))
+        stroke.points[:] = p[mid] + (u - u[mid])[:, None] * t
+        stroke.update_length()
+
+
+class pyDiffusion2Shader(StrokeShader):  # noqa: N801
+    """Move each vertex along its 2D normal by ``lambda1`` times its 2D turning angle,
+    ``nbIter - 1`` times."""
+
+    def __init__(self, lambda1, nbIter):  # noqa: N803
+        self._lambda = _num(self.name, "lambda1", lambda1)
+        self._iterations = _int(self.name, "nbIter", nbIter)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if len(p) < 3:
+            return
+        normal, curvature = Normal2DF0D(), Curvature2DAngleF0D()
+        for _ in range(1, self._iterations):
+            # all vertices at once (Blender moves them one after the other)
+            move = _along(normal, stroke) * (self._lambda * _along(curvature, stroke))[:, None]
+            stroke.points[:] = stroke.points + move
+            stroke.update_length()
+
+
+class pyTipRemoverShader(StrokeShader):  # noqa: N801
+    """Remove the vertices closer than ``l`` to either end (as TipRemoverShader)."""
+
+    def __init__(self, l):  # noqa: E741
+        self._l = _num(self.name, "l", l)
+
+    @staticmethod
+    def check_vertex(v, length):
+        """True when the StrokeVertex ``v`` is closer than ``length`` to an end of its stroke."""
+        s = v.curvilinear_abscissa
+        return s < length or v.stroke_length - s < length
+
+    def shade(self, stroke):
+        _remove_tips(stroke, self._l)
+
+
+class pyTVertexRemoverShader(StrokeShader):  # noqa: N801
+    """Remove an end vertex that is a T-vertex (strokes of 4 vertices or more)."""
+
+    def shade(self, stroke):
+        n = len(stroke)
+        if n < 4:
+            return
+        keep = np.ones(n, bool)
+        keep[0] = not (_nature_at(stroke, 0) & Nature.T_VERTEX)
+        keep[-1] = not (_nature_at(stroke, n - 1) & Nature.T_VERTEX)
+        if not keep.all():
+            _keep(stroke, np.nonzero(keep)[0])
+        stroke.update_length()
+
+
+class pyHLRShader(StrokeShader):  # noqa: N801
+    """Show only the visible parts: at each view vertex, visibility becomes that of the
+    ViewEdge that leaves it (QI 0), and holds until the next view vertex."""
+
+    def shade(self, stroke):
+        n = len(stroke)
+        if n < 4 or stroke._vm is None:
+            return
+        vertices = list(stroke)
+        visible = None
+        view_vertex = int(Nature.VIEW_VERTEX)
+        for k in range(n - 1):
+            v1 = vertices[k]
+            if visible is None or _nature_at(stroke, k) & view_vertex:
+                fe = v1.get_fedge(vertices[k + 1])
+                if fe is not None:
+                    visible = fe.viewedge.qi == 0
+            if visible is not None:
+                stroke.visible_array[k] = visible
+
+
+class pySinusDisplacementShader(StrokeShader):  # noqa: N801
+    """Displace the stroke along its normals by a sine wave of frequency ``f`` (periods per
+    stroke) and amplitude ``a``, tapering to nothing at both ends."""
+
+    def __init__(self, f, a):
+        self._f = _num(self.name, "f", f)
+        self._a = _num(self.name, "a", a)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if len(p) < 2 or stroke.length_2d <= 0:
+            return
+        u = stroke._abscissa() / stroke.length_2d
+        amp = self._a * (1 - 2 * np.abs(u - 0.5)) * np.cos(self._f * u * 6.28)
+        stroke.points[:] = p + _along(Normal2DF0D(), stroke) * amp[:, None]
+        stroke.update_length()
+
+
+class pyPerlinNoise1DShader(StrokeShader):  # noqa: N801
+    """Displace each vertex diagonally by a turbulence of x + y (Noise.turbulence1 with
+    ``freq``, ``amp``, ``oct``): strokes at one place are displaced alike."""
+
+    def __init__(self, freq=10, amp=10, oct=4, seed=-1):  # noqa: A002
+        self._noise = Noise(_int(self.name, "seed", seed))
+        self._freq = _num(self.name, "freq", freq)
+        self._amp = _num(self.name, "amp", amp)
+        self._oct = _int(self.name, "oct", oct)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if not len(p):
+            return
+        res = _turbulence1(self._noise, p[:, 0] + p[:, 1], self._freq, self._amp, self._oct)
+        stroke.points[:] = p + res[:, None]
+        stroke.update_length()
+
+
+class pyPerlinNoise2DShader(StrokeShader):  # noqa: N801
+    """Displace each vertex diagonally by a turbulence of its 2D position
+    (Noise.turbulence2)."""
+
+    def __init__(self, freq=10, amp=10, oct=4, seed=-1):  # noqa: A002
+        self._noise = Noise(_int(self.name, "seed", seed))
+        self._freq = _num(self.name, "freq", freq)
+        self._amp = _num(self.name, "amp", amp)
+        self._oct = _int(self.name, "oct", oct)
+
+    def shade(self, stroke):
+        p = stroke.points
+        if not len(p):
+            return
+        res = _turbulence2(self._noise, p, self._freq, self._amp, self._oct)
+        stroke.points[:] = p + res[:, None]
+        stroke.update_length()
+
+
+# --- blueprint shaders -------------------------------------------------------------------------
+
+
+def _phases(count):
+    """Phase i / (count - 1) and unit direction (cos 2 pi phase, sin 2 pi phase)."""
+    phase = np.arange(count) / (count - 1)
+    return phase, np.c_[np.cos(2 * pi * phase), np.sin(2 * pi * phase)]
+
+
+def _blueprint_layout(stroke, turns):
+    """Resample for ``turns`` turns of 32 vertices; (per_turn, bounding box) or None."""
+    p = stroke.points
+    if len(p) < 2:
+        return None
+    lo, hi = p.min(0), p.max(0)
+    stroke.resample(32 * turns)
+    per_turn = len(stroke) // turns
+    if per_turn < 2:
+        return None
+    if len(stroke) > per_turn * turns:  # the vertices no turn uses
+        _keep(stroke, np.arange(per_turn * turns))
+    return per_turn, lo, hi
+
+
+def _jitter(rng, limit, size=None):
+    limit = abs(int(limit))
+    return rng.integers(-limit, limit + 1, size=size).astype(float)
+
+
+class pyBluePrintCirclesShader(StrokeShader):  # noqa: N801
+    """Replace the stroke by ``turns`` circles round its bounding box, each turn's radius
+    and centre jittered by up to ``random_radius`` and ``random_center`` pixels."""
+
+    def __init__(self, turns=1, random_radius=3, random_center=5):
+        self._turns = max(_int(self.name, "turns", turns), 1)
+        self._rr = _int(self.name, "random_radius", random_radius)
+        self._rc = _int(self.name, "random_center", random_center)
+
+    def shade(self, stroke):
+        layout = _blueprint_layout(stroke, self._turns)
+        if layout is None:
+            return
+        per_turn, lo, hi = layout
+        rng = _rng()
+        phase, direction = _phases(per_turn)
+        centre = (lo + hi) / 2.0
+        radius = float((centre - lo).sum() / 2.0)
+        out = []
+        for _ in range(self._turns):
+            r0, c0 = radius, centre
+            radius = radius + _jitter(rng, self._rr)
+            centre = centre + _jitter(rng, self._rc, 2)
+            r = r0 + (radius - r0) * phase
+            c = c0 + (centre - c0) * phase[:, None]
+            out.append(c + r[:, None] * direction)
+        stroke.points[:] = np.concatenate(out)
+        stroke.update_length()
+
+
+class pyBluePrintEllipsesShader(StrokeShader):  # noqa: N801
+    """Replace the stroke by ``turns`` ellipses fitting its bounding box, jittered as
+    pyBluePrintCirclesShader (each radius on its own)."""
+
+    def __init__(self, turns=1, random_radius=3, random_center=5):
+        self._turns = max(_int(self.name, "turns", turns), 1)
+        self._rr = _int(self.name, "random_radius", random_radius)
+        self._rc = _int(self.name, "random_center", random_center)
+
+    def shade(self, stroke):
+        layout = _blueprint_layout(stroke, self._turns)
+        if layout is None:
+            return
+        per_turn, lo, hi = layout
+        rng = _rng()
+        phase, direction = _phases(per_turn)
+        centre = (lo + hi) / 2.0
+        radius = centre - lo
+        out = []
+        for _ in range(self._turns):
+            r0, c0 = radius, centre
+            radius = radius + _jitter(rng, self._rr, 2)
+            centre = centre + _jitter(rng, self._rc, 2)
+            r = r0 + (radius - r0) * phase[:, None]
+            c = c0 + (centre - c0) * phase[:, None]
+            out.append(c + r * direction)
+        stroke.points[:] = np.concatenate(out)
+        stroke.update_length()
+
+
+def _square_sides(per_turn, starts, vectors):
+    """Points and visibility of four sides, each drawn from ``starts[k]`` along
+    ``vectors[k]``; the last vertex of each side is hidden (sides overshoot their corners)."""
+    f = per_turn // 4
+    bounds = [0, f, 2 * f, 3 * f, per_turn]
+    points = np.empty((per_turn, 2))
+    visible = np.ones(per_turn, bool)
+    for k in range(4):
+        lo, hi = bounds[k], bounds[k + 1]
+        if hi <= lo:
+            continue
+        i = np.arange(lo, hi)
+        points[lo:hi] = starts[k] + vectors[k] * ((i - lo) / max(hi - lo - 1, 1))[:, None]
+        visible[hi - 1] = False
+    return points, visible
+
+
+class pyBluePrintSquaresShader(StrokeShader):  # noqa: N801
+    """Replace the stroke by the four sides of its bounding box, each overshooting its
+    corners by ``bb_len`` pixels; ``bb_rand`` jitters the side ends (``turns`` repeats the
+    square)."""
+
+    def __init__(self, turns=1, bb_len=10, bb_rand=0):
+        self._turns = max(_int(self.name, "turns", turns), 1)
+        self._bb_len = _num(self.name, "bb_len", bb_len)
+        self._bb_rand = _int(self.name, "bb_rand", bb_rand)
+
+    def shade(self, stroke):
+        layout = _blueprint_layout(stroke, self._turns)
+        if layout is None:
+            return
+        per_turn, lo, hi = layout
+        e = self._bb_len
+        ends = np.array([
+            [lo[0] - e, lo[1]], [hi[0] + e, lo[1]],  # bottom, left to right
+            [hi[0], lo[1] - e], [hi[0], hi[1] + e],  # right, upwards
+            [hi[0] + e, hi[1]], [lo[0] - e, hi[1]],  # top, right to left
+            [lo[0], hi[1] + e], [lo[0], lo[1] - e],  # left, downwards
+        ])  # fmt: skip
+        if self._bb_rand:
+            rng = _rng()
+            big, small = self._bb_rand, self._bb_rand // 2
+            for k in range(8):
+                along_x = k in (0, 1, 4, 5)  # a horizontal side's ends move most along x
+                jx, jy = (big, small) if along_x else (small, big)
+                ends[k] += (_jitter(rng, jx), _jitter(rng, jy))
+        starts, vectors = ends[0::2], ends[1::2] - ends[0::2]
+        points, visible = _square_sides(per_turn, starts, vectors)
+        stroke.points[:] = np.tile(points, (self._turns, 1))
+        stroke.visible_array[:] = np.tile(visible, self._turns)
+        stroke.update_length()
+
+
+class pyBluePrintDirectedSquaresShader(StrokeShader):  # noqa: N801
+    """Replace the stroke by a square along its principal directions (the eigenvectors of
+    its vertices' covariance), sides scaled by ``mult`` and overshooting by ``bb_len`` %."""
+
+    def __init__(self, turns=1, bb_len=10, mult=1):
+        self._turns = max(_int(self.name, "turns", turns), 1)
+        self._bb_len = 1.0 + _num(self.name, "bb_len", bb_len) * 0.01
+        self._mult = _num(self.name, "mult", mult)
+
+    def shade(self, stroke):
+        if len(stroke) < 2:
+            return
+        stroke.resample(32 * self._turns)
+        p = stroke.points
+        mean = p.mean(0)
+        d = p - mean
+        vx, vy = (d * d).mean(0)
+        vxy = float((d[:, 0] * d[:, 1]).mean())
+        trace, det = vx + vy, vx * vy - vxy * vxy
+        root = math.sqrt(max(trace * trace - 4.0 * det, 0.0))
+        l1, l2 = max(1e-12, (trace + root) / 2.0), max(1e-12, (trace - root) / 2.0)
+        if vx != vy:
+            theta = math.atan(2.0 * vxy / (vx - vy)) / 2.0
+        else:  # atan's limit at infinity
+            theta = math.copysign(pi / 4.0, vxy) if vxy else 0.0
+        if vy > vx:
+            a1, a2 = theta + pi / 2.0, theta + pi
+        else:
+            a1, a2 = theta, theta + pi / 2.0
+        e1 = np.array([math.cos(a1), math.sin(a1)]) * math.sqrt(l1) * self._mult
+        e2 = np.array([math.cos(a2), math.sin(a2)]) * math.sqrt(l2) * self._mult
+        per_turn = len(stroke) // self._turns
+        if per_turn < 2:
+            return
+        if len(stroke) > per_turn * self._turns:
+            _keep(stroke, np.arange(per_turn * self._turns))
+        b1 = self._bb_len
+        b2 = 1.0 + (b1 - 1.0) * math.sqrt(l1 / l2)
+        starts = np.array([mean - e1 - e2 * b2, mean - e1 * b1 + e2,
+                           mean + e1 + e2 * b2, mean + e1 * b1 - e2])  # fmt: skip
+        vectors = np.array([e2 * b2 * 2, e1 * b1 * 2, -e2 * b2 * 2, -e1 * b1 * 2])
+        points, visible = _square_sides(per_turn, starts, vectors)
+        stroke.points[:] = np.tile(points, (self._turns, 1))
+        stroke.visible_array[:] = np.tile(visible, self._turns)
+        stroke.update_length()
+
+
+# --- caps (used by Blender's parameter editor) ---------------------------------------------------
+
+
+def iter_stroke_vertices(stroke, epsilon=1e-6):
+    """Yield the stroke's vertices, skipping each that lies within ``epsilon`` of the one
+    before it."""
+    p = stroke.points
+    if not len(p):
+        return
+    yield stroke[0]
+    for k in range(1, len(p)):
+        if np.linalg.norm(p[k] - p[k - 1]) > epsilon:
+            yield stroke[k]
+
+
+class RoundCapShader(StrokeShader):
+    """Round both ends: a half disc whose radius is the half-thickness at each end.
+
+    Repeated vertices are dropped, then max(5, thickness) vertices are added beyond each end,
+    out to the radius, their thickness following the disc's profile down to 0 at the tip. The
+    stroke gets longer by half its thickness at each end.
+    """
+
+    def round_cap_thickness(self, x):
+        """The disc's half-width at ``x`` in [0, 1] along the cap (0 at its base, 1 at its tip)."""
+        x = max(0.0, min(float(x), 1.0))
+        return (1.0 - x * x) ** 0.5
+
+    def shade(self, stroke):
+        _drop_repeats(stroke)
+        n = len(stroke)
+        if n < 2:
+            return
+        p, th = stroke.points.copy(), stroke.thickness_array.copy()
+        counts = [max(5, int(th[0].sum())), max(5, int(th[-1].sum()))]
+        _rebuild(stroke, np.r_[np.zeros(counts[0]), np.arange(n), np.full(counts[1], n - 1)],
+                 np.zeros(n + sum(counts)))  # fmt: skip
+        for end, k in ((0, counts[0]), (-1, counts[1])):
+            x = np.arange(k, 0, -1) / k  # from the tip inwards
+            radius = th[end].sum() / 2.0
+            tip = p[end] + _end_direction(p, end) * radius * x[:, None]
+            scale = np.sqrt(1.0 - np.clip(x, 0.0, 1.0) ** 2)
+            cap = slice(0, k) if end == 0 else slice(len(stroke) - k, None)
+            order = slice(None) if end == 0 else slice(None, None, -1)
+            stroke.points[cap] = tip[order]
+            stroke.thickness_array[cap] = (th[end] * scale[:, None])[order]
+        stroke.update_length()
+
+
+class SquareCapShader(StrokeShader):
+    """Square both ends: one vertex added beyond each end at the half-thickness there.
+
+    Repeated vertices are dropped first; the new end vertices take the old ends' attributes.
+    """
+
+    def shade(self, stroke):
+        _drop_repeats(stroke)
+        n = len(stroke)
+        if n < 2:
+            return
+        p, th = stroke.points.copy(), stroke.thickness_array
+        reach = th[0].sum() / 2.0, th[-1].sum() / 2.0
+        _keep(stroke, np.r_[0, np.arange(n), n - 1])
+        stroke.points[0] = p[0] + _end_direction(p, 0) * reach[0]
+        stroke.points[-1] = p[-1] + _end_direction(p, -1) * reach[1]
+        stroke.update_length()
+
+
+__all__ = [
+    "BackboneStretcherShader", "BezierCurveShader", "BlenderTextureShader",
+    "CalligraphicShader", "ColorNoiseShader", "ConstantColorShader", "ConstantThicknessShader",
+    "ConstrainedIncreasingThicknessShader", "GuidingLinesShader", "IncreasingColorShader",
+    "IncreasingThicknessShader", "PolygonalizationShader", "RoundCapShader", "SamplingShader",
+    "SmoothingShader", "SpatialNoiseShader", "SquareCapShader", "StrokeShader",
+    "StrokeTextureStepShader", "ThicknessNoiseShader", "TipRemoverShader",
+    "py2DCurvatureColorShader", "pyBackboneStretcherNoCuspShader", "pyBackboneStretcherShader",
+    "pyBluePrintCirclesShader", "pyBluePrintDirectedSquaresShader", "pyBluePrintEllipsesShader",
+    "pyBluePrintSquaresShader", "pyConstantColorShader", "pyConstantThicknessShader",
+    "pyConstrainedIncreasingThicknessShader", "pyDecreasingThicknessShader",
+    "pyDepthDiscontinuityThicknessShader", "pyDiffusion2Shader",
+    "pyFXSVaryingThicknessWithDensityShader", "pyGuidingLineShader", "pyHLRShader",
+    "pyImportance2DThicknessShader", "pyImportance3DThicknessShader", "pyIncreasingColorShader",
+    "pyIncreasingThicknessShader", "pyInterpolateColorShader",
+    "pyLengthDependingBackboneStretcherShader", "pyMaterialColorShader",
+    "pyModulateAlphaShader", "pyNonLinearVaryingThicknessShader", "pyPerlinNoise1DShader",
+    "pyPerlinNoise2DShader", "pyRandomColorShader", "pySLERPThicknessShader",
+    "pySamplingShader", "pySinusDisplacementShader", "pyTVertexRemoverShader",
+    "pyTVertexThickenerShader", "pyTimeColorShader", "pyTipRemoverShader",
+    "pyZDependingThicknessShader",
+]  # fmt: skip
+
+# Blender's module exposes these too (its own imports)
+_ = (BoundingBox, GetProjectedZF0D, Orientation2DF1D, StrokeAttribute, StrokeVertex,
+     StrokeVertexIterator, bound, pairwise, phase_to_direction, pyUEqualsUP0D,
+     pyVertexNatureUP0D)  # fmt: skip

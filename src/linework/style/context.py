@@ -55,8 +55,7 @@ class StyleContext:
         self.time_stamp = 1
         vm.ve_time_stamp[:] = 0
         self.selected = np.ones(vm.n_viewedges, bool)
-        self.active_kind = "viewedges"
-        self.active = [_viewedge(vm, i) for i in range(vm.n_viewedges)]
+        self.set_active_edges(np.arange(vm.n_viewedges))
         self.chains = []
         self.strokes = []
 
@@ -65,6 +64,44 @@ class StyleContext:
         self.layers.append(self.layer)
         if self.density is not None:
             self.density.commit(self.layer.strokes)
+
+    def causal_density(self):
+        """The causal density provider; a :class:`~linework.style.density.CausalDensity` of
+        the layers drawn so far is made on first use when none was given."""
+        if self.density is None:
+            from linework.style.density import CausalDensity
+
+            self.density = CausalDensity(self.viewmap.width, self.viewmap.height)
+            for layer in self.layers:
+                self.density.commit(layer.strokes)
+        return self.density
+
+    # --- the active set ---------------------------------------------------------------
+
+    def set_active_edges(self, indices):
+        """Make ViewEdges (by index, in order) the active set; views are made on demand."""
+        self.active_kind = "viewedges"
+        self._active_idx = np.asarray(indices, np.int64)
+        self._active_list = None
+
+    @property
+    def active(self):
+        """The active set as a list (ViewEdges or chains)."""
+        if self._active_list is None:
+            vm = self.viewmap
+            self._active_list = [_viewedge(vm, int(i)) for i in self._active_idx]
+        return self._active_list
+
+    @active.setter
+    def active(self, items):
+        self._active_list = list(items)
+        self._active_idx = None
+
+    def active_edge_indices(self):
+        """Indices of the active ViewEdges, ndarray of shape (k,) (active set of ViewEdges)."""
+        if self._active_idx is None:
+            self._active_idx = np.array([e._i for e in self._active_list], np.int64)
+        return self._active_idx
 
     # --- selection and visits -----------------------------------------------------------
 

@@ -116,10 +116,14 @@ class CurvePoint(Interface0D):
 
     @property
     def id(self):
+        if self._vm is None or self._a < 0:  # a free stroke vertex has no view-map id
+            return Id(0, 0)
         return SVertex(self._vm, self._a if self._t < 1.0 or self._b < 0 else self._b).id
 
     @property
     def nature(self):
+        if self._vm is None or self._a < 0:  # a free stroke vertex lies on no view-map point
+            return Nature(N.POINT)
         if self._t == 0.0 or self._b < 0:
             return SVertex(self._vm, self._a).nature
         if self._t == 1.0:
@@ -314,6 +318,37 @@ class Chain(Curve):
     @property
     def segments_size(self):
         return max(len(self) - 1, 0)
+
+    @classmethod
+    def _from_edges(cls, vm, edges, start=None):
+        """A chain of ``(viewedge index, orientation)`` pairs, built from the view map's
+        polyline arrays at once."""
+        out = cls()
+        out._vm = vm
+        if not edges:
+            return out
+        svs_all = vm.__dict__.get("_polyline_list")
+        if svs_all is None:
+            svs_all = vm.polyline_svertices.tolist()
+            vm.__dict__["_polyline_list"] = svs_all
+        off = vm.polyline_offsets
+        svs = []
+        nature = 0
+        for e, o in edges:
+            run = svs_all[off[e] : off[e + 1]]
+            if not o:
+                run = run[::-1]
+            if svs and run and _same_point(vm, svs[-1], run[0]):
+                run = run[1:]
+            svs.extend(run)
+            nature |= int(vm.ve_nature[e])
+        out._svs = svs
+        out._edges = [(int(e), bool(o)) for e, o in edges]
+        out._nature = nature
+        from linework.style.elements import ViewEdge as _VE
+
+        out._id = Id(_VE(vm, edges[0][0] if start is None else start).id)
+        return out
 
     def push_viewedge_back(self, viewedge, orientation=True):
         self._add(viewedge, orientation, back=True)
@@ -524,6 +559,14 @@ class StrokeAttribute:
 _uids = itertools.count()
 
 
+def _fresh_uids(n):
+    """``n`` new stroke-vertex ids, ndarray of shape (n,)."""
+    global _uids
+    first = next(_uids)
+    _uids = itertools.count(first + n)
+    return np.arange(first, first + n, dtype=np.int64)
+
+
 class StrokeVertex(CurvePoint):
     """One sample of a stroke: a curve point with its own 2D position and attributes.
 
@@ -696,7 +739,7 @@ class Stroke(Interface1D):
             self._arr = {k: v.copy() for k, v in o._arr.items()}
             self._extra = {k: v.copy() for k, v in o._extra.items()}
             self._a, self._b, self._t = o._a.copy(), o._b.copy(), o._t.copy()
-            self._uid = np.array([next(_uids) for _ in range(len(o))], np.int64)
+            self._uid = _fresh_uids(len(o))
             self._positions = None
 
     # --- storage ------------------------------------------------------------------------
@@ -713,21 +756,36 @@ class Stroke(Interface1D):
         self._a = np.full(n, -1, np.int64)
         self._b = np.full(n, -1, np.int64)
         self._t = np.zeros(n)
-        self._uid = np.array([next(_uids) for _ in range(n)], np.int64)
+        self._uid = _fresh_uids(n)
         self._positions = None
         self._length = None
 
     @classmethod
     def _from_points(cls, vm, a, b, t, points, stroke_id=None, nature=0):
         """A stroke with one sample per (a, b, t) point, default attributes."""
-        s = cls()
+        s = cls.__new__(cls)
         s._vm = vm
-        s._reset_arrays(len(a))
-        s._a, s._b, s._t = np.asarray(a, np.int64), np.asarray(b, np.int64), np.asarray(t, float)
-        s._arr["point"] = np.asarray(points, float).reshape(-1, 2).copy()
-        if stroke_id is not None:
-            s._id = Id(stroke_id)
+        s._id = Id(stroke_id) if stroke_id is not None else Id(0, 0)
         s._nature = nature
+        s.medium_type = MediumType.OPAQUE_MEDIUM
+        s.texture_id = 0
+        s.texture = None
+        s.tips = False
+        s.mark = None
+        s._sampling = 0.0
+        n = len(a)
+        s._arr = {
+            "point": np.array(points, dtype=float).reshape(-1, 2),
+            "color": np.zeros((n, 3)) + _DEFAULT_COLOR,
+            "alpha": np.ones(n),
+            "thickness": np.ones((n, 2)) * _DEFAULT_THICKNESS,
+            "visible": np.ones(n, bool),
+        }
+        s._extra = {}
+        s._a, s._b, s._t = np.asarray(a, np.int64), np.asarray(b, np.int64), np.asarray(t, float)
+        s._uid = _fresh_uids(n)
+        s._positions = None
+        s._length = None
         return s
 
     def _index(self, uid):
@@ -987,7 +1045,7 @@ class Stroke(Interface1D):
         keep_uid = np.where(original, self._uid[i0], -1)
         keep_uid[-1] = self._uid[-1]
         fresh = keep_uid < 0
-        keep_uid[fresh] = [next(_uids) for _ in range(int(fresh.sum()))]
+        keep_uid[fresh] = _fresh_uids(int(fresh.sum()))
         self._arr = new
         self._a, self._b, self._t = new_a, new_b, new_t
         self._uid = keep_uid

@@ -75,6 +75,8 @@ class Interface0DIterator(Iterator):
             other = seq
             self._seq, self._n, self._k = other._seq, other._n, other._k
             return
+        if hasattr(seq, "_vertex_sequence"):  # Interface0DIterator(stroke), as Blender allows
+            seq = seq._vertex_sequence()
         self._seq = seq
         self._n = len(seq) if seq is not None else 0
         self._k = self._n if at_end else position
@@ -88,6 +90,16 @@ class Interface0DIterator(Iterator):
     @property
     def at_last(self):
         return self._k == self._n - 1
+
+    def __next__(self):
+        # as in Blender, a for loop leaves the iterator on the point it yields, so that a
+        # function called with the iterator in the loop body sees that point
+        if getattr(self, "_started", False):
+            self.increment()
+        self._started = True
+        if self.is_end:
+            raise StopIteration
+        return self.object
 
     @property
     def t(self):
@@ -294,8 +306,17 @@ class AdjacencyIterator(Iterator):
     ):
         super().__init__()
         self._items = []
+        self._started = False  # Python iteration stays on the item it gave, as in Blender
+        if isinstance(vertex, AdjacencyIterator):  # copy, keeping the position
+            self._items, self._vm, self._k = list(vertex._items), vertex._vm, vertex._k
+            self._n = len(self._items)
+            return
         if vertex is not None:
             ctx = _context
+            if ctx is None:  # built by a style module: restrict with the running context
+                from linework.style import context as _ctx_module
+
+                ctx = _ctx_module._current
             for e, incoming, _ in vertex._vm.edges_around(vertex._i):
                 if ctx is not None:
                     if restrict_to_selection and not ctx.in_selection(e):
@@ -317,11 +338,14 @@ class AdjacencyIterator(Iterator):
         return self._items[self._k][1]
 
     def __next__(self):
+        # Blender's iteration leaves the iterator on the edge it yields, so that
+        # ``it.is_incoming`` inside (or after breaking out of) a for loop refers to it
+        if self._started and not self.is_end:
+            self._k += 1
+        self._started = True
         if self.is_end:
             raise StopIteration
-        out = self.object
-        self.increment()
-        return out
+        return self.object
 
 
 class ChainingIterator(ViewEdgeIterator):
@@ -373,7 +397,10 @@ class ChainingIterator(ViewEdgeIterator):
         """The ViewVertex at which the walk leaves the current edge."""
         if self._edge is None:
             return None
-        return self._edge.last_viewvertex if self._orientation else self._edge.first_viewvertex
+        # decrementing walks against the orientation
+        if self._orientation == self._incrementing:
+            return self._edge.last_viewvertex
+        return self._edge.first_viewvertex
 
     def increment(self):
         self._step(True)
@@ -385,11 +412,7 @@ class ChainingIterator(ViewEdgeIterator):
         if self._edge is None:
             return
         self._incrementing = incrementing
-        vertex = (
-            self.next_vertex
-            if incrementing
-            else (self._edge.first_viewvertex if self._orientation else self._edge.last_viewvertex)
-        )
+        vertex = self.next_vertex
         self._vertex = vertex
         it = AdjacencyIterator(vertex, self._restrict_to_selection, self._restrict_to_unvisited,
                                _context=self._context)  # fmt: skip
@@ -397,6 +420,8 @@ class ChainingIterator(ViewEdgeIterator):
         if nxt is None:
             self._edge = None
             return
-        # the next edge is walked away from the shared vertex
-        self._orientation = nxt.first_viewvertex == vertex
+        # incrementing, the next edge is walked away from the shared vertex; decrementing,
+        # towards it (Blender keeps a chain's orientation the same both ways)
+        end = nxt.first_viewvertex if incrementing else nxt.last_viewvertex
+        self._orientation = end == vertex
         self._edge = nxt

@@ -36,15 +36,15 @@ def select(pred):
     ctx = current_context()
     with ctx.running(f"Operators.select({_name(pred)})"):
         fast = getattr(pred, "_evaluate_viewedges", None)
-        if ctx.active_kind == "viewedges" and fast is not None and ctx.active:
-            idx = np.array([e._i for e in ctx.active], np.int64)
-            keep = np.asarray(fast(ctx, idx), bool)
-            ctx.active = [e for e, k in zip(ctx.active, keep.tolist(), strict=True) if k]
+        if ctx.active_kind == "viewedges" and fast is not None:
+            idx = ctx.active_edge_indices()
+            keep = np.asarray(fast(ctx, idx), bool).reshape(len(idx))
+            ctx.set_active_edges(idx[keep])
         else:
             ctx.active = [e for e in ctx.active if _call_predicate(pred, e)]
         if ctx.active_kind == "viewedges":
             ctx.selected[:] = False
-            ctx.selected[[e._i for e in ctx.active]] = True
+            ctx.selected[ctx.active_edge_indices()] = True
 
 
 def _chain_one(ctx, it, start, pred, forward_only):
@@ -53,18 +53,19 @@ def _chain_one(ctx, it, start, pred, forward_only):
     steps = 0
     limit = ctx.max_chain_steps
 
-    def walk(orientation, push):
+    def walk(forward, push):
         nonlocal steps
         it._context = ctx
         it.begin = start
         it.current_edge = start
-        it.orientation = orientation
-        it.init()
-        if orientation:  # the forward walk holds the start edge; the backward one leaves it
+        it.orientation = True
+        if forward:  # as in Blender: init once per chain; the forward walk holds the start edge
+            it.init()
             push(start, True)
             ctx.visit(start._i)
         while True:
-            it.increment()
+            # the backward walk decrements from the start edge, keeping the chain's orientation
+            it.increment() if forward else it.decrement()
             edge = it.current_edge
             if edge is None or _call_predicate(pred, edge):
                 return
@@ -79,7 +80,7 @@ def _chain_one(ctx, it, start, pred, forward_only):
 
     walk(True, chain.push_viewedge_back)
     if not forward_only:
-        walk(False, lambda e, o: chain.push_viewedge_front(e, not o))
+        walk(False, chain.push_viewedge_front)
     return chain
 
 
@@ -90,14 +91,16 @@ def _chain(it, pred, forward_only, modifier=None):
     ):
         if ctx.active_kind != "viewedges":
             raise StyleError("chaining needs ViewEdges: chain once, before splitting or sorting")
-        chains = []
-        for edge in list(ctx.active):
-            if ctx.visited(edge._i):
-                continue
-            chain = _chain_one(ctx, it, edge, pred, forward_only)
-            if modifier is not None:
-                modifier(chain)
-            chains.append(chain)
+        chains = _fast_chains(ctx, it, pred, forward_only) if modifier is None else None
+        if chains is None:
+            chains = []
+            for edge in list(ctx.active):
+                if ctx.visited(edge._i):
+                    continue
+                chain = _chain_one(ctx, it, edge, pred, forward_only)
+                if modifier is not None:
+                    modifier(chain)
+                chains.append(chain)
         ctx.next_time_stamp()
         ctx.chains = chains
         ctx.active = list(chains)
@@ -109,6 +112,43 @@ class _NeverTrue:
 
     def __call__(self, inter):
         return False
+
+    def _evaluate_viewedges(self, ctx, idx):
+        return np.zeros(len(idx), bool)
+
+
+def _fast_chains(ctx, it, pred, forward_only):
+    """Chains by the built-in silhouette rule over arrays, or None when it does not apply.
+
+    It applies to an unmodified built-in ChainSilhouetteIterator (a subclass that overrides
+    ``traverse`` or ``init`` gets the general path) with a stopping predicate that has a
+    vectorised form.
+    """
+    from linework.style.fastchain import chain_silhouettes
+
+    rule = getattr(type(it), "_fast_rule", None)
+    if rule is None or rule[0] != "silhouette":
+        return None
+    if type(it).traverse is not rule[1] or type(it).init is not rule[2]:
+        return None
+    fast_pred = getattr(pred, "_evaluate_viewedges", None)
+    if fast_pred is None:
+        return None
+    vm = ctx.viewmap
+    n = vm.n_viewedges
+    stop = np.asarray(fast_pred(ctx, np.arange(n)), bool)
+    selected = ctx.selected if it._restrict_to_selection else np.ones(n, bool)
+    lists = chain_silhouettes(
+        vm,
+        ctx.active_edge_indices().tolist(),
+        selected,
+        stop,
+        vm.ve_time_stamp,
+        ctx.time_stamp,
+        bidirectional=not forward_only,
+        restrict_to_unvisited=it._restrict_to_unvisited,
+    )
+    return [Chain._from_edges(vm, edges, start) for start, edges in lists]
 
 
 def chain(it, pred=None, modifier=None):
@@ -261,23 +301,45 @@ def sort(pred):
 
 def _stroke_from(inter):
     """A stroke with one vertex per point of a chain (or ViewEdge), duplicates skipped."""
-    if isinstance(inter, ViewEdge):
-        c = Chain(Id(inter.id))
-        c.push_viewedge_back(inter, True)
-        inter = c
-    seq = inter._sequence()
-    vm = inter._vm
-    if vm is None or len(seq) == 0:
-        return Stroke._from_points(vm, [], [], [], np.zeros((0, 2)), inter.id, int(inter.nature))
-    p = seq.points2d()
+    return _strokes_from([inter])[0]
+
+
+def _strokes_from(inters):
+    """Strokes for many chains at once: one vertex per point, consecutive duplicates
+    (points closer than 1e-6 px) skipped, the last point always kept."""
+    seqs = []
+    for inter in inters:
+        if isinstance(inter, ViewEdge):
+            c = Chain(Id(inter.id))
+            c.push_viewedge_back(inter, True)
+            inter = c
+        seqs.append((inter, inter._sequence()))
+    counts = np.array([len(q) for _, q in seqs], np.int64)
+    out = []
+    if counts.sum() == 0:
+        for inter, _ in seqs:
+            out.append(Stroke._from_points(inter._vm, [], [], [], np.zeros((0, 2)), inter.id,
+                                           int(inter.nature)))  # fmt: skip
+        return out
+    vm = next(inter._vm for inter, _ in seqs if inter._vm is not None)
+    a = np.concatenate([q.a for _, q in seqs])
+    b = np.concatenate([q.b for _, q in seqs])
+    t = np.concatenate([q.t for _, q in seqs])
+    pa = vm.sv_point2d[a, :2]
+    pb = vm.sv_point2d[np.maximum(b, 0), :2]
+    p = pa + t[:, None] * (pb - pa)
+    ends = np.cumsum(counts)
+    starts = ends - counts
     keep = np.ones(len(p), bool)
     if len(p) > 1:
-        step = np.linalg.norm(np.diff(p, axis=0), axis=1)
-        keep[1:] = step > 1e-6
-        keep[-1] = True
-    return Stroke._from_points(
-        vm, seq.a[keep], seq.b[keep], seq.t[keep], p[keep], inter.id, int(inter.nature)
-    )
+        keep[1:] = np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-6
+    keep[starts[counts > 0]] = True  # each stroke starts afresh
+    keep[ends[counts > 0] - 1] = True
+    for (inter, _), lo, hi in zip(seqs, starts.tolist(), ends.tolist(), strict=True):
+        k = keep[lo:hi]
+        out.append(Stroke._from_points(vm, a[lo:hi][k], b[lo:hi][k], t[lo:hi][k], p[lo:hi][k],
+                                       inter.id, int(inter.nature)))  # fmt: skip
+    return out
 
 
 def create(pred, shaders):
@@ -289,10 +351,8 @@ def create(pred, shaders):
     ctx = current_context()
     with ctx.running(f"Operators.create({_name(pred)})"):
         made = []
-        for inter in list(ctx.active):
-            if not _call_predicate(pred, inter):
-                continue
-            stroke = _stroke_from(inter)
+        chosen = [inter for inter in list(ctx.active) if _call_predicate(pred, inter)]
+        for stroke in _strokes_from(chosen) if chosen else []:
             try:
                 for shader in shaders:
                     with ctx.running(f"shader {_name(shader)}"):
@@ -310,8 +370,7 @@ def reset(delete_strokes=True):
     ctx = current_context()
     vm = ctx.viewmap
     ctx.selected = np.ones(vm.n_viewedges, bool)
-    ctx.active = [ViewEdge(vm, i) for i in range(vm.n_viewedges)]
-    ctx.active_kind = "viewedges"
+    ctx.set_active_edges(np.arange(vm.n_viewedges))
     ctx.chains = []
     vm.ve_time_stamp[:] = 0
     ctx.time_stamp = 1

@@ -418,6 +418,8 @@ def assemble_viewmap(scene, segments):
         vv_edges=inc_edge[order],
         vv_edge_incoming=inc_in[order],
         vv_edge_svertex=inc_svx[order],
+        fe_occludee=occludee.astype(np.int64),
+        fe_occludee_distance=vis.occludee_distance,
     )
 
 

@@ -76,6 +76,14 @@ class ViewMap:
     vv_edge_svertex : ndarray
         The SVertex through which that ViewEdge touches the vertex (for a TVertex: front or
         back), so the *mate* of an edge is the other edge with the same SVertex.
+
+    Per FEdge, for silhouettes and borders (what lies behind them)
+
+    fe_occludee : ndarray of shape (M,)
+        Object index of the surface seen just behind the FEdge's midpoint (-1: background or
+        not a silhouette or border).
+    fe_occludee_distance : ndarray of shape (M,)
+        World distance from the midpoint to that surface (inf: background or not computed).
     """
 
     scene: object
@@ -106,6 +114,8 @@ class ViewMap:
     vv_edges: np.ndarray
     vv_edge_incoming: np.ndarray
     vv_edge_svertex: np.ndarray
+    fe_occludee: np.ndarray = None
+    fe_occludee_distance: np.ndarray = None
     timings: dict = field(default_factory=dict)
 
     # --- sizes --------------------------------------------------------------------------

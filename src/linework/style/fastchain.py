@@ -1,0 +1,167 @@
+"""Chaining along silhouettes over whole arrays: the built-in ChainSilhouetteIterator's rule
+without a Python object per step.
+
+The rule (the same as :class:`~linework.freestyle.chainingiterators.ChainSilhouetteIterator`):
+through a TVertex, continue with the edge that carries on the same line (the mate); at any
+other vertex, continue with the only other edge that shares the current edge's first nature
+(silhouette, border, crease, material boundary, edge mark, suggestive contour, valley, ridge
+in that order), and stop where there is none or more than one. Candidates are restricted to the
+selection and to edges not yet chained in this operation, exactly as the object version does;
+the static part of that test (selection, natures, T-vertex mates) is computed for every edge
+end at once, the visited test while walking.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from linework.viewmap import nature as N
+
+NATURE_ORDER = (
+    N.SILHOUETTE,
+    N.BORDER,
+    N.CREASE,
+    N.MATERIAL_BOUNDARY,
+    N.EDGE_MARK,
+    N.SUGGESTIVE_CONTOUR,
+    N.VALLEY,
+    N.RIDGE,
+)
+
+
+def _first_nature(nature):
+    """The first nature bit of NATURE_ORDER each edge has (0 for none), shape (n,)."""
+    out = np.zeros(len(nature), np.int64)
+    for bit in reversed(NATURE_ORDER):
+        out = np.where(nature & bit, bit, out)
+    return out
+
+
+def silhouette_candidates(vm, selected):
+    """Candidate next edges for every edge end.
+
+    Parameters
+    ----------
+    vm : ViewMap
+    selected : ndarray of shape (n,), bool
+        Edges that may be chained (all True when not restricted to the selection).
+
+    Returns
+    -------
+    offsets : ndarray of shape (2 n + 1,)
+        Candidates of key ``2 e + end`` (end 1: leaving e through its last vertex, 0: through
+        its first) are ``cand_edge[offsets[k]:offsets[k + 1]]``.
+    cand_edge, cand_orientation : ndarray
+        The candidate edge and whether it is walked along its own direction.
+    is_t : ndarray of shape (2 n,), bool
+        Whether that end is a TVertex (take the mate, no counting).
+    """
+    n = vm.n_viewedges
+    counts = np.diff(vm.vv_edge_offsets)
+    inc_v = np.repeat(np.arange(len(counts)), counts)
+    edge = vm.vv_edges
+    incoming = vm.vv_edge_incoming
+    sv = vm.vv_edge_svertex
+    # every ordered pair (i, j) of incidences at one vertex
+    size = counts[inc_v]
+    start = vm.vv_edge_offsets[inc_v]
+    i = np.repeat(np.arange(len(edge)), size)
+    j = np.repeat(start, size) + (np.arange(size.sum()) - np.repeat(np.cumsum(size) - size, size))
+    keep = (i != j) & (edge[i] != edge[j])
+    i, j = i[keep], j[keep]
+    t_vertex = (vm.vv_nature[inc_v] & N.T_VERTEX) != 0
+    first = _first_nature(vm.ve_nature)
+    mate = sv[i] == sv[j]
+    same_nature = (vm.ve_nature[edge[j]] & first[edge[i]]) != 0
+    ok = np.where(t_vertex[i], mate, same_nature & (first[edge[i]] != 0)) & selected[edge[j]]
+    i, j = i[ok], j[ok]
+    key = 2 * edge[i] + incoming[i].astype(np.int64)
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    offsets = np.r_[0, np.cumsum(np.bincount(key, minlength=2 * n))].astype(np.int64)
+    cand_edge = edge[j][order]
+    cand_orientation = ~incoming[j][order]
+    is_t = np.zeros(2 * n, bool)
+    all_keys = 2 * edge + incoming.astype(np.int64)
+    is_t[all_keys] = t_vertex
+    return offsets, cand_edge, cand_orientation, is_t
+
+
+def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidirectional,
+                      restrict_to_unvisited=True):  # fmt: skip
+    """Chain ViewEdges by the silhouette rule.
+
+    Parameters
+    ----------
+    vm : ViewMap
+    start_edges : sequence of int
+        The active ViewEdges, in order: each unvisited one starts a chain.
+    selected : ndarray of shape (n,), bool
+    stop : ndarray of shape (n,), bool
+        Edges at which chaining stops (the stopping predicate, evaluated once per edge).
+    visited : ndarray of shape (n,), int
+        Chaining time stamps, updated in place.
+    time_stamp : int
+    bidirectional : bool
+    restrict_to_unvisited : bool
+
+    Returns
+    -------
+    list of (int, list of (int, bool))
+        Each chain's start edge, and its ViewEdges with their orientations, in order.
+    """
+    offsets, cand_edge, cand_orient, is_t = silhouette_candidates(vm, selected)
+    off = offsets.tolist()
+    ce = cand_edge.tolist()
+    co = cand_orient.tolist()
+    t = is_t.tolist()
+    stop_l = stop.tolist()
+    vis = visited  # numpy array, updated in place
+    ts = int(time_stamp)
+    limit = 10 * max(len(stop_l), 1) + 1000
+
+    def step(cur, orient):
+        k = 2 * cur + (1 if orient else 0)
+        lo, hi = off[k], off[k + 1]
+        if restrict_to_unvisited:
+            found = [(ce[m], co[m]) for m in range(lo, hi) if vis[ce[m]] < ts]
+        else:
+            found = [(ce[m], co[m]) for m in range(lo, hi)]
+        if t[k]:
+            return found[0] if found else None
+        return found[0] if len(found) == 1 else None
+
+    chains = []
+    for e in start_edges:
+        if vis[e] >= ts:
+            continue
+        vis[e] = ts
+        forward = [(e, True)]
+        cur, orient = e, True
+        steps = 0
+        while True:
+            nxt = step(cur, orient)
+            if nxt is None or stop_l[nxt[0]]:
+                break
+            forward.append(nxt)
+            vis[nxt[0]] = ts
+            cur, orient = nxt
+            steps += 1
+            if steps > limit:
+                break
+        backward = []
+        if bidirectional:
+            cur, orient = e, False
+            while True:
+                nxt = step(cur, orient)
+                if nxt is None or stop_l[nxt[0]]:
+                    break
+                backward.append((nxt[0], not nxt[1]))
+                vis[nxt[0]] = ts
+                cur, orient = nxt
+                steps += 1
+                if steps > limit:
+                    break
+        backward.reverse()
+        chains.append((e, backward + forward))
+    return chains
