@@ -718,6 +718,10 @@ class Stroke(Interface1D):
     OPAQUE_MEDIUM = MediumType.OPAQUE_MEDIUM
     HUMID_MEDIUM = MediumType.HUMID_MEDIUM
     DRY_MEDIUM = MediumType.DRY_MEDIUM
+    # class-level defaults, shadowed by each stroke's own values
+    medium_type = MediumType.OPAQUE_MEDIUM
+    texture_id = 0
+    tips = False
 
     def __init__(self, *args):
         self._vm = None

@@ -139,6 +139,14 @@ class Interface0D:
     def nature(self):
         return Nature(N.POINT)
 
+    @property
+    def id(self):
+        raise NotImplementedError(f"{type(self).__name__} does not define id")
+
+    @property
+    def point_3d(self):
+        raise NotImplementedError(f"{type(self).__name__} does not define point_3d")
+
     def get_fedge(self, inter):
         """The FEdge joining this point and ``inter`` (None when there is none)."""
         a, b = _svertices_of(self), _svertices_of(inter)
@@ -163,6 +171,18 @@ class Interface1D:
     @property
     def time_stamp(self):
         return 0
+
+    @property
+    def id(self):
+        raise NotImplementedError(f"{type(self).__name__} does not define id")
+
+    @property
+    def nature(self):
+        raise NotImplementedError(f"{type(self).__name__} does not define nature")
+
+    @property
+    def length_2d(self):
+        raise NotImplementedError(f"{type(self).__name__} does not define length_2d")
 
     def vertices_begin(self):
         from linework.style.iterators import Interface0DIterator

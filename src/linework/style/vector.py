@@ -234,3 +234,130 @@ def as_array(value, n=None):
     if n is not None and len(a) != n:
         raise ValueError(f"expected {n} components, got {len(a)}")
     return a
+
+
+# --- the rest of mathutils.Vector's surface ------------------------------------------------
+
+
+def _swizzle(names):
+    index = ["xyzw".index(c) for c in names]
+
+    def getter(self):
+        if max(index) >= len(self._v):
+            raise AttributeError(f"Vector of length {len(self._v)} has no component '{names}'")
+        return Vector._wrap(self._v[index].copy())
+
+    def setter(self, value):
+        if len(set(index)) != len(index):
+            raise AttributeError(f"cannot assign to the repeating swizzle '{names}'")
+        self._v[index] = as_array(value, len(index))
+
+    return property(getter, setter)
+
+
+def _install_swizzles():
+    import itertools
+
+    for n in (2, 3, 4):
+        for combo in itertools.product("xyzw", repeat=n):
+            name = "".join(combo)
+            if name not in Vector.__dict__:
+                setattr(Vector, name, _swizzle(name))
+
+
+def _fill(cls, size, fill=0.0):
+    return cls(np.full(int(size), float(fill)))
+
+
+def _linspace(cls, start, stop, size):
+    return cls(np.linspace(float(start), float(stop), int(size)))
+
+
+def _range(cls, start, stop=None, step=1):
+    if stop is None:
+        start, stop = 0, start
+    return cls(np.arange(start, stop, step, dtype=float))
+
+
+def _repeat(cls, vector, size):
+    return cls(np.resize(as_array(vector), int(size)))
+
+
+def _resized(self, size):
+    out = np.zeros(int(size))
+    k = min(int(size), len(self._v))
+    out[:k] = self._v[:k]
+    return Vector._wrap(out)
+
+
+def _resize(self, size):
+    self._v = _resized(self, size)._v
+
+
+def _project(self, other):
+    o = as_array(other)
+    den = float(np.dot(o, o))
+    return Vector._wrap(o * (float(np.dot(self._v, o)) / den if den > 0 else 0.0))
+
+
+def _reflect(self, mirror):
+    n = as_array(mirror)
+    n = n / np.linalg.norm(n) if np.linalg.norm(n) > 0 else n
+    return Vector._wrap(self._v - 2.0 * float(np.dot(self._v, n)) * n)
+
+
+def _slerp(self, other, factor, fallback=None):
+    a, b = self.normalized()._v, Vector(as_array(other)).normalized()._v
+    la, lb = self.length, float(np.linalg.norm(as_array(other)))
+    omega = math.acos(max(-1.0, min(1.0, float(np.dot(a, b)))))
+    if la == 0 or lb == 0 or math.sin(omega) < 1e-12:
+        if fallback is not None:
+            return fallback
+        raise ValueError("Vector.slerp(): zero length or opposite vectors have no valid path")
+    t = float(factor)
+    direction = (math.sin((1 - t) * omega) * a + math.sin(t * omega) * b) / math.sin(omega)
+    return Vector._wrap(direction * ((1 - t) * la + t * lb))
+
+
+def _rotate(self, other):
+    """Rotate by a 2x2 / 3x3 matrix (nested sequences or an array)."""
+    m = np.asarray(other, float)
+    self._v = m @ self._v
+
+
+def _rotation_difference(self, other):
+    raise NotImplementedError("quaternions are not available in linework's Vector")
+
+
+def _to_track_quat(self, track="Z", up="Y"):
+    raise NotImplementedError("quaternions are not available in linework's Vector")
+
+
+for _name, _fn in {
+    "resized": _resized,
+    "resize": _resize,
+    "resize_2d": lambda self: _resize(self, 2),
+    "resize_3d": lambda self: _resize(self, 3),
+    "resize_4d": lambda self: _resize(self, 4),
+    "to_4d": lambda self: _resized(self, 4),
+    "project": _project,
+    "reflect": _reflect,
+    "slerp": _slerp,
+    "rotate": _rotate,
+    "rotation_difference": _rotation_difference,
+    "to_track_quat": _to_track_quat,
+    "negate": lambda self: setattr(self, "_v", -self._v),
+    "freeze": lambda self: self,
+}.items():
+    setattr(Vector, _name, _fn)
+Vector.Fill = classmethod(_fill)
+Vector.Linspace = classmethod(_linspace)
+Vector.Range = classmethod(_range)
+Vector.Repeat = classmethod(_repeat)
+Vector.magnitude = Vector.length
+Vector.is_frozen = property(lambda self: False)
+Vector.is_valid = property(lambda self: True)
+Vector.is_wrapped = property(lambda self: False)
+Vector.owner = property(lambda self: None)
+_install_swizzles()
+del _name, _fn

@@ -9,7 +9,8 @@ Method
 *Broad phase.* Each face is bounded by the ball about its centroid through its farthest
 corner; pairs of overlapping balls are found with k-d trees (scipy's ``cKDTree``), by levels of
 doubling face size so that a few large faces (a ground plane under a detailed model) do not
-widen the search for all the others (:func:`candidate_pairs`). Pairs of faces that share a
+widen the search for all the others (:func:`candidate_pairs`); the faces' bounding boxes must
+overlap too (balls are loose around long thin faces). Pairs of faces that share a
 vertex are dropped (within one object, sharing a vertex position counts too, so that unwelded
 seams do not count), and so are degenerate faces.
 
@@ -31,11 +32,13 @@ pairs (all six corners exactly on the other plane) are skipped: they give no lin
 compute it identically: the same point to the bit). Where a curve runs exactly through a mesh
 vertex or an edge-edge crossing, the perturbation leaves segments of length zero between two
 such keys; they are removed and their keys merged into the lexicographically smaller one, so
-that chains stay connected.
+that chains stay connected (such a key may then name an edge or face of a neighbouring pair
+through the same point).
 
 *Orientation.* Every segment runs along ``cross(n0, n1)``, the face normals of
-``faces[:, 0]`` and ``faces[:, 1]``: ``faces[:, 0]`` is the face whose surface is on the left
-when walking along the segment with ``faces[:, 1]``'s normal pointing up. The order of the two
+``faces[:, 0]`` and ``faces[:, 1]``: walking along it on ``faces[:, 1]`` (normal up),
+``faces[:, 0]``'s normal points to the left, i.e. the part of surface 1 outside surface 0 is on
+the left. The order of the two
 faces is first chosen by (object, face index), which already orients every curve between two
 objects consistently; then, so that self-intersection curves chain head to tail too, each chain
 of segments is made consistent with its lowest-numbered segment by swapping the roles of the
@@ -192,7 +195,7 @@ def candidate_pairs(centers, radii, level_ratio=1.5):
     out_a, out_b = [], []
     first = levels[0]
     reach = 2.0 * float(radii[level == first].max())
-    pairs = tree.query_pairs(reach, output_type="ndarray").astype(np.int64)
+    pairs = tree.query_pairs(reach, output_type="ndarray").astype(np.int64, copy=False)
     if len(levels) > 1:
         # larger balls near small ones are found again at their own level
         pairs = pairs[(level[pairs[:, 0]] == first) & (level[pairs[:, 1]] == first)]
@@ -542,9 +545,10 @@ def _merge_degenerate(mesh, f, g, points, keys):
     uniq, inverse = np.unique(keys.reshape(-1, 3), axis=0, return_inverse=True)
     ids = inverse.reshape(-1, 2)
     nk = len(uniq)
-    # one position per key (equal keys are computed identically; merged ones are within tol)
-    where = np.full(nk, -1, np.int64)
-    where[ids.ravel()[::-1]] = np.arange(ids.size)[::-1]
+    # one position per key: any of its occurrences, since equal keys are computed to the same
+    # bits (and merged ones lie within tol of each other)
+    where = np.zeros(nk, np.int64)
+    where[ids.ravel()] = np.arange(ids.size)
     if short.any():
         s = ids[short]
         graph = coo_matrix((np.ones(len(s), np.int8), (s[:, 0], s[:, 1])), shape=(nk, nk))
