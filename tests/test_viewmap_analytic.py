@@ -210,3 +210,18 @@ def test_ridges_and_valleys_on_bumps():
         )
     )
     assert np.any(vm.fe_nature & N.RIDGE) and np.any(vm.fe_nature & N.VALLEY)
+
+
+def test_interpenetrating_boxes_give_their_intersection_line():
+    a = trimesh.creation.box(extents=(2.0, 2.0, 2.0))
+    b = trimesh.creation.box(bounds=[[-0.1, -0.1, -0.5], [1.5, 2.3, 1.3]])
+    objects = [inline(a, "a"), inline(b, "b")]
+    vm = build_viewmap(make_scene(objects, eye=(5.0, -6.0, 4.0), intersections=True))
+    inter = (vm.fe_nature & N.INTERSECTION) != 0
+    # the curve where the two box surfaces cross: 2 (1.1 + 1.1 + 1.5)
+    assert length3d(vm, inter) == pytest.approx(7.4, rel=1e-9)
+    assert ((vm.ve_nature & N.INTERSECTION) != 0).any()
+    assert (vm.fe_qi[inter] == 0).any() and (vm.fe_qi[inter] > 0).any()
+    # off unless asked for, as Blender cannot draw them at all
+    plain = build_viewmap(make_scene(objects, eye=(5.0, -6.0, 4.0)))
+    assert not np.any(plain.fe_nature & N.INTERSECTION)
