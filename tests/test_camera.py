@@ -32,13 +32,21 @@ def test_orthographic_scale():
     assert p[0, :2] == pytest.approx([150 + 50, 100 + 100])
 
 
-def test_projected_z_is_zero_at_near_and_one_at_far():
+def test_window_z_is_zero_at_near_and_one_at_far():
     for kw in ({"fov": 50.0}, {"ortho_scale": 3.0}):
         cam = Camera(eye=(0, 0, 0), target=(0, 0, -1), up=(0, 1, 0), near=0.5, far=20.0, **kw)
-        z = cam.project(np.array([[0, 0, -0.5], [0, 0, -20.0], [0, 0, -3.0]]))[:, 2]
+        z = cam.window_z(np.array([[0, 0, -0.5], [0, 0, -20.0], [0, 0, -3.0]]))
         assert z[0] == pytest.approx(0.0, abs=1e-12)
         assert z[1] == pytest.approx(1.0, abs=1e-12)
         assert 0 < z[2] < 1
+
+
+def test_projected_z_is_the_camera_z_as_in_freestyle():
+    cam = Camera(eye=(3, -4, 2), target=(0, 0, 0.2), up=(0, 0, 1))
+    pts = np.array([[0.0, 0.0, 0.2], [1.0, 1.0, 1.0]])
+    z = cam.project(pts)[:, 2]
+    assert z == pytest.approx(-cam.depth(pts))
+    assert z == pytest.approx(cam.to_camera(pts)[:, 2])
 
 
 def test_rays_hit_the_projected_points():

@@ -191,7 +191,7 @@ def test_point_functions_read_the_view_map(balls):
                 it = at(ve, k)
                 assert F.GetProjectedXF0D()(it) == vm.sv_point2d[ids[k], 0]
                 assert F.GetProjectedZF0D()(it) == vm.sv_point2d[ids[k], 2]
-                assert F.GetZF0D()(it) == vm.sv_point3d[ids[k], 2]
+                assert F.GetZF0D()(it) == vm.sv_point_camera[ids[k], 2]  # camera space, as Blender
                 assert F.QuantitativeInvisibilityF0D()(it) == vm.ve_qi[i]
                 assert int(F.CurveNatureF0D()(it)) == vm.ve_nature[i]
                 assert F.ShapeIdF0D()(it).first == vm.scene.objects[vm.ve_shape[i]].id
@@ -299,7 +299,7 @@ def test_causal_density_covers_drawn_strokes_only():
     assert d.density(50, 10, 0.5) == pytest.approx(0.0, abs=1e-6)
 
 
-def test_density_f0d_sees_previous_modules_only(balls):
+def test_density_f0d_sees_the_drawing_so_far(balls):
     vm = balls
     ctx = StyleContext(vm)
     s = free_stroke([[0, 150], [400, 150]])
@@ -307,9 +307,11 @@ def test_density_f0d_sees_previous_modules_only(balls):
     probe = free_stroke([[200, 150], [201, 150]])
     with using_context(ctx):
         ctx.begin_layer("first")
-        ctx.strokes.append(s)
-        # not committed yet: this module's own strokes do not count
         assert F.DensityF0D(1.0)(at(probe, 0)) == pytest.approx(0.0, abs=1e-9)
+        ctx.strokes.append(s)
+        ctx.stroke_made(s)
+        # the drawing so far: this module's strokes count as soon as they are made
+        assert F.DensityF0D(1.0)(at(probe, 0)) > 0.8
         ctx.end_layer()
         ctx.begin_layer("second")
         assert F.DensityF0D(1.0)(at(probe, 0)) > 0.8
@@ -544,3 +546,32 @@ def test_contract_misuse_is_a_style_error(balls):
             F.DensityF0D("wide")
         with pytest.raises(StyleError):
             F.DensityF1D(2.0, IntegrationType.MEAN, -1.0)
+
+
+def test_array_evaluation_matches_point_by_point(balls, tmp_path):
+    """integrate's array path gives what calling each point in turn gives."""
+    vm = balls
+    with using_context(StyleContext(vm)):
+        U.ContextFunctions.load_map(_map(tmp_path), "contract")
+        chain = Chain()
+        for i in range(min(3, vm.n_viewedges)):
+            chain.push_viewedge_back(ViewEdge(vm, i), True)
+        from linework.style.operators import _stroke_from
+
+        stroke = _stroke_from(chain)
+        stroke.resample(3.0)
+        for cls in function_classes():
+            if not (issubclass(cls, UnaryFunction0D) and hasattr(cls, "_values")):
+                continue
+            f = cls(*ARGS.get(cls.__name__, ()))
+
+            class PointByPoint(cls):
+                def __call__(self, it, _f=f):
+                    return _f(it)
+
+            slow = PointByPoint(*ARGS.get(cls.__name__, ()))
+            for element in (ViewEdge(vm, 1), chain, stroke):
+                for kind in (IntegrationType.MEAN, IntegrationType.MAX, IntegrationType.LAST):
+                    fast = F.integrate(f, element.vertices_begin(), None, kind)
+                    ref = F.integrate(slow, element.vertices_begin(), None, kind)
+                    assert np.allclose(np.asarray(fast), np.asarray(ref)), (cls.__name__, kind)

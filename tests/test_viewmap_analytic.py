@@ -225,3 +225,20 @@ def test_interpenetrating_boxes_give_their_intersection_line():
     # off unless asked for, as Blender cannot draw them at all
     plain = build_viewmap(make_scene(objects, eye=(5.0, -6.0, 4.0)))
     assert not np.any(plain.fe_nature & N.INTERSECTION)
+
+
+def test_svertices_carry_curvature_when_it_is_computed(sphere):
+    from linework.style.elements import SVertex
+
+    r = 2.0
+    ball = trimesh.creation.icosphere(subdivisions=4, radius=r)
+    vm = build_viewmap(
+        make_scene([inline(ball, "ball")], eye=(0, -9, 1), smooth=True, suggestive=True)
+    )
+    k = vm.sv_curvature
+    assert np.all(np.isfinite(k)) and np.allclose(k, 1.0 / r, rtol=0.1)
+    k1, e1, k2, e2, kr, er, dkr = SVertex(vm, 0).curvatures
+    assert kr == pytest.approx(1.0 / r, rel=0.1)
+    assert abs(e1.dot(e2)) < 1e-2  # interpolated between two vertex frames
+    plain = build_viewmap(make_scene([inline(ball, "ball")], eye=(0, -9, 1), smooth=True))
+    assert SVertex(plain, 0).curvatures is None

@@ -84,11 +84,18 @@ class _Lookup:
             self.brother[front[ok]] = back[ok]
             self.brother[back[ok]] = front[ok]
         self._zdisc = None
+        self._pairs = None
 
     def find(self, u, v):
         """FEdge joining SVertices ``u`` and ``v`` (arrays), -1 where there is none."""
         u = np.asarray(u, np.int64)
         v = np.asarray(v, np.int64)
+        if u.size <= 4:
+            # a point at a time (0D functions): a dictionary beats array searches
+            if self._pairs is None:
+                self._pairs = dict(zip(self.keys.tolist(), self.fedge.tolist(), strict=True))
+            pairs = zip(u.ravel().tolist(), v.ravel().tolist(), strict=True)
+            return np.array([self._pair(a, b) for a, b in pairs], np.int64).reshape(u.shape)
         out = np.full(u.shape, -1, np.int64)
         ok = (u >= 0) & (v >= 0) & (u != v)
         if not ok.any() or len(self.keys) == 0:
@@ -97,6 +104,11 @@ class _Lookup:
         pos = np.minimum(np.searchsorted(self.keys, key), len(self.keys) - 1)
         out[ok] = np.where(self.keys[pos] == key, self.fedge[pos], -1)
         return out
+
+    def _pair(self, a, b):
+        if a < 0 or b < 0 or a == b:
+            return -1
+        return self._pairs.get(min(a, b) * self.stride + max(a, b), -1)
 
     def _bro(self, s):
         return np.where(s >= 0, self.brother[np.maximum(s, 0)], -1)
@@ -241,10 +253,11 @@ class _Geom:
         return np.array([o.projected_z for o in self._objects(k)], float)
 
     def p3(self, k):
-        """3D positions of points ``k`` (perspective-correct between SVertices), (len(k), 3)."""
+        """3D positions of points ``k`` in camera coordinates (Freestyle's ``point_3d``),
+        perspective-correct between SVertices, shape (len(k), 3)."""
         k = np.asarray(k, np.int64)
         if self.kind == "sv":
-            return self.vm.sv_point3d[self.seq.ids[k]]
+            return self.vm.sv_point_camera[self.seq.ids[k]]
         if self.kind in ("cp", "stroke"):
             out = np.zeros((len(k), 3))
             if self.vm is None:
@@ -264,7 +277,7 @@ class _Geom:
                 da, db = vm.camera.depth(pa), vm.camera.depth(pb)
                 den = (1.0 - t) * db + t * da
                 s = np.divide(t * da, den, out=t.copy(), where=den > 0)
-            out[ok] = pa + s[:, None] * (pb - pa)
+            out[ok] = vm.camera.to_camera(pa + s[:, None] * (pb - pa))
             return out
         return np.array([list(o.point_3d) for o in self._objects(k)], float).reshape(-1, 3)
 
@@ -286,7 +299,8 @@ class _Geom:
         a0, b0, t0 = self.abt(j)
         a1, b1, t1 = self.abt(j + 1)
         # the FEdge the first point lies on, unless it sits at that FEdge's far end
-        out = np.where(t0 < 1.0, look.find(a0, b0), look.find(a1, b1))
+        out = look.find(a0, b0)
+        out[t0 >= 1.0] = -1
         for u, v in ((a1, b1), (a0, b0), (a0, a1), (b0, a1), (a0, b1), (b0, b1)):
             miss = out < 0
             if not miss.any():
@@ -720,7 +734,7 @@ def _tangents(g, k):
     prev, nxt = _neighbours(n, k)
     first = k == 0
     last = k == n - 1
-    pk, pp, pn = g.xy(k), g.xy(prev), g.xy(nxt)
+    pp, pk, pn = g.xy(np.concatenate([prev, k, nxt])).reshape(3, len(k), 2)
     d1[:] = np.where(first[:, None], pn - pk, pk - pp)
     interior = ~first & ~last
     d2[interior] = (pn - pk)[interior]

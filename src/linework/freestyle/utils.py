@@ -467,11 +467,11 @@ def iter_distance_from_camera(stroke, range_min, range_max, normfac):
     verts, p, vm = _stroke_3d(stroke)
     if vm is None:
         vm = current_context().viewmap
-    cam = vm.camera
-    if cam.is_orthographic:
-        distance = cam.depth(p) if len(p) else np.zeros(0)
+    # the points are in camera coordinates: the eye is the origin, the view runs down -z
+    if vm.camera.is_orthographic:
+        distance = -p[:, 2] if len(p) else np.zeros(0)
     else:
-        distance = np.linalg.norm(p - cam.eye_array, axis=1)
+        distance = np.linalg.norm(p, axis=1)
     yield from _ranged(verts, distance, range_min, range_max, normfac)
 
 

@@ -1,8 +1,9 @@
 """Perspective and orthographic cameras, projecting to Freestyle's 2D coordinates.
 
 Freestyle's 2D coordinates are pixels with the origin at the bottom left of the image and y up.
-The projected depth is the window-space z of an OpenGL-style projection (0 at the near plane,
-1 at the far plane), as Freestyle's ``GetProjectedZF0D`` reports it.
+Freestyle works in camera coordinates (x right, y up, the camera looking down −z): its
+``point_3d`` is a point in that frame and its projected z (``GetProjectedZF0D``) is the camera
+z, the negated depth, as Blender's Freestyle reports them.
 """
 
 from __future__ import annotations
@@ -116,10 +117,10 @@ class Camera:
     # --- projection ---------------------------------------------------------------------
 
     def project(self, points):
-        """Project to Freestyle 2D coordinates and projected depth.
+        """Project to Freestyle 2D coordinates and projected z.
 
         Points must lie in front of the near plane (clip first, see
-        :func:`clip_segments_near`).
+        :func:`~linework.viewmap.build.clip_near`).
 
         Parameters
         ----------
@@ -128,25 +129,42 @@ class Camera:
         Returns
         -------
         ndarray of shape (N, 3)
-            x, y in pixels (origin bottom left, y up) and window-space z in [0, 1].
+            x, y in pixels (origin bottom left, y up) and Freestyle's projected z: the camera
+            z, negative in front of the camera (minus the depth).
         """
         c = self.to_camera(points)
         zc = c[:, 2]
-        n, f = self.near, self.far
         out = np.empty_like(c)
         if self.is_orthographic:
             s = self.pixels_per_unit
             out[:, 0] = self.width / 2.0 + s * c[:, 0]
             out[:, 1] = self.height / 2.0 + s * c[:, 1]
-            z_ndc = (-2.0 * zc - (f + n)) / (f - n)
         else:
             depth = np.maximum(-zc, 1e-300)
             fp = self.focal_pixels
             out[:, 0] = self.width / 2.0 + fp * c[:, 0] / depth
             out[:, 1] = self.height / 2.0 + fp * c[:, 1] / depth
-            z_ndc = ((f + n) / (f - n)) - (2.0 * f * n) / ((f - n) * depth)
-        out[:, 2] = 0.5 * z_ndc + 0.5
+        out[:, 2] = zc
         return out
+
+    def window_z(self, points):
+        """OpenGL window-space depth in [0, 1] (0 at the near plane, 1 at the far one).
+
+        Parameters
+        ----------
+        points : ndarray of shape (N, 3)
+
+        Returns
+        -------
+        ndarray of shape (N,)
+        """
+        depth = self.depth(points)
+        n, f = self.near, self.far
+        if self.is_orthographic:
+            z_ndc = (2.0 * depth - (f + n)) / (f - n)
+        else:
+            z_ndc = ((f + n) / (f - n)) - (2.0 * f * n) / ((f - n) * np.maximum(depth, 1e-300))
+        return 0.5 * z_ndc + 0.5
 
     def view_vectors(self, points):
         """Unit vectors from each point towards the viewer, shape (N, 3).

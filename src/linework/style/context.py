@@ -58,22 +58,34 @@ class StyleContext:
         self.set_active_edges(np.arange(vm.n_viewedges))
         self.chains = []
         self.strokes = []
+        self._drawn = set()  # strokes of this layer already in the causal density
 
     def end_layer(self):
         self.layer.strokes = list(self.strokes)
         self.layers.append(self.layer)
         if self.density is not None:
-            self.density.commit(self.layer.strokes)
+            self.density.commit([s for s in self.layer.strokes if id(s) not in self._drawn])
+        self._drawn = set()
+
+    def stroke_made(self, stroke):
+        """A stroke is finished: the causal density counts it from now on (the paper's
+        "density of the drawing so far", so later strokes of the same module see it)."""
+        if self.density is not None:
+            self.density.add(stroke)
+            self._drawn.add(id(stroke))
 
     def causal_density(self):
-        """The causal density provider; a :class:`~linework.style.density.CausalDensity` of
-        the layers drawn so far is made on first use when none was given."""
+        """The causal density provider: what was drawn so far, previous layers and this
+        module's strokes; a :class:`~linework.style.density.CausalDensity` is made on first
+        use when none was given."""
         if self.density is None:
             from linework.style.density import CausalDensity
 
             self.density = CausalDensity(self.viewmap.width, self.viewmap.height)
             for layer in self.layers:
                 self.density.commit(layer.strokes)
+            self.density.commit(self.strokes)
+            self._drawn = {id(s) for s in self.strokes}
         return self.density
 
     # --- the active set ---------------------------------------------------------------

@@ -110,9 +110,11 @@ class CurvePoint(Interface0D):
 
     @property
     def point_3d(self):
+        """The point in camera coordinates, as Freestyle gives it."""
+        vm = self._vm
         if self._t == 0.0 or self._b < 0:
-            return Vector(self._vm.sv_point3d[self._a])
-        return Vector(_interp3d(self._vm, self._a, self._b, self._t))
+            return Vector(vm.sv_point_camera[self._a])
+        return Vector(vm.camera.to_camera(_interp3d(vm, self._a, self._b, self._t)[None])[0])
 
     @property
     def id(self):

@@ -300,6 +300,12 @@ class SVertex(Interface0D):
 
     @property
     def point_3d(self):
+        """The point in camera coordinates, as Freestyle gives it."""
+        return Vector(self._vm.sv_point_camera[self._i])
+
+    @property
+    def point_world(self):
+        """The point in world (scene) coordinates (linework's addition)."""
         return Vector(self._vm.sv_point3d[self._i])
 
     @property
@@ -341,8 +347,26 @@ class SVertex(Interface0D):
 
     @property
     def curvatures(self):
-        """(K1, e1, K2, e2, Kr, er, dKr) where the view map has curvature, else None."""
-        return None
+        """(K1, e1, K2, e2, Kr, er, dKr) where the view map has curvature, else None.
+
+        K1 ≥ K2 are the principal curvatures with directions e1, e2; Kr is the radial
+        curvature, along er, the view direction projected into the tangent plane (DeCarlo
+        et al.). dKr, its derivative along er, is not kept per SVertex and is reported as 0.
+        """
+        vm = self._vm
+        k = getattr(vm, "sv_curvature", None)
+        if k is None or not np.all(np.isfinite(k[self._i])):
+            return None
+        k1, k2 = (float(x) for x in k[self._i])
+        e1, e2 = vm.sv_principal_directions[self._i]
+        n = vm.sv_normal[self._i]
+        w = vm.camera.view_vectors(vm.sv_point3d[self._i][None])[0]
+        w = w - np.dot(w, n) * n
+        length = float(np.linalg.norm(w))
+        er = w / length if length > 0 else e1
+        c = float(np.dot(er, e1))
+        kr = k1 * c * c + k2 * (1.0 - c * c)
+        return (k1, Vector(e1), k2, Vector(e2), kr, Vector(er), 0.0)
 
     @property
     def shape_index(self):
@@ -385,7 +409,7 @@ class ViewVertex(Interface0D):
 
     @property
     def point_3d(self):
-        return Vector(self._vm.sv_point3d[self._sv()])
+        return Vector(self._vm.sv_point_camera[self._sv()])
 
     @property
     def nature(self):

@@ -350,19 +350,28 @@ def create(pred, shaders):
     """
     ctx = current_context()
     with ctx.running(f"Operators.create({_name(pred)})"):
-        made = []
-        chosen = [inter for inter in list(ctx.active) if _call_predicate(pred, inter)]
-        for stroke in _strokes_from(chosen) if chosen else []:
+
+        def shade(stroke):
             try:
                 for shader in shaders:
                     with ctx.running(f"shader {_name(shader)}"):
                         shader.shade(stroke)
             except DeleteStroke:
-                continue
-            if getattr(stroke, "_deleted", False):
-                continue
-            made.append(stroke)
-        ctx.strokes.extend(made)
+                return
+            if not getattr(stroke, "_deleted", False):
+                ctx.strokes.append(stroke)
+                ctx.stroke_made(stroke)
+
+        if getattr(pred, "_evaluate_viewedges", None) is not None:
+            # a predicate of the element alone: choose all first, make the strokes at once
+            chosen = [inter for inter in list(ctx.active) if _call_predicate(pred, inter)]
+            for stroke in _strokes_from(chosen) if chosen else []:
+                shade(stroke)
+        else:
+            # the predicate may read what is drawn so far (causal density): one at a time
+            for inter in list(ctx.active):
+                if _call_predicate(pred, inter):
+                    shade(_strokes_from([inter])[0])
 
 
 def reset(delete_strokes=True):

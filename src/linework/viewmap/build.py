@@ -28,7 +28,13 @@ from linework.viewmap.features import (
     smooth_silhouette_segments,
 )
 from linework.viewmap.raycast import RayCaster
-from linework.viewmap.segments import KEY_CLIP, FeatureSegments
+from linework.viewmap.segments import (
+    KEY_CLIP,
+    KEY_EDGE_POINT,
+    KEY_INTERSECTION,
+    KEY_VERTEX,
+    FeatureSegments,
+)
 from linework.viewmap.viewmap import ViewMap
 from linework.viewmap.visibility import fedge_visibility
 
@@ -70,7 +76,7 @@ def build_viewmap(scene):
     timings["features"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
-    vm = assemble_viewmap(scene, segments)
+    vm = assemble_viewmap(scene, segments, curvature)
     timings["viewmap"] = time.perf_counter() - t0
     vm.timings = timings
     return vm
@@ -201,13 +207,52 @@ def _perspective_param(t, depth_a, depth_b, orthographic):
     return t * depth_a / ((1.0 - t) * depth_b + t * depth_a)
 
 
-def assemble_viewmap(scene, segments):
+def _svertex_curvature(mesh, curvature, keys, points):
+    """Principal curvatures and directions at SVertices, from their keys.
+
+    A mesh-vertex SVertex takes its vertex's values; a point inside a mesh edge interpolates
+    the edge's two vertices; points made by clipping get NaN.
+
+    Returns
+    -------
+    k : ndarray of shape (S, 2)
+    directions : ndarray of shape (S, 2, 3)
+    """
+    n = len(keys)
+    k = np.full((n, 2), np.nan)
+    d = np.full((n, 2, 3), np.nan)
+    kind = keys[:, 0]
+    vertex = kind == KEY_VERTEX
+    v = keys[vertex, 1]
+    k[vertex] = np.stack([curvature.k1[v], curvature.k2[v]], axis=1)
+    d[vertex] = np.stack([curvature.d1[v], curvature.d2[v]], axis=1)
+    on_edge = (kind == KEY_EDGE_POINT) | (kind == KEY_INTERSECTION)
+    edge = np.where(kind == KEY_EDGE_POINT, keys[:, 1] // 2, keys[:, 1])[on_edge]
+    a, b = mesh.edges[edge, 0], mesh.edges[edge, 1]
+    pa, pb = mesh.vertices[a], mesh.vertices[b]
+    span = pb - pa
+    den = np.einsum("ij,ij->i", span, span)
+    t = np.clip(
+        np.einsum("ij,ij->i", points[on_edge] - pa, span) / np.where(den > 0, den, 1.0), 0, 1
+    )
+    k[on_edge, 0] = (1 - t) * curvature.k1[a] + t * curvature.k1[b]
+    k[on_edge, 1] = (1 - t) * curvature.k2[a] + t * curvature.k2[b]
+    for j, dirs in enumerate((curvature.d1, curvature.d2)):
+        da, db = dirs[a], dirs[b]
+        db = np.where(np.einsum("ij,ij->i", da, db)[:, None] < 0, -db, db)  # same sense
+        d[on_edge, j] = normalize((1 - t)[:, None] * da + t[:, None] * db)
+    return k, d
+
+
+def assemble_viewmap(scene, segments, curvature=None):
     """Turn feature segments into the view map graph with visibility.
 
     Parameters
     ----------
     scene : Scene
     segments : FeatureSegments
+    curvature : Curvature, optional
+        When given, SVertices carry principal curvatures and directions.
 
     Returns
     -------
@@ -227,6 +272,12 @@ def assemble_viewmap(scene, segments):
     fe_v = ids.reshape(m, 2)
     sv_point3d = segments.points.reshape(-1, 3)[first]
     sv_normal = segments.normals.reshape(-1, 3)[first]
+    if curvature is not None:
+        sv_k, sv_dirs = _svertex_curvature(
+            mesh, curvature, segments.keys.reshape(-1, 3)[first], sv_point3d
+        )
+    else:
+        sv_k, sv_dirs = np.full((len(first), 2), np.nan), np.full((len(first), 2, 3), np.nan)
     seg_face = segments.faces[:, 0]
     sv_shape = (
         mesh.face_object[np.maximum(seg_face, 0)].repeat(2)[first] if m else np.zeros(0, np.int32)
@@ -255,6 +306,7 @@ def assemble_viewmap(scene, segments):
     if k:
         depth = camera.depth(sv_point3d)
         new_points, new_normals, new_shape, new_depth = [], [], [], []
+        new_k, new_dirs = [], []
         for fe, t in ((ci, ti), (cj, tj)):
             a, b = fe_v[fe, 0], fe_v[fe, 1]
             s = _perspective_param(t, depth[a], depth[b], camera.is_orthographic)
@@ -262,6 +314,8 @@ def assemble_viewmap(scene, segments):
             new_points.append(pt)
             new_normals.append(normalize(sv_normal[a] + s[:, None] * (sv_normal[b] - sv_normal[a])))
             new_shape.append(sv_shape[a])
+            new_k.append(sv_k[a] + s[:, None] * (sv_k[b] - sv_k[a]))
+            new_dirs.append(sv_dirs[a])
             new_depth.append(camera.depth(pt))
         sv_i = n_sv + np.arange(k)
         sv_j = n_sv + k + np.arange(k)
@@ -270,6 +324,8 @@ def assemble_viewmap(scene, segments):
         sv_point3d = np.concatenate([sv_point3d, *new_points])
         sv_normal = np.concatenate([sv_normal, *new_normals])
         sv_shape = np.concatenate([sv_shape, *new_shape])
+        sv_k = np.concatenate([sv_k, *new_k])
+        sv_dirs = np.concatenate([sv_dirs, *new_dirs])
         # split FEdges at their crossings, in order along each FEdge
         cut_fe = np.concatenate([ci, cj])
         cut_t = np.concatenate([ti, tj])
@@ -418,6 +474,8 @@ def assemble_viewmap(scene, segments):
         vv_edges=inc_edge[order],
         vv_edge_incoming=inc_in[order],
         vv_edge_svertex=inc_svx[order],
+        sv_curvature=sv_k,
+        sv_principal_directions=sv_dirs,
         fe_occludee=occludee.astype(np.int64),
         fe_occludee_distance=vis.occludee_distance,
     )

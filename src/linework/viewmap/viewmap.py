@@ -28,7 +28,7 @@ class ViewMap:
 
     sv_point3d : ndarray of shape (S, 3)
     sv_point2d : ndarray of shape (S, 3)
-        Freestyle 2D coordinates and projected depth.
+        Freestyle 2D coordinates and projected z (the camera z, minus the depth).
     sv_normal : ndarray of shape (S, 3)
     sv_shape : ndarray of shape (S,)
         Object index (into ``scene.objects``).
@@ -77,6 +77,13 @@ class ViewMap:
         The SVertex through which that ViewEdge touches the vertex (for a TVertex: front or
         back), so the *mate* of an edge is the other edge with the same SVertex.
 
+    Curvature at SVertices (when the view map computed it: suggestive contours or ridges)
+
+    sv_curvature : ndarray of shape (S, 2)
+        Principal curvatures (k1 ≥ k2); NaN where unknown.
+    sv_principal_directions : ndarray of shape (S, 2, 3)
+        Their unit directions.
+
     Per FEdge, for silhouettes and borders (what lies behind them)
 
     fe_occludee : ndarray of shape (M,)
@@ -116,6 +123,8 @@ class ViewMap:
     vv_edge_svertex: np.ndarray
     fe_occludee: np.ndarray = None
     fe_occludee_distance: np.ndarray = None
+    sv_curvature: np.ndarray = None
+    sv_principal_directions: np.ndarray = None
     timings: dict = field(default_factory=dict)
 
     # --- sizes --------------------------------------------------------------------------
@@ -147,6 +156,11 @@ class ViewMap:
     @property
     def n_viewvertices(self) -> int:
         return len(self.vv_nature)
+
+    @cached_property
+    def sv_point_camera(self):
+        """SVertices in camera coordinates (Freestyle's ``point_3d``), shape (S, 3)."""
+        return self.scene.camera.to_camera(self.sv_point3d)
 
     # --- ViewEdge geometry -----------------------------------------------------------------
 
