@@ -368,9 +368,10 @@ def assemble_viewmap(scene, segments, curvature=None):
     two = np.nonzero(degree == 2)[0]
     if len(two):
         f1, f2 = inc_fe[inc_ptr[two]], inc_fe[inc_ptr[two] + 1]
+        # visibility changes where lines cross in the image (TVertices) or at cusps, so a
+        # ViewEdge ends there and at nature changes; QI noise between FEdges is voted away
         differ = (
             (fe_nature[f1] != fe_nature[f2])
-            | (fe_qi[f1] != fe_qi[f2])
             | (fe_smooth[f1] != fe_smooth[f2])
             | (sv_shape[fe_v[f1, 0]] != sv_shape[fe_v[f2, 0]])
         )
@@ -427,15 +428,19 @@ def assemble_viewmap(scene, segments, curvature=None):
     n_vv = len(vv_nature)
     vv_edge_offsets = np.r_[0, np.cumsum(np.bincount(inc_vv, minlength=n_vv))].astype(np.int64)
 
-    # per-ViewEdge visibility
-    ve_qi = fe_qi[first_fe] if n_ve else np.zeros(0, np.int32)
+    # per-ViewEdge visibility: the QI most of its length has, which all its FEdges then take
+    p2 = sv_point2d[:, :2]
+    weight = np.linalg.norm(p2[fe_v[:, 1]] - p2[fe_v[:, 0]], axis=1) + 1e-9
+    ve_qi = _vote(fe_viewedge, fe_qi.astype(np.int64), weight, n_ve)
+    agrees = fe_qi == ve_qi[fe_viewedge] if m else np.zeros(0, bool)
+    fe_qi = ve_qi[fe_viewedge].astype(np.int32) if m else fe_qi
     ve_nature = fe_nature[first_fe] if n_ve else np.zeros(0, np.int64)
     ve_shape = sv_shape[sv_a] if n_ve else np.zeros(0, np.int32)
-    occ_shapes, occ_offsets = _occluder_shapes(mesh, vis, fe_viewedge, n_ve)
+    occ_shapes, occ_offsets = _occluder_shapes(mesh, vis, fe_viewedge, n_ve, agrees)
     occludee = np.where(
         vis.occludee_face >= 0, mesh.face_object[np.maximum(vis.occludee_face, 0)], -1
     )
-    ve_occludee = occludee[first_fe] if n_ve else np.zeros(0, np.int64)
+    ve_occludee = _vote(fe_viewedge, occludee + 1, weight, n_ve) - 1
     # a depth discontinuity: the surface behind is farther than a few pixel footprints
     if n_ve:
         foot = camera.pixel_footprint(mid[first_fe])
@@ -569,13 +574,44 @@ def _chain(fe_v, brk, inc_ptr, inc_fe, inc_end):
     )
 
 
-def _occluder_shapes(mesh, vis, fe_viewedge, n_ve):
-    """Unique object indices in front of each ViewEdge, as (values, offsets)."""
+def _vote(group, value, weight, n):
+    """Per group, the value with the largest total weight (ties: the smallest value).
+
+    Parameters
+    ----------
+    group : ndarray of shape (M,), int
+    value : ndarray of shape (M,), non-negative int
+    weight : ndarray of shape (M,)
+    n : int
+        Number of groups.
+
+    Returns
+    -------
+    ndarray of shape (n,), int64
+    """
+    if n == 0 or len(group) == 0:
+        return np.zeros(n, np.int64)
+    k = int(value.max()) + 1
+    total = np.bincount(group * k + value, weights=weight, minlength=n * k).reshape(n, k)
+    return np.argmax(total, axis=1).astype(np.int64)
+
+
+def _occluder_shapes(mesh, vis, fe_viewedge, n_ve, use=None):
+    """Unique object indices in front of each ViewEdge, as (values, offsets).
+
+    ``use`` (M,) bool picks the FEdges whose occluders count (those agreeing with their
+    ViewEdge's QI).
+    """
     counts = np.diff(vis.occluder_offsets)
     if len(vis.occluder_faces) == 0 or n_ve == 0:
         return np.zeros(0, np.int64), np.zeros(n_ve + 1, np.int64)
     owner = np.repeat(fe_viewedge, counts)
     shape = mesh.face_object[vis.occluder_faces].astype(np.int64)
+    if use is not None:
+        keep = np.repeat(use, counts)
+        owner, shape = owner[keep], shape[keep]
+        if len(owner) == 0:
+            return np.zeros(0, np.int64), np.zeros(n_ve + 1, np.int64)
     key = np.unique(owner * np.int64(len(mesh.face_object) + 1) + shape)
     ve = key // (len(mesh.face_object) + 1)
     sh = key % (len(mesh.face_object) + 1)
