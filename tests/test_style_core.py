@@ -208,3 +208,27 @@ def test_run_style_module_directly(tmp_path, cube_viewmap):
     ctx = StyleContext(cube_viewmap, seed=3)
     run_style_module(ctx, write(tmp_path, QI0))
     assert len(ctx.layers) == 1 and ctx.layers[0].strokes
+
+
+def test_batched_sampling_equals_one_stroke_at_a_time():
+    from linework.freestyle.shaders import SamplingShader
+
+    rng = np.random.default_rng(7)
+    made = []
+    for n in (2, 3, 7, 1, 12):
+        pts = np.cumsum(rng.uniform(-9, 9, (n, 2)), axis=0)
+        s = Stroke._from_points(None, np.arange(n), np.arange(n) + 1, np.zeros(n), pts)
+        s.thickness_array[:] = rng.uniform(0.5, 3, (n, 2))
+        s.visible_array[:] = rng.random(n) > 0.3
+        made.append(s)
+    one = [Stroke(s) for s in made]
+    for s in one:
+        SamplingShader(2.5).shade(s)
+    many = [Stroke(s) for s in made]
+    SamplingShader(2.5).shade_many(many)
+    for a, b in zip(one, many, strict=True):
+        assert len(a) == len(b)
+        for name in ("point", "thickness", "color", "alpha", "visible"):
+            assert np.allclose(a._arr[name], b._arr[name])
+        assert np.array_equal(a._a, b._a) and np.array_equal(a._b, b._b)
+        assert np.allclose(a._t, b._t)

@@ -190,13 +190,13 @@ def _rebuild(stroke, seg, w):
     new_t = np.where(same, t[i0] + w * (t[i1] - t[i0]), t[near])
     exact = np.where(w == 0.0, i0, np.where(w == 1.0, i1, -1))
     uid = np.full(len(seg), -1, np.int64)
-    seen = set()
-    for k, e in enumerate(exact.tolist()):
-        if e >= 0 and e not in seen:
-            uid[k] = stroke._uid[e]
-            seen.add(e)
+    hit = np.nonzero(exact >= 0)[0]
+    if len(hit):
+        _, first = np.unique(exact[hit], return_index=True)
+        keep = hit[first]  # the first new sample that is each old one keeps its identity
+        uid[keep] = stroke._uid[exact[keep]]
     fresh = uid < 0
-    uid[fresh] = [next(_curve._uids) for _ in range(int(fresh.sum()))]
+    uid[fresh] = _curve._fresh_uids(int(fresh.sum()))
     stroke._arr = new
     stroke._extra = extra
     stroke._a, stroke._b, stroke._t = a[near].copy(), b[near].copy(), new_t
@@ -241,7 +241,7 @@ def _resample_every(stroke, spacing):
     seg = np.repeat(np.arange(n - 1), inserts + 1)
     k = np.arange(len(seg)) - np.repeat(np.cumsum(inserts + 1) - (inserts + 1), inserts + 1)
     w = np.divide(k * spacing, length[seg], out=np.zeros(len(seg)), where=length[seg] > 0)
-    _rebuild(stroke, np.r_[seg, n - 1], np.r_[w, 0.0])
+    _rebuild(stroke, np.concatenate([seg, [n - 1]]), np.concatenate([w, [0.0]]))
 
 
 def _at_abscissa(stroke, s):
@@ -511,6 +511,12 @@ class SamplingShader(StrokeShader):
     def shade(self, stroke):
         _resample_every(stroke, self._sampling)
         stroke.update_length()
+
+    def shade_many(self, strokes):
+        """The same on many strokes in one pass (see :mod:`linework.style.batch`)."""
+        from linework.style.batch import resample_every
+
+        resample_every(strokes, self._sampling)
 
 
 class BackboneStretcherShader(StrokeShader):

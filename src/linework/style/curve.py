@@ -180,18 +180,31 @@ class _PointSequence:
         return self._abscissa
 
 
+def _cumulative_length(p):
+    """Arc length at each vertex of a polyline (N, 2), shape (N,)."""
+    if len(p) == 0:
+        return np.zeros(0)
+    out = np.empty(len(p))
+    out[0] = 0.0
+    np.cumsum(np.sqrt(((p[1:] - p[:-1]) ** 2).sum(axis=1)), out=out[1:])
+    return out
+
+
 def _vertices_as_points(vm, svs):
     """CurvePoint triples for a run of SVertices: each lies at t = 0 towards the next."""
     svs = np.asarray(svs, np.int64)
-    b = np.r_[svs[1:], -1] if len(svs) else svs
-    if len(svs) >= 2:
+    n = len(svs)
+    if n >= 2:
         # the last point sits at t = 1 on the last segment, so it knows its FEdge
-        a = np.r_[svs[:-1], svs[-2]]
-        b = np.r_[svs[1:], svs[-1]]
-        t = np.zeros(len(svs))
+        a = svs.copy()
+        a[-1] = svs[-2]
+        b = np.empty_like(svs)
+        b[:-1] = svs[1:]
+        b[-1] = svs[-1]
+        t = np.zeros(n)
         t[-1] = 1.0
         return a, b, t
-    return svs, b, np.zeros(len(svs))
+    return svs, np.full(n, -1, np.int64), np.zeros(n)
 
 
 def _sample(vm, a, b, t, abscissa, step):
@@ -204,13 +217,26 @@ def _sample(vm, a, b, t, abscissa, step):
     seg = np.clip(np.searchsorted(abscissa, s, side="right") - 1, 0, len(a) - 2)
     seg_len = abscissa[seg + 1] - abscissa[seg]
     local = np.divide(s - abscissa[seg], seg_len, out=np.zeros_like(s), where=seg_len > 0)
-    # express each sample between the two SVertices of its segment
-    a0 = np.where(t[seg] == 0.0, a[seg], b[seg])
-    a1 = np.where(t[seg + 1] == 0.0, a[seg + 1], b[seg + 1])
-    out_t = local
-    out_a, out_b = a0, a1
-    # the very last sample is the end vertex
-    out_t[-1] = 1.0
+    # express each sample on the FEdge (A, B) its segment lies on. A point strictly inside an
+    # FEdge (0 < t < 1) names it; a point at an SVertex (t = 0 at a, t = 1 at b) does not,
+    # so the segment's other end does, or both ends are SVertices. (Curves that were sampled
+    # or split before have such inner points: they must not snap to an SVertex.)
+    ak, bk, tk = a[seg], b[seg], t[seg]
+    an, bn, tn = a[seg + 1], b[seg + 1], t[seg + 1]
+    v0 = np.where(tk >= 1.0, bk, ak)
+    v1 = np.where(tn >= 1.0, bn, an)
+    in0 = (tk > 0.0) & (tk < 1.0)
+    in1 = (tn > 0.0) & (tn < 1.0)
+    out_a = np.where(in0, ak, np.where(in1, an, v0))
+    out_b = np.where(in0, bk, np.where(in1, bn, v1))
+    # an end at another SVertex than A or B sits where A (start) or B (end) is: sampling
+    # merged the points of a zero-length FEdge there
+    s0 = np.where(in0, tk, np.where((v0 == out_b) & (v0 != out_a), 1.0, 0.0))
+    same = (an == out_a) & (bn == out_b)
+    s1 = np.where(in1 & same, tn, np.where((v1 == out_a) & (v1 != out_b), 0.0, 1.0))
+    out_t = s0 + local * (s1 - s0)
+    # the very last sample is the curve's end point
+    out_t[-1] = s1[-1]
     return out_a, out_b, out_t
 
 
@@ -819,12 +845,7 @@ class Stroke(Interface1D):
 
     def _abscissa(self):
         if self._length is None:
-            p = self._arr["point"]
-            self._length = (
-                np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))]
-                if len(p)
-                else np.zeros(0)
-            )
+            self._length = _cumulative_length(self._arr["point"])
         return self._length
 
     # --- arrays for whole-stroke shaders ------------------------------------------------

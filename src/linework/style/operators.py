@@ -332,9 +332,15 @@ def _strokes_from(inters):
     starts = ends - counts
     keep = np.ones(len(p), bool)
     if len(p) > 1:
-        keep[1:] = np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-6
-    keep[starts[counts > 0]] = True  # each stroke starts afresh
+        # of points at one place keep the last: its (a, b) names the FEdge that leads on,
+        # the ones before it pair SVertices that merely meet there (as at a TVertex), and a
+        # vertex labelled so would find no FEdge (no visibility, no nature) on its segment
+        keep[:-1] = np.linalg.norm(np.diff(p, axis=0), axis=1) > 1e-6
     keep[ends[counts > 0] - 1] = True
+    # a stroke of two or more points keeps at least its first and last
+    csum = np.r_[0, np.cumsum(keep)]
+    few = (counts >= 2) & (csum[ends] - csum[starts] < 2)
+    keep[starts[few]] = True
     for (inter, _), lo, hi in zip(seqs, starts.tolist(), ends.tolist(), strict=True):
         k = keep[lo:hi]
         out.append(Stroke._from_points(vm, a[lo:hi][k], b[lo:hi][k], t[lo:hi][k], p[lo:hi][k],
@@ -363,10 +369,28 @@ def create(pred, shaders):
                 ctx.stroke_made(stroke)
 
         if getattr(pred, "_evaluate_viewedges", None) is not None:
-            # a predicate of the element alone: choose all first, make the strokes at once
+            # a predicate of the element alone: choose all first, make and shade the strokes
+            # together, each shader over all of them (whole arrays where it can)
             chosen = [inter for inter in list(ctx.active) if _call_predicate(pred, inter)]
-            for stroke in _strokes_from(chosen) if chosen else []:
-                shade(stroke)
+            alive = _strokes_from(chosen) if chosen else []
+            for shader in shaders:
+                with ctx.running(f"shader {_name(shader)}"):
+                    many = getattr(shader, "shade_many", None)
+                    if many is not None:
+                        many(alive)
+                        continue
+                    kept = []
+                    for stroke in alive:
+                        try:
+                            shader.shade(stroke)
+                        except DeleteStroke:
+                            continue
+                        if not getattr(stroke, "_deleted", False):
+                            kept.append(stroke)
+                    alive = kept
+            for stroke in alive:
+                ctx.strokes.append(stroke)
+                ctx.stroke_made(stroke)
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
             for inter in list(ctx.active):
