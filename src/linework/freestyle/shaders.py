@@ -185,9 +185,15 @@ def _rebuild(stroke, seg, w):
     a, b, t = stroke._a, stroke._b, stroke._t
     near = np.where(w < 0.5, i0, i1)
     # between two samples on one pair of SVertices the 2D parameter interpolates exactly;
-    # otherwise the nearer sample's point stands in (it only serves 3D look-ups)
+    # between a sample and the next on the following FEdge the new one lies on the FEdge
+    # leading on from the first (its pair, towards its B end: what the FEdge, the QI and the
+    # nature of the new sample are read from); otherwise the nearer sample's point stands in
     same = (a[i0] == a[i1]) & (b[i0] == b[i1])
-    new_t = np.where(same, t[i0] + w * (t[i1] - t[i0]), t[near])
+    leads = ~same & (b[i0] >= 0) & (t[i0] < 1.0)
+    new_t = np.where(
+        same, t[i0] + w * (t[i1] - t[i0]), np.where(leads, t[i0] + w * (1.0 - t[i0]), t[near])
+    )
+    near = np.where(same | leads, i0, near)
     exact = np.where(w == 0.0, i0, np.where(w == 1.0, i1, -1))
     uid = np.full(len(seg), -1, np.int64)
     hit = np.nonzero(exact >= 0)[0]

@@ -70,7 +70,12 @@ def resample_every(strokes, spacing):
     t = np.concatenate([s._t for s in todo])
     near = np.where(w < 0.5, i0, i1)
     same = (a[i0] == a[i1]) & (b[i0] == b[i1])
-    new_t = np.where(same, t[i0] + w * (t[i1] - t[i0]), t[near])
+    # a new vertex before the next FEdge lies on the one leading on (as shaders._rebuild)
+    leads = ~same & (b[i0] >= 0) & (t[i0] < 1.0)
+    new_t = np.where(
+        same, t[i0] + w * (t[i1] - t[i0]), np.where(leads, t[i0] + w * (1.0 - t[i0]), t[near])
+    )
+    near = np.where(same | leads, i0, near)
     new_a, new_b = a[near], b[near]
     old_uid = np.concatenate([s._uid for s in todo])
     uid = np.where(k == 0, old_uid[src], -1)

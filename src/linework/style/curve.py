@@ -820,6 +820,46 @@ class Stroke(Interface1D):
         s._length = None
         return s
 
+    @classmethod
+    def _many_from_points(cls, vm, a, b, t, points, starts, ends, ids, natures):
+        """Many strokes at once: stroke k takes samples ``starts[k]:ends[k]`` of the given
+        arrays. Their attribute arrays are slices of shared buffers (disjoint, so each stroke
+        still owns its samples)."""
+        n = len(a)
+        color = np.zeros((n, 3)) + _DEFAULT_COLOR
+        alpha = np.ones(n)
+        thickness = np.ones((n, 2)) * _DEFAULT_THICKNESS
+        visible = np.ones(n, bool)
+        points = np.array(points, dtype=float).reshape(-1, 2)
+        uid = _fresh_uids(n)
+        a, b, t = np.asarray(a, np.int64), np.asarray(b, np.int64), np.asarray(t, float)
+        out = []
+        for lo, hi, sid, nat in zip(starts, ends, ids, natures, strict=True):
+            s = cls.__new__(cls)
+            s._vm = vm
+            s._id = Id(sid)
+            s._nature = nat
+            s.medium_type = MediumType.OPAQUE_MEDIUM
+            s.texture_id = 0
+            s.texture = None
+            s.tips = False
+            s.mark = None
+            s._sampling = 0.0
+            s._arr = {
+                "point": points[lo:hi],
+                "color": color[lo:hi],
+                "alpha": alpha[lo:hi],
+                "thickness": thickness[lo:hi],
+                "visible": visible[lo:hi],
+            }
+            s._extra = {}
+            s._a, s._b, s._t = a[lo:hi], b[lo:hi], t[lo:hi]
+            s._uid = uid[lo:hi]
+            s._positions = None
+            s._length = None
+            out.append(s)
+        return out
+
     def _index(self, uid):
         if self._positions is None:
             self._positions = {int(u): k for k, u in enumerate(self._uid.tolist())}

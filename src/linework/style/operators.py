@@ -341,11 +341,15 @@ def _strokes_from(inters):
     csum = np.r_[0, np.cumsum(keep)]
     few = (counts >= 2) & (csum[ends] - csum[starts] < 2)
     keep[starts[few]] = True
-    for (inter, _), lo, hi in zip(seqs, starts.tolist(), ends.tolist(), strict=True):
-        k = keep[lo:hi]
-        out.append(Stroke._from_points(vm, a[lo:hi][k], b[lo:hi][k], t[lo:hi][k], p[lo:hi][k],
-                                       inter.id, int(inter.nature)))  # fmt: skip
-    return out
+    # the kept samples, and where each stroke's run of them starts and ends
+    new_counts = np.add.reduceat(keep.astype(np.int64), starts) if len(starts) else counts
+    new_counts = np.where(counts > 0, new_counts, 0)
+    new_ends = np.cumsum(new_counts)
+    new_starts = new_ends - new_counts
+    return Stroke._many_from_points(
+        vm, a[keep], b[keep], t[keep], p[keep], new_starts.tolist(), new_ends.tolist(),
+        [inter.id for inter, _ in seqs], [int(inter.nature) for inter, _ in seqs],
+    )  # fmt: skip
 
 
 def create(pred, shaders):
