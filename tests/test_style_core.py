@@ -232,3 +232,23 @@ def test_batched_sampling_equals_one_stroke_at_a_time():
             assert np.allclose(a._arr[name], b._arr[name])
         assert np.array_equal(a._a, b._a) and np.array_equal(a._b, b._b)
         assert np.allclose(a._t, b._t)
+
+
+@pytest.mark.parametrize(
+    "args", [(100, 0.1, 0.0, 0.2, 0, 0, 0, 1.0), (40, 0.2, 0.3, 0.1, 0.0, 2.0, 1.5, 1.5)]
+)
+def test_batched_smoothing_equals_one_stroke_at_a_time(args):
+    from linework.freestyle.shaders import SmoothingShader
+
+    rng = np.random.default_rng(11)
+    made = []
+    for n in (3, 4, 5, 9, 16, 2):
+        pts = np.cumsum(rng.uniform(-6, 6, (n, 2)), axis=0)
+        made.append(Stroke._from_points(None, [-1] * n, [-1] * n, [0.0] * n, pts))
+    one = [Stroke(s) for s in made]
+    for s in one:
+        SmoothingShader(*args).shade(s)
+    many = [Stroke(s) for s in made]
+    SmoothingShader(*args).shade_many(many)
+    for a, b in zip(one, many, strict=True):
+        assert np.allclose(a.points, b.points, atol=1e-9)

@@ -743,6 +743,89 @@ class SmoothingShader(StrokeShader):
         stroke.points[:] = p + self._carricature * (q - p)
         stroke.update_length()
 
+    def shade_many(self, strokes):
+        """Smooth many open strokes together, their vertices concatenated, with the same
+        arithmetic as :meth:`shade` (closed strokes, strong point diffusion and the
+        edge-stopping variant go one by one).
+
+        The one-after-the-other sweep is the recurrence y_i = fp y_(i-1) + c_i along each
+        stroke; its terms fade as fp^k, so it is summed over the K previous vertices of the
+        same stroke where fp^K is below double precision.
+        """
+        fp = self._fp
+        batch, rest = [], []
+        for st in strokes:
+            p = st.points
+            n = len(p)
+            if n < 3 or self._iterations == 0:
+                continue
+            closed = n >= 4 and np.linalg.norm(p[0] - p[-1]) < 1e-6
+            single = closed or self._ap != 0.0 or not 0.0 <= fp < 0.5
+            (rest if single else batch).append(st)
+        for st in rest:
+            self.shade(st)
+        if not batch:
+            return
+        lengths = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(lengths)
+        starts = ends - lengths
+        q = np.concatenate([st.points for st in batch])
+        p0 = q.copy()
+        n_all = len(q)
+        first = np.zeros(n_all, bool)
+        first[starts] = True
+        last = np.zeros(n_all, bool)
+        last[ends - 1] = True
+        inner = ~(first | last)
+        idx = np.nonzero(inner)[0]  # the vertices that move, run by run
+        run = np.repeat(np.arange(len(batch)), lengths)[idx]
+        moves_normal = np.repeat(lengths > 4, lengths)[idx]
+        starts_next = np.zeros(len(idx), bool)
+        starts_next[np.searchsorted(idx, starts + 1)] = True  # first moving vertex of a stroke
+        horizon = int(np.ceil(np.log(1e-17) / np.log(fp))) if fp > 0 else 0
+        shifts = [
+            (k, fp**k, np.concatenate([np.zeros(k, bool), run[k:] == run[:-k]]))
+            for k in range(1, min(horizon, len(idx) - 1) + 1)
+        ]
+        prev_i, next_i = idx - 1, idx + 1
+        first_of = starts[np.searchsorted(starts, idx, side="right") - 1]
+        for _ in range(self._iterations):
+            ba = q[prev_i] - q[idx]
+            bc = q[next_i] - q[idx]
+            lba = np.sqrt((ba**2).sum(-1))
+            lbc = np.sqrt((bc**2).sum(-1))
+            uba = ba / np.where(lba > 0, lba, 1.0)[:, None]
+            ubc = bc / np.where(lbc > 0, lbc, 1.0)[:, None]
+            d = ubc - uba
+            perp = np.stack([-d[:, 1], d[:, 0]], axis=-1)
+            lp = np.sqrt((perp**2).sum(-1))
+            normal = perp / np.where(lp > 0, lp, 1.0)[:, None]
+            bend = ((uba + ubc) * normal).sum(-1)
+            den = 0.5 * lba + lbc
+            k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
+            k = np.empty(n_all)
+            k[idx] = k_in
+            # the ends take their neighbours' curvature
+            k[starts] = k[starts + 1]
+            k[ends - 1] = k[ends - 2]
+            m = q[idx].copy()
+            kc = k_in
+            dc1, dc2 = kc - k[prev_i], kc - k[next_i]
+            move = self._fc * kc * _stop(kc, self._an) + self._fcd * (
+                _stop(dc1, self._ac) * dc1 + _stop(dc2, self._ac) * dc2
+            )
+            m += np.where(moves_normal, move, 0.0)[:, None] * normal
+            c = (1.0 - 2.0 * fp) * m + fp * q[next_i]
+            c[starts_next] += fp * q[first_of[starts_next]]
+            y = c.copy()
+            for shift, weight, same in shifts:
+                y[shift:] += weight * np.where(same[shift:, None], c[:-shift], 0.0)
+            q[idx] = y
+        out = p0 + self._carricature * (q - p0)
+        for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
+            st.points[:] = out[lo:hi]
+            st.update_length()
+
     @staticmethod
     def _curvature(q, closed):
         """Signed curvature and unit normal at every vertex, shapes (n,) and (n, 2).
