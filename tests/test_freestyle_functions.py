@@ -575,3 +575,19 @@ def test_array_evaluation_matches_point_by_point(balls, tmp_path):
                     fast = F.integrate(f, element.vertices_begin(), None, kind)
                     ref = F.integrate(slow, element.vertices_begin(), None, kind)
                     assert np.allclose(np.asarray(fast), np.asarray(ref)), (cls.__name__, kind)
+
+
+def test_local_density_agrees_with_the_blurred_picture():
+    from linework.style.density import CausalDensity
+
+    d = CausalDensity(120, 90)
+    s = free_stroke([[10, 20], [100, 70], [60, 85]])
+    s.thickness_array[:] = 3.0
+    d.add(s)
+    rng = np.random.default_rng(5)
+    x, y = rng.uniform(0, 120, 40), rng.uniform(0, 90, 40)
+    local = d.density(x, y, 2.0)  # read around each point
+    d.density(np.zeros(5000), np.zeros(5000), 2.0)  # many points: blurs the whole picture
+    whole = d.density(x, y, 2.0)
+    assert np.allclose(local, whole, atol=0.02)
+    assert local.max() > 0.2

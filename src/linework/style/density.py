@@ -20,6 +20,9 @@ from scipy.ndimage import gaussian_filter, map_coordinates
 
 from linework.errors import StyleError
 
+# below this many query points a changing drawing is read locally, not blurred whole
+LOCAL_QUERIES = 4096
+
 
 class CausalDensity:
     """Coverage of the strokes drawn so far, and its Gaussian averages.
@@ -123,6 +126,49 @@ class CausalDensity:
 
     # --- queries ------------------------------------------------------------------------
 
+    def _region(self, x0, y0, x1, y1):
+        """Coverage of pixels [x0, x1) x [y0, y1) (rows bottom-up), zero outside the picture.
+
+        Reads only that region from the drawing surface when it has changed.
+        """
+        h, w = self.height, self.width
+        out = np.zeros((y1 - y0, x1 - x0))
+        cx0, cy0, cx1, cy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+        if cx0 >= cx1 or cy0 >= cy1:
+            return out
+        if self._stale and self._surface is not None:
+            import skia
+
+            # skia's rows go down: Freestyle rows [cy0, cy1) are skia rows [h - cy1, h - cy0)
+            rect = skia.IRect.MakeLTRB(cx0, h - cy1, cx1, h - cy0)
+            part = self._surface.makeImageSnapshot(rect).toarray()
+            block = part[::-1, :, 3].astype(np.float64) / 255.0
+        else:
+            block = self.coverage[cy0:cy1, cx0:cx1]
+        out[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0] = block
+        return out
+
+    def _local_density(self, xs, ys, sigma):
+        """Gaussian-weighted coverage around each point, from the pixels within 4 sigma."""
+        r = int(np.ceil(4.0 * sigma))
+        cx = xs.ravel() - 0.5  # pixel-centre coordinates: pixel j has its centre at j
+        cy = ys.ravel() - 0.5
+        jx = np.floor(cx).astype(np.int64)
+        jy = np.floor(cy).astype(np.int64)
+        offsets = np.arange(-r, r + 2)
+        gx = jx[:, None] + offsets  # (Q, W) pixel columns around each point
+        gy = jy[:, None] + offsets
+        norm = sigma * np.sqrt(2.0 * np.pi)  # the whole kernel: outside the picture is empty
+        wx = _gaussian(gx - cx[:, None], sigma) / norm
+        wy = _gaussian(gy - cy[:, None], sigma) / norm
+        x0, x1 = int(gx.min()), int(gx.max()) + 1
+        y0, y1 = int(gy.min()), int(gy.max()) + 1
+        region = self._region(x0, y0, x1, y1)
+        patch = region[(gy - y0)[:, :, None], (gx - x0)[:, None, :]]  # (Q, W, W)
+        out = np.einsum("qi,qij,qj->q", wy, patch, wx)
+        out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
+        return float(out) if out.ndim == 0 else out
+
     def _smoothed(self, sigma):
         key = round(float(sigma), 6)
         img = self._blurred.get(key)
@@ -152,12 +198,21 @@ class CausalDensity:
         xs, ys = np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float))
         if not (np.all(np.isfinite(xs)) and np.all(np.isfinite(ys))):
             raise StyleError("density query coordinates must be finite")
+        key = round(float(sigma), 6)
+        if key > 0 and key not in self._blurred and xs.size <= LOCAL_QUERIES:
+            # a few points on a drawing that keeps changing (strokes are added one by one):
+            # weigh the coverage around each point instead of blurring the whole picture
+            return self._local_density(xs, ys, key)
         img = self._smoothed(sigma)
         # bilinear between pixel centres, zero beyond the picture
         coords = np.stack([ys.ravel() - 0.5, xs.ravel() - 0.5])
         out = map_coordinates(img, coords, order=1, mode="constant", cval=0.0)
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
         return float(out) if out.ndim == 0 else out
+
+
+def _gaussian(d, sigma):
+    return np.exp(-0.5 * (d / sigma) ** 2)
 
 
 def _visible_runs(visible):
