@@ -303,6 +303,24 @@ class AndUP1D(UnaryPredicate1D):
     def _evaluate_viewedges(self):
         return _combined(self.predicates, False)
 
+    def _select_viewedges(self, ctx, idx):
+        """Filter ViewEdges one predicate after the other: the vectorised ones over all that
+        are left, the others called on the survivors only (as short-circuit evaluation)."""
+        from linework.style.elements import ViewEdge
+
+        keep = np.ones(len(idx), bool)
+        for p in self.predicates:
+            left = np.nonzero(keep)[0]
+            if len(left) == 0:
+                break
+            fast = getattr(p, "_evaluate_viewedges", None)
+            if fast is not None:
+                keep[left] = np.asarray(fast(ctx, idx[left]), bool)
+            else:
+                vm = ctx.viewmap
+                keep[left] = [bool(p(ViewEdge(vm, int(i)))) for i in idx[left]]
+        return keep
+
 
 class OrUP1D(UnaryPredicate1D):
     """One of the unary 1D predicates holds (each is evaluated only while none before held)."""

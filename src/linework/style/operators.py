@@ -36,6 +36,8 @@ def select(pred):
     ctx = current_context()
     with ctx.running(f"Operators.select({_name(pred)})"):
         fast = getattr(pred, "_evaluate_viewedges", None)
+        if fast is None:
+            fast = getattr(pred, "_select_viewedges", None)
         if ctx.active_kind == "viewedges" and fast is not None:
             idx = ctx.active_edge_indices()
             keep = np.asarray(fast(ctx, idx), bool).reshape(len(idx))
@@ -216,7 +218,8 @@ def sequential_split(*args):
                     out.append(_sub_chain(ch, seq, lo, hi))
             else:
                 start_pred, stop_pred = preds
-                starts = [k for k in range(n - 1) if holds(start_pred, k)]
+                # as Blender documents it: the chain's first point always starts a piece
+                starts = [0] + [k for k in range(1, n - 1) if holds(start_pred, k)]
                 for s in starts:
                     e = next((k for k in range(s + 1, n) if holds(stop_pred, k)), n - 1)
                     out.append(_sub_chain(ch, seq, s, e))
