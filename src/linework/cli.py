@@ -69,9 +69,21 @@ def build_parser():
         "-s", "--style", action="append", default=[], metavar="STYLE.py",
         help="a style module (Blender Freestyle's API); repeat for layers, run in order",
     )  # fmt: skip
-    render.add_argument("-o", "--output", default="linework.svg", help=".svg, .png or .json")
+    render.add_argument("-o", "--output", default="linework.svg", help=".svg, .png, .pdf or .json")
     render.add_argument("--seed", type=int, default=0, help="seed of every random choice")
     render.add_argument("--timings", action="store_true", help="print the time of each stage")
+    render.add_argument(
+        "--scale", type=float, default=1.0,
+        help="output pixels (PNG) or points (PDF) per drawing pixel (default 1)",
+    )  # fmt: skip
+    render.add_argument(
+        "--svg-centerlines", action="store_true",
+        help="SVG for pen plotters: centre lines with a stroke width, merged and ordered",
+    )  # fmt: skip
+    render.add_argument(
+        "--paper", metavar="NAME|FILE",
+        help="paper texture over the finished drawing: paper, rough_paper or an image file",
+    )  # fmt: skip
     return parser
 
 
@@ -165,7 +177,13 @@ def _render(args):
     from linework.marks.drawing import drawing_from_layers
     from linework.style.runner import run_style_modules
 
-    _check_output(args.output, OUTPUT_SUFFIXES)
+    _check_output(args.output, (".svg", ".json", ".png", ".pdf"))
+    if not args.scale > 0 or args.scale != args.scale or args.scale == float("inf"):
+        raise RenderError(f"--scale must be a positive number, not {args.scale}")
+    if args.paper is not None:  # an unknown or unreadable paper fails before the work
+        from linework.marks.textures import load_paper
+
+        load_paper(args.paper)
     styles = args.style or [_default_style()]
     vm = _build(args)
     layers, vm.timings["style"] = run_style_modules(vm, styles, seed=args.seed)
@@ -173,16 +191,24 @@ def _render(args):
     out = args.output
     suffix = os.path.splitext(out)[1].lower()
     t0 = time.perf_counter()
+    # every renderer returns the whole file's bytes or text, then it is written at once
     if suffix == ".json":
-        write_atomic(out, drawing.to_json())
+        data = drawing.to_json()
     elif suffix == ".svg":
-        from linework.marks.simple import drawing_to_svg
+        from linework.marks.svg import drawing_to_svg
 
-        write_atomic(out, drawing_to_svg(drawing))
+        data = drawing_to_svg(drawing, centerlines=args.svg_centerlines, paper=args.paper)
+    elif suffix == ".pdf":
+        from linework.marks.pdf import render_pdf
+
+        data = render_pdf(drawing, scale=args.scale, paper=args.paper)
     else:
-        from linework.marks.simple import drawing_to_png
+        from linework.marks.raster import render_png
 
-        write_atomic(out, drawing_to_png(drawing))
+        data = render_png(drawing, scale=args.scale, paper=args.paper)
+    vm.timings["render"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    write_atomic(out, data)
     vm.timings["write"] = time.perf_counter() - t0
     if args.timings:
         for k, v in vm.timings.items():

@@ -1,0 +1,545 @@
+"""Raster rendering of a Drawing with skia: antialiased marks, the paper's media, textures.
+
+Media (the paper's §5, after its OpenGL blending)
+-------------------------------------------------
+The picture is drawn *inverted*, as the paper does: a blank page is black (0, 0, 0) and a mark
+of colour ``c`` and alpha ``a`` adds ``1 - c``. Then
+
+* OPAQUE (oil and other thick media) is ordinary source-over: the top mark covers;
+* HUMID (ink) is additive in the inverted picture (skia ``kPlus``), i.e. subtractive on the
+  page: ``page -= a (1 - c)``; overlaps build up, darker than either mark;
+* DRY (graphite) keeps the darkest value: the maximum in the inverted picture (skia
+  ``kLighten``, which blends that maximum by the mark's alpha), so overlaps do not build up.
+
+The picture is inverted back at the end, and only then is a paper texture multiplied over it:
+the paper is never part of what the marks blend with.
+
+Vector back ends (PDF here through :func:`draw_drawing` with ``inverted=False``, SVG in
+``svg.py``) use the blend modes those formats have: multiply for HUMID, darken for DRY.
+
+How a stroke is drawn
+---------------------
+Its outline (``outline.py``) is one polygon per visible run, filled non-zero, so a stroke never
+darkens itself where its pieces overlap. A stroke of one colour and alpha without texture is one
+``drawPath``; the outlines of all strokes are built at once with numpy and handed to skia as
+serialised paths. A stroke whose colour or alpha varies, or that has a texture, is drawn in its
+own layer: a triangle mesh (``stroke_mesh``) carrying the per-vertex colours (interpolated
+along the stroke) and the texture, as an alpha map with ``u`` along the arc length and ``v``
+across, replaces the layer's pixels, the antialiased outline then masks it (``kDstIn``), and the
+layer is composited with the medium's blend mode.
+
+Hairlines: a run whose width is under one output pixel is widened to one pixel and its alpha
+scaled by its width, so it stays visible and antialiased and keeps its amount of ink.
+"""
+
+from __future__ import annotations
+
+import struct
+
+import numpy as np
+
+from linework.errors import RenderError
+from linework.marks.outline import CAPS, outlines, stroke_mesh, visible_runs
+
+MEDIA = ("opaque", "humid", "dry")
+TOLERANCE = 0.1  # output pixels between round joins and their polygons
+
+
+def _skia():
+    import skia
+
+    return skia
+
+
+_BLENDS = {}
+
+
+def _blend(medium, inverted):
+    key = (medium, inverted)
+    if key not in _BLENDS:
+        _BLENDS[key] = _blend_mode(medium, inverted)
+    return _BLENDS[key]
+
+
+def _blend_mode(medium, inverted):
+    skia = _skia()
+    if inverted:
+        table = {"opaque": skia.BlendMode.kSrcOver, "humid": skia.BlendMode.kPlus,
+                 "dry": skia.BlendMode.kLighten}  # fmt: skip
+    else:
+        table = {"opaque": skia.BlendMode.kSrcOver, "humid": skia.BlendMode.kMultiply,
+                 "dry": skia.BlendMode.kDarken}  # fmt: skip
+    return table[medium]
+
+
+def check_stroke(stroke, where="stroke"):
+    """Raise :class:`RenderError` for a stroke the back ends cannot draw.
+
+    Parameters
+    ----------
+    stroke : DrawingStroke
+    where : str
+        Names the stroke in the message.
+    """
+    _check_kinds(stroke, where)
+    _check_shapes(stroke, where)
+    for name in ("points", "thickness", "color", "alpha"):
+        if not np.all(np.isfinite(getattr(stroke, name))):
+            raise RenderError(f"{where}: non-finite {name} (NaN or infinity)")
+
+
+def _check_kinds(stroke, where):
+    if stroke.medium not in MEDIA:
+        raise RenderError(
+            f"{where}: unknown medium {stroke.medium!r} (expected {', '.join(MEDIA)})"
+        )
+    cap = getattr(stroke, "cap", "butt")
+    if cap not in CAPS:
+        raise RenderError(f"{where}: unknown cap {cap!r} (expected {', '.join(CAPS)})")
+
+
+def _check_shapes(stroke, where):
+    n = len(stroke.points)
+    for name, shape in (("points", (n, 2)), ("thickness", (n, 2)), ("color", (n, 3)),
+                        ("alpha", (n,)), ("visible", (n,))):  # fmt: skip
+        got = np.shape(getattr(stroke, name))
+        if got != shape:
+            raise RenderError(f"{where}: {name} has shape {got}, expected {shape}")
+
+
+def _where(drawing, k):
+    """'layer NAME, stroke I' for the k-th stroke of a drawing."""
+    for layer in drawing.layers:
+        if k < len(layer.strokes):
+            return f"layer {layer.name!r}, stroke {k}"
+        k -= len(layer.strokes)
+    return "stroke"  # pragma: no cover
+
+
+class _Pieces:
+    """The visible runs of every stroke of a drawing, in drawing order, as ragged arrays.
+
+    Points are scaled to output pixels (still y up); hairlines are widened (``alpha_factor``
+    per piece). ``uniform`` tells, per stroke, whether its colour and alpha are constant.
+    """
+
+    def __init__(self, drawing, scale):
+        pts, th, col, alp, owner, sizes = [], [], [], [], [], []
+        self.strokes = []
+        for layer in drawing.layers:
+            for si, s in enumerate(layer.strokes):
+                # the cheap checks here (this loop is the per-stroke cost of a big drawing);
+                # the array shapes are checked once concatenated, or per stroke on a mismatch
+                if s.medium not in MEDIA or getattr(s, "cap", "butt") not in CAPS:
+                    _check_kinds(s, f"layer {layer.name!r}, stroke {si}")
+                k = len(self.strokes)
+                self.strokes.append(s)
+                vis = s.visible
+                n = len(s.points)
+                if isinstance(vis, np.ndarray) and len(vis) == n and n and vis.all():
+                    pts.append(s.points)
+                    th.append(s.thickness)
+                    col.append(s.color)
+                    alp.append(s.alpha)
+                    owner.append(k)
+                    sizes.append(n)
+                    continue
+                _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
+                for lo, hi in visible_runs(np.asarray(vis, bool)):
+                    pts.append(s.points[lo:hi])
+                    th.append(s.thickness[lo:hi])
+                    col.append(s.color[lo:hi])
+                    alp.append(s.alpha[lo:hi])
+                    owner.append(k)
+                    sizes.append(hi - lo)
+        ok = all(
+            [len(x) for x in part] == sizes and all(np.shape(x)[1:] == e for x in part)
+            for part, e in zip((pts, th, col, alp), ((2,), (2,), (3,), ()), strict=True)
+        )
+        if not ok:
+            for layer in drawing.layers:
+                for si, s in enumerate(layer.strokes):
+                    _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
+        self.owner = np.asarray(owner, np.int64)
+        self.offsets = np.r_[0, np.cumsum(sizes)].astype(np.int64)
+        if not sizes:
+            self.points = np.zeros((0, 2))
+            self.thickness = np.zeros((0, 2))
+            self.color = np.zeros((0, 3))
+            self.alpha = np.zeros(0)
+            self.alpha_factor = np.zeros(0)
+            return
+        arrays = {}
+        for name, parts in (("points", pts), ("thickness", th), ("color", col), ("alpha", alp)):
+            try:
+                a = np.concatenate(parts).astype(float, copy=False)
+            except ValueError:  # columns that differ between strokes
+                for layer in drawing.layers:
+                    for si, st in enumerate(layer.strokes):
+                        _check_shapes(st, f"layer {layer.name!r}, stroke {si}")
+                raise
+            bad = ~np.isfinite(a)
+            if bad.any():
+                row = int(np.flatnonzero(bad.reshape(len(a), -1).any(axis=1))[0])
+                piece = int(np.searchsorted(self.offsets, row, side="right") - 1)
+                where = _where(drawing, int(self.owner[piece]))
+                raise RenderError(f"{where}: non-finite {name} (NaN or infinity)")
+            arrays[name] = a
+        self.points = arrays["points"] * scale
+        self.thickness = np.maximum(arrays["thickness"], 0.0) * scale
+        self.color = np.clip(arrays["color"], 0.0, 1.0)
+        self.alpha = np.clip(arrays["alpha"], 0.0, 1.0)
+        width = self.thickness.sum(axis=1)
+        starts = self.offsets[:-1]
+        wmax = np.maximum.reduceat(width, starts)
+        thin = wmax < 1.0
+        grow = np.where(thin & (wmax > 0), 1.0 / np.maximum(wmax, 1e-12), 1.0)
+        self.thickness *= np.repeat(grow, np.diff(self.offsets))[:, None]
+        self.alpha_factor = np.where(thin, wmax, 1.0)
+        # constant colour and alpha per stroke (over all its pieces)
+        ca = np.column_stack([self.color, self.alpha])
+        spread = (np.maximum.reduceat(ca, starts) - np.minimum.reduceat(ca, starts)).max(axis=1)
+        first = ca[starts]
+        n = len(self.strokes)
+        self.uniform = np.ones(n, bool)
+        np.logical_and.at(self.uniform, self.owner, spread < 0.5 / 255)
+        ref = np.full((n, 4), np.nan)
+        ref[self.owner[::-1]] = first[::-1]  # each stroke's first piece
+        same = np.abs(first - ref[self.owner]).max(axis=1) < 0.5 / 255
+        np.logical_and.at(self.uniform, self.owner, same)
+        self.first_rgba = ref
+
+
+_HEADER = struct.Struct("<4i")
+_SERIALISED_OK = []
+
+
+def _serialise(pts32, verbs, lo, hi, vlo, vhi):
+    """Skia's in-memory path format (version 5): header, float32 points, uint8 verbs, padding."""
+    nverbs = vhi - vlo
+    header = _HEADER.pack(5, hi - lo, 0, nverbs)  # version 5 | winding fill, points, conics
+    return header + pts32[8 * lo : 8 * hi] + verbs[vlo:vhi] + b"\0" * ((-nverbs) % 4)
+
+
+def _serialised_paths_work():
+    """Whether this skia reads our serialised paths as skia itself writes them (checked once).
+
+    The format is skia's private one; reading it is much faster than building a path point by
+    point from Python. Another skia version may change it: then the slow way is used.
+    """
+    if not _SERIALISED_OK:
+        skia = _skia()
+        tri = np.array([[1, 2], [3, 4], [5, 7]], np.float32)
+        ref = skia.Path()
+        ref.moveTo(1, 2)
+        ref.lineTo(3, 4)
+        ref.lineTo(5, 7)
+        ref.close()
+        ours = _serialise(tri.tobytes(), bytes([0, 1, 1, 5]), 0, 3, 0, 4)
+        _SERIALISED_OK.append(bytes(ref.serialize()) == ours)
+    return _SERIALISED_OK[0]
+
+
+def _path_from_polygons(pts32, verbs, lo, hi, vlo, vhi):
+    """A skia Path of the polygons in slices of the float32 point bytes and the verb bytes."""
+    skia = _skia()
+    path = skia.Path()
+    if _serialised_paths_work() and path.readFromMemory(_serialise(pts32, verbs, lo, hi, vlo, vhi)):
+        return path
+    path = skia.Path()  # the slow way, point by point
+    pts = np.frombuffer(pts32, np.float32, count=2 * (hi - lo), offset=8 * lo).reshape(-1, 2)
+    k = 0
+    for v in verbs[vlo:vhi]:
+        if v == 0:
+            path.moveTo(*pts[k].tolist())
+            k += 1
+        elif v == 1:
+            path.lineTo(*pts[k].tolist())
+            k += 1
+        else:
+            path.close()
+    return path
+
+
+_TEXTURE_IMAGES = {}
+
+
+def _texture_image(name):
+    """The skia image (white, alpha = the texture) of a stroke texture, cached."""
+    from linework.marks.textures import load_texture
+
+    skia = _skia()
+    alpha = load_texture(name)
+    key = (name, alpha.shape)
+    if key not in _TEXTURE_IMAGES:
+        a8 = np.round(alpha * 255).astype(np.uint8)
+        rgba = np.empty(a8.shape + (4,), np.uint8)
+        rgba[..., :3] = a8[..., None]  # premultiplied white
+        rgba[..., 3] = a8
+        _TEXTURE_IMAGES[key] = skia.Image.fromarray(
+            rgba, skia.ColorType.kRGBA_8888_ColorType, skia.AlphaType.kPremul_AlphaType
+        )
+    return _TEXTURE_IMAGES[key]
+
+
+def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE):
+    """Draw every stroke of a drawing on a skia canvas, in order.
+
+    Parameters
+    ----------
+    canvas : skia.Canvas
+        Its pixels are ``drawing.width * scale`` by ``drawing.height * scale``.
+    drawing : Drawing
+    scale : float
+    inverted : bool
+        True: the canvas holds the inverted picture (black page) and the media use the paper's
+        additive and maximum blends; False: a white page and multiply/darken (for PDF).
+    tolerance : float
+        Output pixels.
+
+    Raises
+    ------
+    RenderError
+        An unknown medium, cap or texture, an unreadable texture file, a malformed stroke.
+    """
+    skia = _skia()
+    pieces = _Pieces(drawing, scale)
+    if len(pieces.owner) == 0:
+        return
+    for s in pieces.strokes:  # fail before drawing anything
+        if s.texture:
+            _texture_image(s.texture)
+    caps = np.array([getattr(pieces.strokes[k], "cap", "butt") for k in pieces.owner], object)
+    poly, poff = outlines(pieces.points, pieces.thickness, pieces.offsets, caps, tolerance)
+    height = drawing.height * scale
+    poly = poly.astype(np.float32)
+    poly[:, 1] = height - poly[:, 1]
+    pts32 = poly.tobytes()
+    sizes = np.diff(poff)
+    nonempty = sizes >= 3
+    # verbs: move, line ..., close per polygon; polygons of one stroke follow each other
+    vsizes = np.where(nonempty, sizes + 1, 0)
+    voff = np.r_[0, np.cumsum(vsizes)]
+    verbs = np.ones(voff[-1], np.uint8)
+    verbs[voff[:-1][nonempty]] = 0
+    verbs[(voff[1:] - 1)[nonempty]] = 5
+    verbs = verbs.tobytes()
+
+    owner = pieces.owner
+    starts = np.r_[0, np.flatnonzero(np.diff(owner)) + 1]
+    ends = np.r_[starts[1:], len(owner)]
+    offs = pieces.offsets
+    has_any = np.logical_or.reduceat(nonempty, starts)
+    rgba = pieces.first_rgba.copy()
+    if inverted:
+        rgba[:, :3] = 1.0 - rgba[:, :3]
+    paint = skia.Paint(AntiAlias=True)
+    for a, b, k, ok in zip(starts.tolist(), ends.tolist(), owner[starts].tolist(),
+                           has_any.tolist(), strict=True):  # fmt: skip
+        if not ok:
+            continue
+        stroke = pieces.strokes[k]
+        path = _path_from_polygons(pts32, verbs, poff[a], poff[b], voff[a], voff[b])
+        blend = _blend(stroke.medium, inverted)
+        f = pieces.alpha_factor[a:b]
+        if pieces.uniform[k] and not stroke.texture and (f == f[0]).all():
+            r, g, bl, al = rgba[k].tolist()
+            paint.setColor4f(skia.Color4f(r, g, bl, al * float(f[0])))
+            paint.setBlendMode(blend)
+            canvas.drawPath(path, paint)
+            continue
+        if not inverted:  # vector output: pieces of one colour, no texture (see pdf.py)
+            _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance)
+            continue
+        factor = np.repeat(pieces.alpha_factor[a:b], np.diff(offs[a : b + 1]))
+        alpha = pieces.alpha[offs[a] : offs[b]] * factor
+        _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
+
+
+def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
+    """A stroke of varying colour as vector pieces of one colour each, in one blended group."""
+    from linework.marks.svg import colour_pieces
+
+    skia = _skia()
+    cap = getattr(stroke, "cap", "butt")
+    canvas.saveLayer(path.getBounds().makeOutset(2, 2), skia.Paint(BlendMode=blend))
+    paint = skia.Paint(AntiAlias=True)
+    for lo, hi, rgb, alpha, first, last in colour_pieces(stroke):
+        pts = np.asarray(stroke.points[lo:hi], float) * scale
+        th = np.maximum(np.asarray(stroke.thickness[lo:hi], float), 0) * scale
+        poly, _ = outlines(pts, th, [0, hi - lo], cap if first else "butt", tolerance,
+                           cap if last else "round")  # fmt: skip
+        if len(poly) < 3:
+            continue
+        piece = skia.Path()
+        piece.addPoly([skia.Point(x, height - y) for x, y in poly.tolist()], True)
+        paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(alpha)))
+        canvas.drawPath(piece, paint)
+    canvas.restore()
+
+
+def _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha):
+    """A stroke with varying colour or alpha, or a texture: mesh in a layer, masked."""
+    skia = _skia()
+    stroke = pieces.strokes[pieces.owner[a]]
+    cap = getattr(stroke, "cap", "butt")
+    bounds = path.getBounds().makeOutset(2, 2)
+    canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
+    image = _texture_image(stroke.texture) if stroke.texture else None
+    offs = pieces.offsets
+    for k in range(a, b):
+        lo, hi = offs[k], offs[k + 1]
+        p, t = pieces.points[lo:hi], pieces.thickness[lo:hi]
+        pos, uv, src, tri = stroke_mesh(p, t, cap, tolerance, inflate=1.0)
+        if len(tri) == 0:
+            continue
+        c = pieces.color[lo:hi][src]
+        if inverted:
+            c = 1.0 - c
+        al = alpha[lo - offs[a] : hi - offs[a]][src]
+        argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
+        colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
+        positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
+        texs = None
+        # white: with no shader, kModulate then keeps the vertex colours as they are
+        mesh_paint = skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
+        if image is not None:
+            th_img = image.height()
+            w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
+            tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
+            texs = [skia.Point(x, y) for x, y in tex.tolist()]
+            mesh_paint.setShader(
+                image.makeShader(
+                    skia.TileMode.kRepeat,
+                    skia.TileMode.kClamp,
+                    skia.SamplingOptions(skia.FilterMode.kLinear),
+                )  # fmt: skip
+            )
+        verts = skia.Vertices(
+            skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
+            tri.reshape(-1).tolist(),
+        )  # fmt: skip
+        canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
+    canvas.drawPath(path, skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kDstIn))
+    canvas.restore()
+
+
+def _paper_image(paper):
+    from linework.marks.textures import load_paper
+
+    skia = _skia()
+    grey = load_paper(paper) if isinstance(paper, str) else np.asarray(paper, np.float32)
+    g8 = np.round(np.clip(grey, 0, 1) * 255).astype(np.uint8)
+    rgba = np.empty(g8.shape + (4,), np.uint8)
+    rgba[..., :3] = g8[..., None]
+    rgba[..., 3] = 255
+    return skia.Image.fromarray(rgba, skia.ColorType.kRGBA_8888_ColorType)
+
+
+def render_surface(drawing, scale=1.0, paper=None):
+    """Render a drawing on a new skia raster surface.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    scale : float
+        Output pixels per drawing pixel.
+    paper : str, ndarray of shape (H, W) or None
+        A paper texture (built-in name or image file, or grey levels), multiplied over the
+        finished picture, tiled.
+
+    Returns
+    -------
+    skia.Surface
+        ``round(width * scale)`` by ``round(height * scale)`` pixels.
+    """
+    skia = _skia()
+    if not scale > 0 or not np.isfinite(scale):
+        raise RenderError(f"scale must be a positive number, not {scale}")
+    w = max(1, round(drawing.width * scale))
+    h = max(1, round(drawing.height * scale))
+    image = _paper_image(paper) if paper is not None else None  # fail before drawing
+    surface = skia.Surface(w, h)
+    canvas = surface.getCanvas()
+    canvas.clear(skia.ColorBLACK)  # the inverted blank page
+    draw_drawing(canvas, drawing, scale, inverted=True)
+    canvas.drawPaint(skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kDifference))
+    if image is not None:
+        shader = image.makeShader(skia.TileMode.kRepeat, skia.TileMode.kRepeat,
+                                  skia.SamplingOptions(skia.FilterMode.kLinear))  # fmt: skip
+        canvas.drawPaint(skia.Paint(Shader=shader, BlendMode=skia.BlendMode.kMultiply))
+    return surface
+
+
+def render_pixels(drawing, scale=1.0, paper=None):
+    """Render a drawing to pixels.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    scale : float
+    paper : str, ndarray or None
+        See :func:`render_surface`.
+
+    Returns
+    -------
+    ndarray of shape (H, W, 4), uint8
+        RGBA, row 0 at the top; opaque.
+    """
+    skia = _skia()
+    image = render_surface(drawing, scale, paper).makeImageSnapshot()
+    return image.toarray(colorType=skia.ColorType.kRGBA_8888_ColorType)
+
+
+def render_png(drawing, scale=1.0, paper=None, compress_level=1):
+    """Render a drawing to PNG bytes (8-bit RGB; a fast zlib level by default).
+
+    Parameters
+    ----------
+    drawing : Drawing
+    scale : float
+    paper : str, ndarray or None
+        See :func:`render_surface`.
+    compress_level : int
+        zlib level, 0-9.
+
+    Returns
+    -------
+    bytes
+    """
+    rgb = render_pixels(drawing, scale, paper)[..., :3]
+    return encode_png(rgb, compress_level)
+
+
+def encode_png(rgb, compress_level=1):
+    """PNG bytes of an RGB image, every row with PNG filter 0 (none), deflated by zlib.
+
+    Why not Pillow: it chooses a filter per row, which doubles the time, and on line drawings
+    (long runs of white) the unfiltered rows compress as well or better (measured on a view map
+    drawing at 2000x1500: 90 KB in 0.035 s here, 96 KB in 0.12 s with Pillow at level 1).
+
+    Parameters
+    ----------
+    rgb : ndarray of shape (H, W, 3), uint8
+    compress_level : int
+
+    Returns
+    -------
+    bytes
+    """
+    import zlib
+
+    h, w, _ = rgb.shape
+    raw = np.empty((h, 3 * w + 1), np.uint8)
+    raw[:, 0] = 0  # filter type of each row
+    raw[:, 1:] = rgb.reshape(h, 3 * w)
+
+    def chunk(kind, body):
+        crc = zlib.crc32(kind + body) & 0xFFFFFFFF
+        return struct.pack(">I", len(body)) + kind + body + struct.pack(">I", crc)
+
+    header = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)  # 8-bit RGB, no interlace
+    data = zlib.compress(raw.tobytes(), compress_level)
+    return (
+        b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", data) + chunk(b"IEND", b"")
+    )

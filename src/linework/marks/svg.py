@@ -1,0 +1,417 @@
+"""SVG of a Drawing: Inkscape layers, filled outlines, media as CSS blend modes; plotter lines.
+
+Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``). A stroke is a
+*filled* path, its outline (``outline.py``), so its varying thickness survives; a stroke whose
+colour or alpha varies is a group of pieces, one per run of segments of one colour (8-bit
+colour, alpha to 1/1000), each piece ending in a round cap under the next one so that no seam
+shows. The media use CSS ``mix-blend-mode`` (HUMID multiply, DRY darken, OPAQUE normal) on the
+stroke, which also isolates a stroke's pieces from each other. Stroke textures are not drawn
+in SVG (the stroke keeps its colour and alpha).
+
+With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
+``stroke-width`` (the mean width) and the mean colour; within each layer, lines drawn with the
+same pen (colour, alpha and width) are merged where their ends meet and ordered greedily, each
+next line being the one whose start or end (it may be reversed) is nearest the pen.
+"""
+
+from __future__ import annotations
+
+from xml.sax.saxutils import quoteattr
+
+import numpy as np
+
+from linework.marks.outline import outlines, visible_runs
+from linework.marks.raster import TOLERANCE, _check_kinds, _check_shapes, check_stroke
+
+BLEND_CSS = {"opaque": None, "humid": "multiply", "dry": "darken"}
+_FORMATS = {}
+
+
+def _fmt(n):
+    """'%.2f,%.2f' n times, space-separated, cached."""
+    f = _FORMATS.get(n)
+    if f is None:
+        f = _FORMATS[n] = " ".join(["%.2f,%.2f"] * n)
+    return f
+
+
+def _hex(rgb):
+    r, g, b = (int(round(float(c) * 255)) for c in np.clip(rgb, 0, 1))
+    return f"#{r:02x}{g:02x}{b:02x}"
+
+
+def _header(drawing):
+    w, h = drawing.width, drawing.height
+    return [
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        '<svg xmlns="http://www.w3.org/2000/svg" '
+        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
+        f'width="{w}" height="{h}" viewBox="0 0 {w} {h}">',
+        f'<rect width="{w}" height="{h}" fill="#ffffff"/>',
+    ]
+
+
+def _layer_open(k, layer):
+    return (
+        f'<g id="layer{k + 1}" inkscape:groupmode="layer" inkscape:label={quoteattr(layer.name)}>'
+    )
+
+
+def _blend_attr(medium):
+    css = BLEND_CSS[medium]
+    return f' style="mix-blend-mode:{css}"' if css else ""
+
+
+def colour_pieces(stroke):
+    """Split a stroke's visible runs into pieces of one colour and alpha.
+
+    A segment takes the mean colour and alpha of its two vertices, quantised (8-bit colour,
+    alpha to 1/1000); consecutive segments that agree form one piece.
+
+    Parameters
+    ----------
+    stroke : DrawingStroke
+
+    Returns
+    -------
+    list of (int, int, ndarray of shape (3,), float, bool, bool)
+        ``(start, stop, rgb, alpha, first, last)``: vertices ``start:stop`` (overlapping their
+        neighbours by one vertex), and whether the piece begins / ends its run.
+    """
+    out = []
+    color = np.clip(np.asarray(stroke.color, float), 0, 1)
+    alpha = np.clip(np.asarray(stroke.alpha, float), 0, 1)
+    for lo, hi in visible_runs(stroke.visible):
+        if hi - lo == 1:
+            out.append((lo, hi, color[lo], float(alpha[lo]), True, True))
+            continue
+        c = np.round((color[lo : hi - 1] + color[lo + 1 : hi]) * 127.5).astype(int)
+        a = np.round((alpha[lo : hi - 1] + alpha[lo + 1 : hi]) * 500).astype(int)
+        key = np.column_stack([c, a])
+        change = np.flatnonzero((np.diff(key, axis=0) != 0).any(axis=1)) + 1
+        bounds = np.r_[0, change, hi - lo - 1]
+        for i in range(len(bounds) - 1):
+            s0, s1 = int(bounds[i]), int(bounds[i + 1])
+            out.append((lo + s0, lo + s1 + 1, key[s0, :3] / 255.0, key[s0, 3] / 1000.0,
+                        s0 == 0, s1 == hi - lo - 1))  # fmt: skip
+    return out
+
+
+def _uniform(stroke):
+    c = np.asarray(stroke.color)
+    a = np.asarray(stroke.alpha)
+    if len(c) == 0 or ((c == c[0]).all() and (a == a[0]).all()):
+        return True
+    return np.ptp(c, axis=0).max() < 0.5 / 255 and np.ptp(a) < 0.5 / 1000
+
+
+def drawing_to_svg(drawing, centerlines=False, paper=None):
+    """The SVG text of a drawing.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    centerlines : bool
+        Centre lines with a stroke width, merged and ordered for pen plotters, instead of
+        filled outlines.
+    paper : str, ndarray of shape (H, W) or None
+        A paper texture (built-in name or image file, or grey levels): a last layer, tiled,
+        multiplied over the drawing.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    RenderError
+        A stroke with an unknown medium or cap, or malformed arrays.
+    """
+    paper_layer = _paper_layer(drawing, paper) if paper is not None else []
+    if centerlines:
+        text = _centerline_svg(drawing)[0]
+        return text.replace("</svg>\n", "\n".join(paper_layer + ["</svg>\n"]))
+    h = drawing.height
+    # every piece of every stroke, so that all outlines are built in one call
+    pts, th, offs, caps, end_caps, items = [], [], [0], [], [], []
+    for li, layer in enumerate(drawing.layers):
+        for si, s in enumerate(layer.strokes):
+            _check_kinds(s, f"layer {layer.name!r}, stroke {si}")
+            _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
+            cap = getattr(s, "cap", "butt")
+            if _uniform(s):
+                runs = visible_runs(s.visible)
+                pieces = [(lo, hi, s.color[lo], float(s.alpha[lo]), True, True)
+                          for lo, hi in runs]  # fmt: skip
+                grouped = False
+            else:
+                check_stroke(s, f"layer {layer.name!r}, stroke {si}")  # NaN colours end here
+                pieces = colour_pieces(s)
+                grouped = True
+            for lo, hi, rgb, alpha, first, last in pieces:
+                pts.append(s.points[lo:hi])
+                th.append(s.thickness[lo:hi])
+                offs.append(offs[-1] + hi - lo)
+                caps.append(cap if first else "butt")
+                end_caps.append(cap if last else "round")
+                items.append((li, si, grouped, _hex(rgb), alpha, s.medium))
+    if items:
+        pts, th = np.concatenate(pts), np.concatenate(th)
+        if not (np.isfinite(pts).all() and np.isfinite(th).all()):
+            for layer in drawing.layers:  # the per-stroke check names the bad stroke
+                for si, s in enumerate(layer.strokes):
+                    check_stroke(s, f"layer {layer.name!r}, stroke {si}")
+        poly, poff = outlines(
+            pts,
+            th,
+            np.array(offs),
+            np.array(caps, object),
+            TOLERANCE,
+            np.array(end_caps, object),
+        )
+        poly[:, 1] = h - poly[:, 1]
+    # The whole document is one format string, filled by one % with every coordinate: the
+    # formatting then runs in C, not once per stroke. Literal text has its % doubled.
+    out = [_esc(line) for line in _header(drawing)]
+    kept = np.zeros(len(items), bool)
+    k = 0
+    for li, layer in enumerate(drawing.layers):
+        out.append(_esc(_layer_open(li, layer)))
+        for si, s in enumerate(layer.strokes):
+            subs = []
+            while k < len(items) and items[k][:2] == (li, si):
+                n = poff[k + 1] - poff[k]
+                if n >= 3:
+                    subs.append((items[k], "M" + _fmt(n) + "Z"))
+                    kept[k] = True
+                k += 1
+            if not subs:
+                continue
+            grouped = subs[0][0][2]
+            blend = _blend_attr(s.medium)
+            if not grouped:
+                (_, _, _, colour, alpha, _), _ = subs[0]
+                d = "".join(p for _, p in subs)
+                opacity = f' fill-opacity="{alpha:.3f}"' if alpha < 1 else ""
+                out.append(f'<path d="{d}" fill="{colour}"{opacity}{blend}/>')
+                continue
+            out.append(f"<g{blend}>")
+            for (_, _, _, colour, alpha, _), d in subs:
+                opacity = f' fill-opacity="{alpha:.3f}"' if alpha < 1 else ""
+                out.append(f'<path d="{d}" fill="{colour}"{opacity}/>')
+            out.append("</g>")
+        out.append("</g>")
+    out.extend(_esc(line) for line in paper_layer)
+    out.append("</svg>")
+    template = "\n".join(out) + "\n"
+    if not kept.any():
+        return template % ()
+    rows = np.repeat(kept, np.diff(poff))
+    return template % tuple(poly[rows].reshape(-1).tolist())
+
+
+def _paper_layer(drawing, paper):
+    """SVG lines of a locked top layer tiling the paper, blended by multiply."""
+    import base64
+
+    from linework.marks.raster import encode_png
+    from linework.marks.textures import load_paper
+
+    grey = load_paper(paper) if isinstance(paper, str) else np.asarray(paper, np.float32)
+    g8 = np.round(np.clip(grey, 0, 1) * 255).astype(np.uint8)
+    th, tw = g8.shape
+    data = base64.b64encode(encode_png(np.repeat(g8[..., None], 3, axis=2), 9)).decode()
+    w, h = drawing.width, drawing.height
+    return [
+        '<g id="paper" inkscape:groupmode="layer" inkscape:label="paper" '
+        'style="mix-blend-mode:multiply" sodipodi:insensitive="true" '
+        'xmlns:sodipodi="http://sodipodi.sourceforge.net/DTD/sodipodi-0.dtd">',
+        f'<defs><pattern id="paper-tile" width="{tw}" height="{th}" '
+        'patternUnits="userSpaceOnUse">'
+        f'<image width="{tw}" height="{th}" href="data:image/png;base64,{data}"/></pattern></defs>',
+        f'<rect width="{w}" height="{h}" fill="url(#paper-tile)"/>',
+        "</g>",
+    ]
+
+
+def _esc(text):
+    """Literal text inside the document's format string."""
+    return text.replace("%", "%%")
+
+
+# --- centre lines for pen plotters -------------------------------------------------------------
+
+
+def _merge(lines, eps=1e-2):
+    """Join polylines whose ends meet (within ``eps``), reversing them where needed.
+
+    Parameters
+    ----------
+    lines : list of ndarray of shape (n_i, 2)
+
+    Returns
+    -------
+    list of ndarray of shape (m_j, 2)
+    """
+
+    def key(p):
+        return (round(p[0] / eps), round(p[1] / eps))
+
+    ends = {}
+    for i, ln in enumerate(lines):
+        ends.setdefault(key(ln[0]), []).append((i, 0))
+        ends.setdefault(key(ln[-1]), []).append((i, 1))
+    used = [False] * len(lines)
+
+    def take(p, exclude):
+        for i, side in ends.get(key(p), []):
+            if not used[i] and i != exclude:
+                return i, side
+        return None
+
+    merged = []
+    for i in range(len(lines)):
+        if used[i]:
+            continue
+        used[i] = True
+        chain = [lines[i]]
+        for direction in (1, 0):  # grow forward from the end, then backward from the start
+            while True:
+                tip = chain[-1][-1] if direction else chain[0][0]
+                nxt = take(tip, i)
+                if nxt is None:
+                    break
+                j, side = nxt
+                used[j] = True
+                ln = lines[j]
+                if direction:
+                    chain.append(ln if side == 0 else ln[::-1])
+                else:
+                    chain.insert(0, ln if side == 1 else ln[::-1])
+        merged.append(np.concatenate([chain[0]] + [c[1:] for c in chain[1:]]))
+    return merged
+
+
+def order_greedy(lines, start=(0.0, 0.0)):
+    """Order polylines so that each next one starts nearest the pen (reversal allowed).
+
+    Parameters
+    ----------
+    lines : list of ndarray of shape (n_i, 2)
+    start : (float, float)
+        Where the pen is at first.
+
+    Returns
+    -------
+    ordered : list of ndarray of shape (n_i, 2)
+        The same lines, some reversed.
+    end : ndarray of shape (2,)
+        Where the pen is at the end.
+    """
+    from scipy.spatial import cKDTree
+
+    n = len(lines)
+    if n == 0:
+        return [], np.asarray(start, float)
+    ends = np.array([[ln[0], ln[-1]] for ln in lines]).reshape(-1, 2)
+    tree = cKDTree(ends)
+    used = np.zeros(n, bool)
+    pos = np.asarray(start, float)
+    out = []
+    for _ in range(n):
+        k = 8
+        while True:
+            kk = min(k, 2 * n)
+            _, idx = tree.query(pos, k=kk)
+            idx = np.atleast_1d(idx)
+            free = idx[~used[idx // 2]]
+            if len(free) or kk == 2 * n:
+                break
+            k *= 4
+        j = int(free[0])
+        ln = lines[j // 2] if j % 2 == 0 else lines[j // 2][::-1]
+        used[j // 2] = True
+        out.append(ln)
+        pos = ln[-1]
+    return out, pos
+
+
+def pen_travel(lines, start=(0.0, 0.0)):
+    """Pen-up travel: the distance from each line's end (or ``start``) to the next start.
+
+    Parameters
+    ----------
+    lines : list of ndarray of shape (n_i, 2)
+    start : (float, float)
+
+    Returns
+    -------
+    float
+    """
+    pos = np.asarray(start, float)
+    total = 0.0
+    for ln in lines:
+        total += float(np.hypot(*(ln[0] - pos)))
+        pos = ln[-1]
+    return total
+
+
+def _centerline_svg(drawing):
+    """Centre-line SVG text, and the pen travel (before, after) merging and ordering."""
+    h = drawing.height
+    out = _header(drawing)
+    before = after = 0.0
+    pos_before = pos_after = np.zeros(2)
+    for li, layer in enumerate(drawing.layers):
+        out.append(_layer_open(li, layer))
+        pens = {}
+        for si, s in enumerate(layer.strokes):
+            check_stroke(s, f"layer {layer.name!r}, stroke {si}")
+            cap = getattr(s, "cap", "butt")
+            for lo, hi in visible_runs(s.visible):
+                if hi - lo < 2 and cap == "butt":
+                    continue
+                width = float(np.mean(np.maximum(s.thickness[lo:hi], 0).sum(axis=1)))
+                if width <= 0:
+                    continue
+                rgb = np.mean(s.color[lo:hi], axis=0)
+                alpha = float(np.mean(s.alpha[lo:hi]))
+                pen = (_hex(rgb), round(alpha, 3), round(width, 2), cap, s.medium)
+                line = np.column_stack([s.points[lo:hi, 0], h - s.points[lo:hi, 1]])
+                pens.setdefault(pen, []).append(line)
+        for (colour, alpha, width, cap, medium), lines in pens.items():
+            before += pen_travel(lines, pos_before)
+            pos_before = lines[-1][-1]
+            ordered, pos = order_greedy(_merge(lines), pos_after)
+            after += pen_travel(ordered, pos_after)
+            pos_after = pos
+            opacity = f' stroke-opacity="{alpha:.3f}"' if alpha < 1 else ""
+            out.append(
+                f'<g fill="none" stroke="{colour}" stroke-width="{width:.2f}"{opacity} '
+                f'stroke-linecap="{cap}" stroke-linejoin="round"{_blend_attr(medium)}>'
+            )
+            for ln in ordered:
+                flat = ln.reshape(-1).tolist()
+                d = "M" + _fmt(len(ln)) % tuple(flat)
+                if len(ln) == 1:
+                    d += " l0,0"
+                out.append(f'<path d="{d}"/>')
+            out.append("</g>")
+        out.append("</g>")
+    out.append("</svg>")
+    return "\n".join(out) + "\n", (before, after)
+
+
+def centerline_travel(drawing):
+    """Pen-up travel of :func:`drawing_to_svg` with ``centerlines=True``, in pixels.
+
+    Parameters
+    ----------
+    drawing : Drawing
+
+    Returns
+    -------
+    (float, float)
+        The travel drawing the lines in their drawing order, and after merging and ordering.
+    """
+    return _centerline_svg(drawing)[1]
