@@ -190,3 +190,11 @@ def test_console_script_exit_code(tmp_path):
     )
     assert proc.returncode == 2
     assert proc.stderr.strip().startswith("linework: error:")
+
+
+def test_outputs_get_ordinary_file_permissions(cube_obj, capsys):
+    out = cube_obj / "out.svg"
+    code, _, _ = run(["render", write_scene(cube_obj), "-o", str(out)], capsys)
+    umask = os.umask(0)
+    os.umask(umask)
+    assert code == 0 and (out.stat().st_mode & 0o777) == (0o666 & ~umask)

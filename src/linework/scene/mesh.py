@@ -86,9 +86,18 @@ class Mesh:
         lo = np.minimum(a, b).ravel()
         hi = np.maximum(a, b).ravel()
         key = lo * np.int64(max(self.n_vertices, 1)) + hi
-        # one sort gives the unique edges, each face edge's index and the faces of each edge
-        order = np.argsort(key)
-        sorted_key = key[order]
+        # one sort gives the unique edges, each face edge's index and the faces of each edge;
+        # packing the face-edge index into the low bits lets a plain sort stand for argsort
+        n_keys = len(key)
+        idx_bits = max(int(n_keys).bit_length(), 1)
+        key_bits = int(max(int(key.max()) if n_keys else 0, 1)).bit_length()
+        if key_bits + idx_bits <= 62:
+            packed = np.sort((key << idx_bits) | np.arange(n_keys, dtype=np.int64))
+            order = packed & ((1 << idx_bits) - 1)
+            sorted_key = packed >> idx_bits
+        else:
+            order = np.argsort(key)
+            sorted_key = key[order]
         is_first = np.r_[True, sorted_key[1:] != sorted_key[:-1]] if len(key) else np.zeros(0, bool)
         starts = np.nonzero(is_first)[0]
         counts = np.diff(np.r_[starts, len(key)])

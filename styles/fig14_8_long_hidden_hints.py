@@ -1,0 +1,77 @@
+"""Fig. 14, module 8 of 8 (long strokes): faint long strokes for what lies just behind.
+
+Grabli et al. (2004), §6 and Fig. 14: "a complex style made of eight style modules". Three
+draw a blueprint (two build bounding shapes out of strokes, a coarse approximation of the
+shape; one draws temporary pencil strokes with smoothing and noise); two "mark the
+beginning of [the] definitive drawing, by selecting small strokes (among silhouettes and
+suggestive contours) in high density areas and displaying them in a dark tone"; the last
+three "display longer strokes in a lighter tone, also using density information and a fade
+along the Y axis". The colours are blueprint blues.
+
+This module: the silhouettes hidden by one surface only (quantitative invisibility 1),
+chained, the pieces longer than 80 pixels drawn as long, very thin, faint strokes, where the
+drawing is still sparse (``DensityLowerThanUP1D``), fading towards the bottom
+(``FadeAlongYShader``, defined here): a hint of the form's far side.
+
+Render the eight modules into one picture (from the repository root; suggestive contours
+on)::
+
+    linework render /work/ref/scenes/bunny.json --suggestive \
+        -s styles/fig14_1_blueprint_ellipses.py -s styles/fig14_2_blueprint_squares.py \
+        -s styles/fig14_3_construction_lines.py -s styles/fig14_4_short_dense_silhouettes.py \
+        -s styles/fig14_5_short_suggestive.py -s styles/fig14_6_long_silhouettes.py \
+        -s styles/fig14_7_long_external_contour.py -s styles/fig14_8_long_hidden_hints.py \
+        -o docs/figures/fig14_eight_modules.png
+"""
+
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.predicates import (
+    AndUP1D,
+    DensityLowerThanUP1D,
+    NotUP1D,
+    QuantitativeInvisibilityUP1D,
+    pyHigherLengthUP1D,
+    pyNatureUP1D,
+)
+from freestyle.shaders import (
+    ConstantColorShader,
+    ConstantThicknessShader,
+    SamplingShader,
+    SmoothingShader,
+)
+from freestyle.types import Nature, Operators, StrokeShader
+
+
+class FadeAlongYShader(StrokeShader):
+    """Multiplies the alpha by a ramp along the picture's Y axis: full at ``y_full`` and
+    above, ``low`` at ``y_faint`` and below (pixels, Freestyle's y going up).
+
+    Parameters
+    ----------
+    y_full, y_faint : float
+    low : float
+    """
+
+    def __init__(self, y_full, y_faint, low):
+        StrokeShader.__init__(self)
+        self._y1, self._y0, self._low = float(y_full), float(y_faint), float(low)
+
+    def shade(self, stroke):
+        for sv in stroke:
+            u = (sv.point[1] - self._y0) / (self._y1 - self._y0)
+            u = min(max(u, 0.0), 1.0)
+            sv.attribute.alpha = sv.attribute.alpha * (self._low + u * (1.0 - self._low))
+
+
+hidden = AndUP1D(QuantitativeInvisibilityUP1D(1), pyNatureUP1D(Nature.SILHOUETTE))
+Operators.select(hidden)
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(hidden))
+Operators.select(pyHigherLengthUP1D(80))
+shaders = [
+    SamplingShader(3),
+    SmoothingShader(60, 0.1, 0.0, 0.2, 0.0, 0.0, 0.0, 1.0),
+    ConstantThicknessShader(0.8),
+    ConstantColorShader(0.4, 0.55, 0.8, 0.45),
+    FadeAlongYShader(420, 120, 0.2),
+]
+Operators.create(DensityLowerThanUP1D(0.4, 3.0), shaders)
