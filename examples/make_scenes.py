@@ -42,7 +42,7 @@ def bars(out):
     torus = trimesh.creation.torus(1.0, 0.4, major_sections=96, minor_sections=48)
     objects = [{"mesh": _save(out, torus, "bars_torus"), "name": "torus"}]
     parts = []
-    for k, x in enumerate(np.linspace(-1.8, 1.8, 13)):
+    for x in np.linspace(-1.8, 1.8, 13):
         bar = trimesh.creation.box(extents=(0.05, 0.05, 3.2))
         bar.apply_translation([x, -1.6, 0.0])
         parts.append(bar)

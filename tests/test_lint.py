@@ -15,6 +15,9 @@ def test_ruff_check_passes():
     if not Path(ruff).exists():
         pytest.fail("ruff is not installed: install the test extra, pip install '.[test]'")
     proc = subprocess.run(
-        [ruff, "check", "src", "tests", "bench", "styles", "examples"], cwd=ROOT, capture_output=True, text=True
+        [ruff, "check", "src", "tests", "bench", "styles", "examples"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
