@@ -252,3 +252,22 @@ def test_batched_smoothing_equals_one_stroke_at_a_time(args):
     SmoothingShader(*args).shade_many(many)
     for a, b in zip(one, many, strict=True):
         assert np.allclose(a.points, b.points, atol=1e-9)
+
+
+def test_stroke_texture_shader_sets_the_mark_style(tmp_path, cube_viewmap):
+    from linework.freestyle.shaders import StrokeTextureShader
+    from linework.marks.drawing import drawing_from_layers
+
+    text = QI0.replace(
+        "ConstantColorShader(0.0, 0.0, 0.0)])",
+        "ConstantColorShader(0.0, 0.0, 0.0), StrokeTextureShader('pencil', 'dry', True)])",
+    ).replace(
+        "from freestyle.types import Operators",
+        "from freestyle.types import Operators\nfrom freestyle.shaders import StrokeTextureShader",
+    )
+    layers, _ = run_style_modules(cube_viewmap, [write(tmp_path, text)])
+    stroke = drawing_from_layers(100, 100, layers).layers[0].strokes[0]
+    assert (stroke.texture, stroke.medium) == ("pencil", "dry")
+    for bad in [("crayon",), ("pencil", "watery"), (42,)]:
+        with pytest.raises(StyleError, match="StrokeTextureShader: unknown|must be a name"):
+            StrokeTextureShader(*bad)

@@ -1188,6 +1188,62 @@ class StrokeTextureStepShader(StrokeShader):
         stroke.texture_step = self._step
 
 
+class StrokeTextureShader(StrokeShader):
+    """The paper's mark-style operator (§3.2): the stroke's texture, medium and tips.
+
+    A linework addition beside Blender's :class:`StrokeTextureStepShader`, which Blender's
+    own renderer never honours; linework's mark backend draws the texture as an alpha map
+    along the stroke and the medium as its blending.
+
+    Parameters
+    ----------
+    texture : str or None
+        A built-in brush texture (``pencil``, ``charcoal``, ``ink``, ``dry_brush``,
+        ``felt_pen``) or an image file; None for a plain mark.
+    medium : MediumType or str
+        ``Stroke.OPAQUE_MEDIUM`` / ``HUMID_MEDIUM`` / ``DRY_MEDIUM``, or "opaque", "humid",
+        "dry".
+    tips : bool
+        Whether the texture has tips (kept on the stroke).
+    """
+
+    def __init__(self, texture=None, medium=None, tips=False):
+        import os
+
+        from linework.marks.textures import BUILTIN_TEXTURES
+        from linework.style.curve import MediumType
+
+        if texture is not None:
+            if not isinstance(texture, str):
+                raise StyleError(
+                    f"StrokeTextureShader: texture must be a name or a file, got {texture!r}"
+                )
+            if texture not in BUILTIN_TEXTURES and not os.path.isfile(texture):
+                raise StyleError(
+                    f"StrokeTextureShader: unknown texture {texture!r} (built in: "
+                    f"{', '.join(BUILTIN_TEXTURES)}; or an image file)"
+                )
+        names = {"opaque": 0, "humid": 1, "dry": 2}
+        if medium is None:
+            medium = MediumType.OPAQUE_MEDIUM
+        elif isinstance(medium, str):
+            if medium.lower() not in names:
+                raise StyleError(
+                    f"StrokeTextureShader: unknown medium {medium!r} (opaque, humid, dry)"
+                )
+            medium = MediumType(names[medium.lower()])
+        elif isinstance(medium, (int, np.integer)) and int(medium) in names.values():
+            medium = MediumType(int(medium))
+        else:
+            raise StyleError(f"StrokeTextureShader: unknown medium {medium!r} (opaque, humid, dry)")
+        self._texture, self._medium, self._tips = texture, medium, bool(tips)
+
+    def shade(self, stroke):
+        stroke.texture = self._texture
+        stroke.medium_type = self._medium
+        stroke.tips = self._tips
+
+
 # --- thickness shaders written in Python in Blender --------------------------------------------
 
 
@@ -2034,6 +2090,7 @@ __all__ = [
     "ConstrainedIncreasingThicknessShader", "GuidingLinesShader", "IncreasingColorShader",
     "IncreasingThicknessShader", "PolygonalizationShader", "RoundCapShader", "SamplingShader",
     "SmoothingShader", "SpatialNoiseShader", "SquareCapShader", "StrokeShader",
+    "StrokeTextureShader",
     "StrokeTextureStepShader", "ThicknessNoiseShader", "TipRemoverShader",
     "py2DCurvatureColorShader", "pyBackboneStretcherNoCuspShader", "pyBackboneStretcherShader",
     "pyBluePrintCirclesShader", "pyBluePrintDirectedSquaresShader", "pyBluePrintEllipsesShader",
