@@ -11,7 +11,6 @@ The stages, timed apart (``ViewMap.timings``):
 from __future__ import annotations
 
 import time
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -55,20 +54,16 @@ def build_viewmap(scene):
     timings = dict(scene.timings)
     t0 = time.perf_counter()
     mesh, opt = scene.mesh, scene.options
-    # Embree builds its BVH mostly outside the GIL: overlap it with the topology work
-    bvh = ThreadPoolExecutor(max_workers=1)
-    caster = bvh.submit(RayCaster.for_mesh, mesh)
-    try:
-        split = mesh.crease_mask(opt.crease_angle) | (mesh.edge_face_count != 2)
-        corner_normals = mesh.corner_normals(split) if opt.smooth else None
-        curvature = None
-        if opt.suggestive or opt.ridges:
-            from linework.viewmap.curvature import principal_curvatures
+    split = mesh.crease_mask(opt.crease_angle) | (mesh.edge_face_count != 2)
+    corner_normals = mesh.corner_normals(split) if opt.smooth else None
+    curvature = None
+    if opt.suggestive or opt.ridges:
+        from linework.viewmap.curvature import principal_curvatures
 
-            curvature = principal_curvatures(mesh, sphere_radius=opt.sphere_radius)
-    finally:
-        caster.result()
-        bvh.shutdown()
+        curvature = principal_curvatures(mesh, sphere_radius=opt.sphere_radius)
+    # embreex holds the GIL while it copies the triangles and builds its BVH, so a thread
+    # would not overlap it with the work above: build it here, once per mesh
+    RayCaster.for_mesh(mesh)
     timings["prepare"] = time.perf_counter() - t0
 
     t0 = time.perf_counter()
