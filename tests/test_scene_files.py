@@ -112,3 +112,21 @@ def test_bad_transform_and_edge_marks(tmp_path):
         load_scene(
             write(tmp_path, {**base, "objects": [{"mesh": "box.obj", "edge_marks": [[0, 99]]}]})
         )
+
+
+def test_plain_obj_fast_reader_matches_trimesh(tmp_path):
+    from linework.scene.load import _read_plain_obj
+
+    mesh = trimesh.creation.icosphere(subdivisions=3)
+    path = tmp_path / "ball.obj"
+    mesh.export(path)  # trimesh writes a comment line, then v and f lines
+    v, f = _read_plain_obj(str(path))
+    ref = trimesh.load(path, process=False, force="mesh")
+    assert np.allclose(v, ref.vertices) and np.array_equal(f, ref.faces)
+    # anything beyond plain triangles goes to the general reader
+    (tmp_path / "quad.obj").write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n")
+    assert _read_plain_obj(str(tmp_path / "quad.obj")) is None
+    (tmp_path / "uv.obj").write_text("v 0 0 0\nv 1 0 0\nv 1 1 0\nvt 0 0\nf 1/1 2/1 3/1\n")
+    assert _read_plain_obj(str(tmp_path / "uv.obj")) is None
+    v, f, _, _ = read_mesh_file(str(tmp_path / "quad.obj"))
+    assert len(f) == 2

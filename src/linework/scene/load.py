@@ -21,6 +21,7 @@ import math
 import os
 import re
 import time
+import warnings
 
 import numpy as np
 
@@ -328,6 +329,50 @@ def _check_obj_text(path):
             raise SceneError(f"{path}: line {line}: {what} with too few entries (truncated file?)")
 
 
+def _read_plain_obj(path):
+    """Vertices and triangles of an OBJ that holds nothing else, read with numpy at once.
+
+    Mesh exporters often write all ``v x y z`` lines, then all ``f i j k`` lines (with
+    comments, object, group and smoothing lines); such a file is parsed here, a few times
+    faster than a general reader. Anything else (texture coordinates, normals, materials,
+    polygons, negative indices, interleaved blocks) returns None, for trimesh to read.
+
+    Returns
+    -------
+    tuple of (ndarray of shape (V, 3), ndarray of shape (F, 3)) or None
+    """
+    with open(path, "rb") as fh:
+        data = fh.read()
+    if b"#" in data:
+        data = _OBJ_COMMENT.sub(b"", data)
+    data = _OBJ_NAMES.sub(b"", data)
+    if _OBJ_OTHER.search(data):
+        return None  # vt, vn, usemtl, polygons with slashes ...: the general reader copes
+    n_v = data.count(b"v ")
+    n_f = data.count(b"f ")
+    split = data.find(b"f ")
+    if n_f == 0 or split < 0 or data.find(b"v ", split) >= 0:
+        return None
+    if b"/" in data[split:]:
+        return None
+    with warnings.catch_warnings():
+        # a value that is not a number stops the parse early (numpy warns); the counts
+        # below then disagree and the general reader takes the file over
+        warnings.simplefilter("ignore", DeprecationWarning)
+        v = np.fromstring(data[:split].replace(b"v ", b" ").decode("ascii", "replace"), sep=" ")
+        f = np.fromstring(
+            data[split:].replace(b"f ", b" ").decode("ascii", "replace"), dtype=np.int64, sep=" "
+        )
+    if len(v) != 3 * n_v or len(f) != 3 * n_f or f.min() < 1:
+        return None  # polygons, extra values or relative indices
+    return v.reshape(-1, 3), f.reshape(-1, 3) - 1
+
+
+_OBJ_COMMENT = re.compile(rb"#[^\n]*")
+_OBJ_NAMES = re.compile(rb"^[ \t]*[ogs](?:[ \t][^\n]*)?$", re.M)
+_OBJ_OTHER = re.compile(rb"^[ \t]*(?!v |f )[^\s]", re.M)
+
+
 def read_mesh_file(path):
     """Read a mesh file through trimesh.
 
@@ -349,6 +394,12 @@ def read_mesh_file(path):
         raise SceneError(f"{path}: unknown mesh format (expected {', '.join(MESH_SUFFIXES)})")
     if str(path).lower().endswith(".obj"):
         _check_obj_text(path)
+        plain = _read_plain_obj(path)
+        if plain is not None:
+            v, f = plain
+            _validate(path, v, f)
+            v, f = weld(v, f)
+            return v, f, np.zeros(len(f), np.int64), [Material()]
     try:
         loaded = trimesh.load(path, process=False, force="scene")
     except Exception as exc:  # trimesh raises many types for corrupt files
