@@ -384,8 +384,6 @@ def read_mesh_file(path):
         Index into ``materials``.
     materials : list of Material
     """
-    import trimesh
-
     if not os.path.exists(path):
         raise SceneError(f"{path}: no such file")
     if os.path.isdir(path):
@@ -400,6 +398,8 @@ def read_mesh_file(path):
             _validate(path, v, f)
             v, f = weld(v, f)
             return v, f, np.zeros(len(f), np.int64), [Material()]
+    import trimesh  # only here: importing it costs most of a second
+
     try:
         loaded = trimesh.load(path, process=False, force="scene")
     except Exception as exc:  # trimesh raises many types for corrupt files
