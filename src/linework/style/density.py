@@ -1,16 +1,15 @@
-"""Causal density: how much of the picture the strokes drawn so far cover, near a point.
+"""Causal density: how much ink the strokes drawn so far put near a point.
 
 Grabli et al. (2004, §4.2) call *causal* the density of the drawing being made, as opposed to
 the *a priori* density of the view map: a style module can omit a line where earlier lines
-already darken the picture. :class:`CausalDensity` keeps a coverage image of the committed
-strokes (antialiased with skia, each visible run of a stroke drawn as a polyline of its
-thickness; coverage is the alpha channel, so a half-transparent stroke covers half) and
-answers Gaussian-weighted mean coverage around points.
+already darken the picture. :class:`CausalDensity` draws the strokes with the mark renderer
+itself (:func:`linework.marks.raster.draw_drawing`, on its inverted page), so what is counted
+is what is drawn: width, caps, medium, texture, colour and alpha. Coverage is the ink at each
+pixel in [0, 1]; queries answer its Gaussian-weighted mean around points.
 
-What counts: :class:`~linework.style.context.StyleContext` commits each style module's
-strokes when the module ends (``end_layer``), so, as in Freestyle, a module sees the strokes
-of the modules before it and not its own. :meth:`CausalDensity.add` draws one stroke at once,
-for a renderer that wants a module's earlier strokes counted too.
+What counts: the drawing so far. :class:`~linework.style.context.StyleContext` adds each
+stroke as ``Operators.create`` finishes it (``stroke_made``), so later strokes of the same
+module see it, and commits the rest of a module's strokes when the module ends.
 """
 
 from __future__ import annotations
@@ -54,7 +53,8 @@ class CausalDensity:
 
         if self._surface is None:
             self._surface = skia.Surface(self.width, self.height)
-            self._surface.getCanvas().clear(skia.ColorTRANSPARENT)
+            # the mark renderer's inverted page: black is no ink, white is full ink
+            self._surface.getCanvas().clear(skia.ColorBLACK)
         return self._surface.getCanvas()
 
     def add(self, stroke):
@@ -73,54 +73,25 @@ class CausalDensity:
         self._blurred.clear()
 
     def _draw(self, stroke):
-        import skia
+        """Draw a stroke with the mark renderer itself, so what is counted is what is drawn
+        (its width, caps, medium, texture and colour: a light mark counts for little)."""
+        from linework.marks.drawing import Drawing, DrawingLayer, stroke_to_drawing
+        from linework.marks.raster import draw_drawing
 
-        points = np.asarray(stroke.points, float)
-        n = len(points)
-        if n == 0:
+        if len(stroke) == 0:
             return
-        canvas = self._canvas()
-        visible = np.asarray(stroke.visible_array, bool)
-        width = np.asarray(stroke.thickness_array, float).sum(axis=1)
-        alpha = np.clip(np.asarray(stroke.alpha_array, float), 0.0, 1.0)
-        # skia's rows go down; Freestyle's y goes up
-        x = points[:, 0]
-        y = self.height - points[:, 1]
-        for lo, hi in _visible_runs(visible):
-            if hi - lo < 2:
-                continue  # a lone visible sample draws nothing, as in the renderers
-            w, a = width[lo:hi], alpha[lo:hi]
-            if np.ptp(w) <= 0.25:
-                # one path of the run's mean width
-                pieces = [(lo, hi, float(w.mean()), float(a.mean()))]
-            else:
-                # a varying width: each segment with the mean of its two ends
-                pieces = [
-                    (k, k + 2, 0.5 * (width[k] + width[k + 1]), 0.5 * (alpha[k] + alpha[k + 1]))
-                    for k in range(lo, hi - 1)
-                ]
-            for p, q, wd, al in pieces:
-                if wd <= 0 or al <= 0:
-                    continue
-                paint = skia.Paint(
-                    AntiAlias=True,
-                    Style=skia.Paint.kStroke_Style,
-                    StrokeWidth=wd,
-                    StrokeCap=skia.Paint.kRound_Cap,
-                    StrokeJoin=skia.Paint.kRound_Join,
-                    Color=skia.Color(0, 0, 0, int(round(al * 255))),
-                )
-                path = skia.Path()
-                path.moveTo(x[p], y[p])
-                for k in range(p + 1, q):
-                    path.lineTo(x[k], y[k])
-                canvas.drawPath(path, paint)
+        mark = stroke if hasattr(stroke, "points") and not hasattr(stroke, "_arr") else None
+        if mark is None:
+            mark = stroke_to_drawing(stroke, "causal density")
+        one = Drawing(self.width, self.height, [DrawingLayer("density", [mark])])
+        draw_drawing(self._canvas(), one, 1.0, inverted=True)
 
     @property
     def coverage(self):
         if self._stale and self._surface is not None:
             rgba = self._surface.makeImageSnapshot().toarray()
-            self._coverage = rgba[::-1, :, 3].astype(np.float64) / 255.0
+            # ink on the inverted page: the mean of the colour channels
+            self._coverage = rgba[::-1, :, :3].mean(axis=2) / 255.0
             self._stale = False
         return self._coverage
 
@@ -142,7 +113,7 @@ class CausalDensity:
             # skia's rows go down: Freestyle rows [cy0, cy1) are skia rows [h - cy1, h - cy0)
             rect = skia.IRect.MakeLTRB(cx0, h - cy1, cx1, h - cy0)
             part = self._surface.makeImageSnapshot(rect).toarray()
-            block = part[::-1, :, 3].astype(np.float64) / 255.0
+            block = part[::-1, :, :3].mean(axis=2) / 255.0
         else:
             block = self.coverage[cy0:cy1, cx0:cx1]
         out[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0] = block
@@ -213,10 +184,3 @@ class CausalDensity:
 
 def _gaussian(d, sigma):
     return np.exp(-0.5 * (d / sigma) ** 2)
-
-
-def _visible_runs(visible):
-    """(start, stop) index ranges of consecutive visible samples."""
-    v = np.r_[False, visible, False]
-    edges = np.flatnonzero(v[1:] != v[:-1])
-    return list(zip(edges[::2].tolist(), edges[1::2].tolist(), strict=True))
