@@ -591,3 +591,20 @@ def test_local_density_agrees_with_the_blurred_picture():
     whole = d.density(x, y, 2.0)
     assert np.allclose(local, whole, atol=0.02)
     assert local.max() > 0.2
+
+
+def test_causal_density_counts_what_the_renderer_draws():
+    from linework.style.density import CausalDensity
+
+    def density_of(color, medium=0):
+        d = CausalDensity(120, 90)
+        s = free_stroke([[10, 45], [110, 45]])
+        s.thickness_array[:] = 4.0
+        s.color_array[:] = color
+        s.medium_type = medium
+        d.add(s)
+        return d.density(60.0, 45.0, 1.0)
+
+    black, grey = density_of(0.0), density_of(0.75)
+    assert black > 0.8
+    assert grey == pytest.approx(0.25 * black, rel=0.15)  # a light mark puts little ink down
