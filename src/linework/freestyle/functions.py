@@ -242,7 +242,7 @@ class _Geom:
         return np.array([[o.projected_x, o.projected_y] for o in objs], float).reshape(-1, 2)
 
     def z(self, k):
-        """Projected depth (window z) of points ``k``, ndarray of shape (len(k),)."""
+        """Projected z (the camera z, as Freestyle) of points ``k``, ndarray of shape (len(k),)."""
         k = np.asarray(k, np.int64)
         if self.kind == "sv":
             return self.vm.sv_point2d[self.seq.ids[k], 2]
@@ -665,7 +665,7 @@ class GetProjectedYF0D(UnaryFunction0DDouble):
 
 
 class GetProjectedZF0D(UnaryFunction0DDouble):
-    """The projected depth (window z in [0, 1]) of the point."""
+    """The projected z of the point: the camera z (minus the depth), as Freestyle gives it."""
 
     __call__ = _call0d
     _box = staticmethod(float)
