@@ -273,14 +273,37 @@ def _shape_id(vm, shape_index):
 # --- 0D ------------------------------------------------------------------------------------
 
 
-class SVertex(Interface0D):
-    """A point of a feature line, in 3D and 2D."""
+class _ElementView:
+    """An element of the view map as (view map, index): equal when both are equal.
 
-    __slots__ = ("_vm", "_i")
+    ``_family`` is the class whose instances compare with each other (a TVertex equals the
+    ViewVertex of the same index); ``_tag`` keeps hashes of different families apart.
+    """
+
+    __slots__ = ()
+    _family = None
+    _tag = ""
 
     def __init__(self, vm=None, index=0):
         self._vm = vm
         self._i = int(index)
+
+    def __eq__(self, other):
+        return isinstance(other, self._family) and other._vm is self._vm and other._i == self._i
+
+    def __hash__(self):
+        return hash((id(self._vm), self._tag, self._i))
+
+    def __repr__(self):
+        return f"{type(self).__name__}({self._i})"
+
+
+class SVertex(_ElementView, Interface0D):
+    """A point of a feature line, in 3D and 2D."""
+
+    __slots__ = ("_vm", "_i")
+
+    _tag = "sv"
 
     def _p2(self):
         return self._vm.sv_point2d[self._i]
@@ -373,14 +396,12 @@ class SVertex(Interface0D):
         return int(self._vm.sv_shape[self._i])
 
 
-class ViewVertex(Interface0D):
+class ViewVertex(_ElementView, Interface0D):
     """A vertex of the view-map graph, where ViewEdges end."""
 
     __slots__ = ("_vm", "_i")
 
-    def __init__(self, vm=None, index=0):
-        self._vm = vm
-        self._i = int(index)
+    _tag = "vv"
 
     @staticmethod
     def make(vm, index):
@@ -393,15 +414,6 @@ class ViewVertex(Interface0D):
 
     def _p2(self):
         return self._vm.sv_point2d[self._sv()]
-
-    def __eq__(self, other):
-        return isinstance(other, ViewVertex) and other._vm is self._vm and other._i == self._i
-
-    def __hash__(self):
-        return hash((id(self._vm), "vv", self._i))
-
-    def __repr__(self):
-        return f"{type(self).__name__}({self._i})"
 
     @property
     def id(self):
@@ -500,27 +512,16 @@ class _SVertexSequence:
         return np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(p, axis=0), axis=1))]
 
 
-class FEdge(Interface1D):
+class FEdge(_ElementView, Interface1D):
     """A segment of feature line between two SVertices."""
 
     __slots__ = ("_vm", "_i")
 
-    def __init__(self, vm=None, index=0):
-        self._vm = vm
-        self._i = int(index)
+    _tag = "fe"
 
     @staticmethod
     def make(vm, index):
         return FEdgeSmooth(vm, index) if vm.fe_smooth[index] else FEdgeSharp(vm, index)
-
-    def __eq__(self, other):
-        return isinstance(other, FEdge) and other._vm is self._vm and other._i == self._i
-
-    def __hash__(self):
-        return hash((id(self._vm), "fe", self._i))
-
-    def __repr__(self):
-        return f"{type(self).__name__}({self._i})"
 
     def _vertex_sequence(self):
         return _SVertexSequence(self._vm, self._vm.fe_vertices[self._i])
@@ -617,23 +618,12 @@ class FEdgeSmooth(FEdge):
     face_mark = property(lambda self: False)
 
 
-class ViewEdge(Interface1D):
+class ViewEdge(_ElementView, Interface1D):
     """A maximal run of FEdges of one nature and one visibility between two ViewVertices."""
 
     __slots__ = ("_vm", "_i")
 
-    def __init__(self, vm=None, index=0):
-        self._vm = vm
-        self._i = int(index)
-
-    def __eq__(self, other):
-        return isinstance(other, ViewEdge) and other._vm is self._vm and other._i == self._i
-
-    def __hash__(self):
-        return hash((id(self._vm), "ve", self._i))
-
-    def __repr__(self):
-        return f"ViewEdge({self._i})"
+    _tag = "ve"
 
     def _fedges(self):
         vm = self._vm
@@ -752,20 +742,12 @@ class SShape:
     add_vertex = add_edge
 
 
-class ViewShape:
+class ViewShape(_ElementView):
     """The lines of one object."""
 
     __slots__ = ("_vm", "_i")
 
-    def __init__(self, vm=None, index=0):
-        self._vm = vm
-        self._i = int(index)
-
-    def __eq__(self, other):
-        return isinstance(other, ViewShape) and other._vm is self._vm and other._i == self._i
-
-    def __hash__(self):
-        return hash((id(self._vm), "vs", self._i))
+    _tag = "vs"
 
     def __repr__(self):
         return f"ViewShape({self.name!r})"
@@ -803,3 +785,8 @@ class ViewShape:
         raise AttributeError("view-map shapes are read-only")
 
     add_vertex = add_edge
+
+
+for _cls in (SVertex, ViewVertex, FEdge, ViewEdge, ViewShape):
+    _cls._family = _cls
+del _cls
