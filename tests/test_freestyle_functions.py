@@ -449,6 +449,7 @@ ARGS = {
     "pyViewMapGradientNormF0D": (1,),
     "pyDensityAnisotropyF0D": (0,),
     "LocalAverageDepthF1D": (5.0,),
+    "LocalDepthVarianceF1D": (5.0,),
     "DensityF1D": (2.0, IntegrationType.MEAN, 2.0),
     "GetCompleteViewMapDensityF1D": (1,),
     "GetDirectionalViewMapDensityF1D": (2, 0),
@@ -608,3 +609,28 @@ def test_causal_density_counts_what_the_renderer_draws():
     black, grey = density_of(0.0), density_of(0.75)
     assert black > 0.8
     assert grey == pytest.approx(0.25 * black, rel=0.15)  # a light mark puts little ink down
+
+
+def test_linework_statistics_variance_depth_variance_and_importance():
+    from linework.style.elements import ViewEdge
+
+    front = trimesh.creation.icosphere(subdivisions=3, radius=1.0)
+    back = trimesh.creation.icosphere(subdivisions=3, radius=1.5)
+    back.apply_translation([1.2, 0, -4.0])
+    scene = make_scene(
+        [inline(front, "front", importance=0.25), inline(back, "back")],
+        eye=(0, 0, 8), up=(0, 1, 0), smooth=True, width=400, height=300,
+    )  # fmt: skip
+    vm = build_viewmap(scene)
+    with using_context(StyleContext(vm)):
+        for i in range(vm.n_viewedges):
+            ve = ViewEdge(vm, i)
+            expected = 0.25 if vm.ve_shape[i] == 0 else 1.0
+            assert F.ObjectImportanceF1D()(ve) == pytest.approx(expected)
+        # the variance among a line's values: 0 for a constant, > 0 for a varying one
+        ve = ViewEdge(vm, int(np.argmax(vm.viewedge_length2d())))
+        assert F.ObjectImportanceF1D(IntegrationType.VARIANCE)(ve) == pytest.approx(0.0)
+        assert F.GetProjectedXF1D(IntegrationType.VARIANCE)(ve) > 1.0
+        # depth varies across a silhouette, and the local variance sees it
+        sil = ViewEdge(vm, int(np.nonzero(vm.ve_shape == 0)[0][0]))
+        assert F.LocalDepthVarianceF1D(6.0)(sil) > 0.0

@@ -373,6 +373,9 @@ def _reduce(values, kind, unsigned):
         return values[0]
     if kind == IntegrationType.LAST:
         return values[-1]
+    if kind == IntegrationType.VARIANCE:
+        v = np.linalg.norm(values, axis=1) if values.ndim == 2 else values
+        return float(np.var(v))
     if values.ndim == 2:
         if kind == IntegrationType.MEAN:
             return values.mean(axis=0)
@@ -412,7 +415,8 @@ def integrate(func, it, it_end=None, integration_type=IntegrationType.MEAN):
     it_end : Interface0DIterator, optional
         The end (past the last point); the element's end when None.
     integration_type : IntegrationType
-        MEAN (default), MIN, MAX, FIRST or LAST.
+        MEAN (default), MIN, MAX, FIRST, LAST, or VARIANCE (linework's addition: the
+        population variance of the values; of their lengths' for vectors).
 
     Returns
     -------
@@ -427,7 +431,7 @@ def integrate(func, it, it_end=None, integration_type=IntegrationType.MEAN):
         kind = int(integration_type)
     except (TypeError, ValueError):
         raise StyleError(f"integrate: not an IntegrationType: {integration_type!r}") from None
-    if kind not in range(5):
+    if kind not in range(6):
         raise StyleError(f"integrate: not an IntegrationType: {integration_type!r}")
     unsigned = isinstance(func, UnaryFunction0DUnsigned)
     start = max(it._k, 0)
@@ -453,7 +457,7 @@ def integrate(func, it, it_end=None, integration_type=IntegrationType.MEAN):
     out = _reduce(values, kind, unsigned)
     if isinstance(out, np.ndarray) and out.ndim == 1:
         return _as_vector(out)
-    if unsigned:
+    if unsigned and kind != IntegrationType.VARIANCE:
         return int(out)
     return float(out)
 
@@ -1379,6 +1383,67 @@ class GetOccludeeF1D(UnaryFunction1DVectorViewShape):
         return [ViewShape(vm, int(s)) for s in occ[occ >= 0]]
 
 
+class LocalDepthVarianceF0D(UnaryFunction0DDouble):
+    """The variance of the view depth around the point (linework's addition, §2.6): the
+    depth buffer's variance in a Gaussian window of standard deviation ``mask_size / 2``
+    pixels, background excluded. Large where surfaces at different depths meet.
+
+    Parameters
+    ----------
+    mask_size : float
+    """
+
+    __call__ = _call0d
+    _box = staticmethod(float)
+
+    def __init__(self, mask_size=5.0):
+        self._mask = LocalAverageDepthF0D(mask_size)._mask
+
+    def _values(self, g, k):
+        vm = _viewmap_of(g)
+        xy = g.xy(k)
+        try:
+            return vm.maps.depth_variance(xy[:, 0], xy[:, 1], self._mask / 2.0)
+        except LineworkError as exc:
+            raise StyleError(f"{self.name}: {exc}") from None
+
+
+class LocalDepthVarianceF1D(UnaryFunction1DDouble):
+    """:class:`LocalDepthVarianceF0D` integrated over the vertices.
+
+    Parameters
+    ----------
+    sigma : float
+    integration_type : IntegrationType
+    """
+
+    def __init__(self, sigma, integration_type=IntegrationType.MEAN):
+        super().__init__(integration_type)
+        self._func = LocalDepthVarianceF0D(sigma)
+
+    def __call__(self, inter):
+        return _over_vertices(self._func, inter, self.integration_type, self.name)
+
+
+class ObjectImportanceF0D(UnaryFunction0DDouble):
+    """The importance the scene file gives the point's object (linework's addition: the
+    paper's §2.1 keeps style apart from content, and this is content's say; 1 by default)."""
+
+    def __call__(self, it):
+        g, ve1, _ = _point_context(self, it)
+        if ve1 < 0 or g.vm is None:
+            return 1.0
+        return float(g.vm.scene.objects[int(g.vm.ve_shape[ve1])].importance)
+
+
+class ObjectImportanceF1D(UnaryFunction1DDouble):
+    """:class:`ObjectImportanceF0D` integrated over the vertices (MEAN: a line between two
+    objects takes the mean of their importances)."""
+
+    def __call__(self, inter):
+        return _over_vertices(ObjectImportanceF0D(), inter, self.integration_type, self.name)
+
+
 class LocalAverageDepthF1D(UnaryFunction1DDouble):
     """:class:`LocalAverageDepthF0D` (window ``sigma``) integrated over the vertices.
 
@@ -1614,7 +1679,11 @@ __all__ = [
     "GetShapeF0D", "GetShapeF1D", "GetSteerableViewMapDensityF1D", "GetViewMapGradientNormF0D",
     "GetViewMapGradientNormF1D", "GetXF0D", "GetXF1D", "GetYF0D", "GetYF1D", "GetZF0D",
     "GetZF1D", "IncrementChainingTimeStampF1D", "IntegrationType", "LocalAverageDepthF0D",
-    "LocalAverageDepthF1D", "MaterialF0D", "Nature", "Normal2DF0D", "Normal2DF1D",
+    "LocalAverageDepthF1D",
+    "LocalDepthVarianceF0D",
+    "LocalDepthVarianceF1D",
+    "ObjectImportanceF0D",
+    "ObjectImportanceF1D", "MaterialF0D", "Nature", "Normal2DF0D", "Normal2DF1D",
     "Orientation2DF1D", "Orientation3DF1D", "QuantitativeInvisibilityF0D",
     "QuantitativeInvisibilityF1D", "ReadCompleteViewMapPixelF0D", "ReadMapPixelF0D",
     "ReadSteerableViewMapPixelF0D", "ShapeIdF0D", "TimeStampF1D", "UnaryFunction0DDouble",

@@ -57,6 +57,9 @@ IntegrationType.MIN = IntegrationType(1)
 IntegrationType.MAX = IntegrationType(2)
 IntegrationType.FIRST = IntegrationType(3)
 IntegrationType.LAST = IntegrationType(4)
+# linework's addition (§2.6 of the paper names it among the statistics): how much the values
+# vary along the element, their (population) variance
+IntegrationType.VARIANCE = IntegrationType(5)
 
 
 class _Rule:
