@@ -180,6 +180,11 @@ def _render(args):
     _check_output(args.output, (".svg", ".json", ".png", ".pdf"))
     if not args.scale > 0 or args.scale != args.scale or args.scale == float("inf"):
         raise RenderError(f"--scale must be a positive number, not {args.scale}")
+    from linework.skeletal.document import is_document, render_document_file
+
+    if is_document(args.scene):  # a skeletal-stroke document: its "definitions" key tells
+        print(render_document_file(args.scene, args.output, scale=args.scale))
+        return 0
     if args.paper is not None:  # an unknown or unreadable paper fails before the work
         from linework.marks.textures import load_paper
 

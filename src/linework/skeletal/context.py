@@ -1,0 +1,468 @@
+"""A PostScript-like drawing context for skeletal strokes (Hsu & Lee 1994, §6).
+
+::
+
+    ctx = DrawingContext(400, 300)
+    ctx.setstroke("rope")                       # a starter name or a StrokeDefinition
+    ctx.newpath(); ctx.moveto(20, 150); ctx.curveto(120, 20, 280, 280, 380, 150)
+    ctx.setstrokewidth(24)
+    ctx.stroke()                                # the rope, deformed along the path
+    shapes = ctx.showpage()                     # the page's filled shapes
+    write_page(shapes, "out.png", 400, 300)
+
+As in PostScript, ``stroke`` and ``fill`` each consume the current path, and stroking and
+filling are kept apart: ``fill`` fills the area the path itself encloses (§5.1), ``stroke``
+applies the current definition along it. ``gsave``/``grestore`` keep a path for both.
+
+Coordinates are those of the page: SVG's, y down. A page is a list of
+:class:`~linework.skeletal.apply.DeformedItem` (filled polylines, and cosmetic centre lines
+with a constant width); :func:`page_to_svg`, :func:`page_to_png` and :func:`page_to_pdf`
+turn it into a file's text or bytes, and :func:`write_page` writes it whole or not at all.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from linework.errors import DocumentError, RenderError
+from linework.skeletal.apply import DeformedItem, apply_stroke
+from linework.skeletal.definition import StrokeDefinition
+from linework.skeletal.deform import JOINTS
+from linework.skeletal.path import Path
+
+
+def _hex(rgb):
+    # half up, not Python's round-half-even: 0.3 -> 76.5 -> 77, as a colour picker shows it
+    r, g, b = (math.floor(255 * min(max(float(c), 0.0), 1.0) + 0.5) for c in rgb)
+    return f"#{r:02x}{g:02x}{b:02x}"
+
+
+@dataclass
+class _State:
+    """The graphics state that ``gsave`` saves."""
+
+    definition: StrokeDefinition | None = None
+    width: object = None  # None: the definition's reference thickness
+    shear: object = 0.0  # radians (setshear takes degrees, as PostScript's angles)
+    twist: object = 0.0
+    color: tuple | None = None  # None: the definition's own colours (fill: black)
+    joint: str = "mitre"
+    miter_limit: float = 4.0
+    reverse: bool = False
+    tolerance: float = 0.1
+    subpaths: list = field(default_factory=list)  # [(pieces, closed)]
+    current: list | None = None  # pieces of the open sub-path
+    start: np.ndarray | None = None
+    point: np.ndarray | None = None
+
+
+class DrawingContext:
+    """A page and a graphics state, with PostScript's path and painting operators.
+
+    Parameters
+    ----------
+    width, height : float
+        Page size in pixels.
+    definitions : dict, optional
+        Name → :class:`StrokeDefinition` looked up by :meth:`setstroke` before the starter
+        library.
+    """
+
+    def __init__(self, width=400, height=300, definitions=None):
+        self.width = float(width)
+        self.height = float(height)
+        self.definitions = dict(definitions or {})
+        self._g = _State()
+        self._stack = []
+        self._page = []
+
+    # -- graphics state ------------------------------------------------------------------
+
+    def setstroke(self, name_or_definition):
+        """Select the skeletal stroke that :meth:`stroke` applies (§6: ``/name setstroke``)."""
+        if isinstance(name_or_definition, StrokeDefinition):
+            self._g.definition = name_or_definition
+            return
+        name = str(name_or_definition)
+        if name in self.definitions:
+            self._g.definition = self.definitions[name]
+            return
+        from linework.skeletal.starter import starter_definition
+
+        self._g.definition = starter_definition(name)
+
+    def setstrokewidth(self, width):
+        """Stroke width: a number, ``(u, w)`` knots along the stroke, or a callable of u."""
+        if np.isscalar(width) and not (float(width) > 0 and math.isfinite(float(width))):
+            raise DocumentError(f"stroke width must be a positive number, got {width!r}")
+        self._g.width = width
+
+    def setshear(self, degrees):
+        """Shear angle in degrees (ribs lean from the normal); a number or ``(u, deg)`` knots."""
+        if np.isscalar(degrees):
+            if not abs(float(degrees)) < 90:
+                raise DocumentError(f"shear must lie strictly between -90 and 90 degrees, "
+                                    f"got {degrees!r}")
+            self._g.shear = math.radians(float(degrees))
+        else:
+            k = np.asarray(degrees, dtype=np.float64)
+            if k.ndim != 2 or k.shape[1] != 2 or not np.all(np.abs(k[:, 1]) < 90):
+                raise DocumentError("shear knots must be (u, degrees) pairs within ±90")
+            self._g.shear = np.column_stack([k[:, 0], np.radians(k[:, 1])]).tolist()
+
+    def settwist(self, degrees):
+        """Twist angle in degrees (the ribbon turns over: width times its cosine)."""
+        self._g.twist = math.radians(float(degrees))
+
+    def setrgbcolor(self, r, g, b):
+        """Colour of fills, and of strokes (overriding the picture's colours)."""
+        for c in (r, g, b):
+            if not 0.0 <= float(c) <= 1.0:
+                raise DocumentError(f"colour components must lie in [0, 1], got {(r, g, b)}")
+        self._g.color = (float(r), float(g), float(b))
+
+    def setlinejoin(self, joint, miter_limit=None):
+        """``"mitre"``, ``"bevel"`` or ``"round"`` (``"miter"`` is accepted too)."""
+        joint = "mitre" if joint == "miter" else joint
+        if joint not in JOINTS:
+            raise DocumentError(f"unknown joint {joint!r} (expected mitre, bevel or round)")
+        self._g.joint = joint
+        if miter_limit is not None:
+            self._g.miter_limit = float(miter_limit)
+
+    def setreverse(self, reverse=True):
+        """Apply strokes from the path's end to its start."""
+        self._g.reverse = bool(reverse)
+
+    def settolerance(self, tolerance):
+        """Largest distance between the output polylines and the exact shapes (pixels)."""
+        if not float(tolerance) > 0:
+            raise DocumentError(f"tolerance must be positive, got {tolerance!r}")
+        self._g.tolerance = float(tolerance)
+
+    def gsave(self):
+        """Push a copy of the graphics state (the current path included)."""
+        self._stack.append(copy.deepcopy(self._g))
+
+    def grestore(self):
+        """Pop the graphics state saved by the matching :meth:`gsave`."""
+        if not self._stack:
+            raise DocumentError("grestore without a matching gsave")
+        self._g = self._stack.pop()
+
+    # -- path construction -----------------------------------------------------------------
+
+    def newpath(self):
+        """Discard the current path."""
+        self._g.subpaths, self._g.current = [], None
+        self._g.start = self._g.point = None
+
+    def moveto(self, x, y):
+        """Start a new sub-path at (x, y)."""
+        self._end_subpath(closed=False)
+        self._g.start = self._g.point = np.array([float(x), float(y)])
+        self._g.current = []
+
+    def lineto(self, x, y):
+        """A straight piece from the current point."""
+        p = self._need_point("lineto")
+        q = np.array([float(x), float(y)])
+        self._g.current.append(("line", p, q))
+        self._g.point = q
+
+    def curveto(self, x1, y1, x2, y2, x3, y3):
+        """A cubic Bézier piece from the current point."""
+        p = self._need_point("curveto")
+        c = [np.array([float(a), float(b)]) for a, b in ((x1, y1), (x2, y2), (x3, y3))]
+        self._g.current.append(("cubic", p, *c))
+        self._g.point = c[2]
+
+    def arc(self, cx, cy, r, angle1, angle2):
+        """A counter-clockwise (in the page's y-down view: increasing angle) circular arc, in
+        degrees, joined to the current point by a line as PostScript's ``arc``."""
+        a0, a1 = math.radians(angle1), math.radians(angle2)
+        while a1 < a0:
+            a1 += 2 * math.pi
+        start = np.array([cx + r * math.cos(a0), cy + r * math.sin(a0)])
+        if self._g.point is None:
+            self.moveto(*start)
+        elif not np.array_equal(self._g.point, start):
+            self.lineto(*start)
+        self._g.current.append(("arc", np.array([cx, cy], float), float(r), float(r), 0.0,
+                                a0, a1 - a0))
+        self._g.point = np.array([cx + r * math.cos(a1), cy + r * math.sin(a1)])
+
+    def appendpath(self, path):
+        """Add a :class:`Path` (or SVG path data for one sub-path) as a sub-path."""
+        if isinstance(path, str):
+            from linework.skeletal.path import parse_path
+
+            path = parse_path(path)
+        self._end_subpath(closed=False)
+        self._g.subpaths.append((path, path.closed))
+        self._g.point = self._g.start = None
+
+    def closepath(self):
+        """Close the current sub-path with a joint where it started."""
+        if self._g.current is None:
+            return
+        self._end_subpath(closed=True)
+        # PostScript: the current point is the closed sub-path's start, a new one begins there
+        self._g.point = self._g.start
+
+    def _need_point(self, op):
+        if self._g.point is None:
+            raise DocumentError(f"{op}: no current point (moveto first)")
+        if self._g.current is None:  # drawing on after closepath starts a new sub-path there
+            self._g.current = []
+            self._g.start = self._g.point
+        return self._g.point
+
+    def _end_subpath(self, closed):
+        cur = self._g.current
+        if cur:
+            if closed and not np.array_equal(self._g.point, self._g.start):
+                cur.append(("line", self._g.point, self._g.start))
+            self._g.subpaths.append((cur, closed))
+        self._g.current = None
+
+    def _take_path(self, op):
+        """The current path's sub-paths as :class:`Path` objects; the path is consumed."""
+        self._end_subpath(closed=False)
+        subs = self._g.subpaths
+        self.newpath()
+        paths = []
+        for pieces, closed in subs:
+            paths.append(pieces if isinstance(pieces, Path)
+                         else Path.from_pieces(pieces, closed=closed))
+        if not paths:
+            raise DocumentError(f"{op}: the current path is empty")
+        return paths
+
+    # -- painting ------------------------------------------------------------------------------
+
+    def stroke(self):
+        """Apply the current definition along each sub-path of the current path (§4.1).
+
+        The deformed picture's filled shapes are added to the page; the current colour, if
+        one was set, overrides the picture's colours (the definition is left untouched).
+        """
+        g = self._g
+        if g.definition is None:
+            raise DocumentError("stroke: no skeletal stroke selected (setstroke first)")
+        color = None if g.color is None else _hex(g.color)
+        for path in self._take_path("stroke"):
+            self._page.extend(apply_stroke(
+                g.definition, path, width=g.width, shear=g.shear, twist=g.twist,
+                reverse=g.reverse, joint=g.joint, miter_limit=g.miter_limit,
+                tolerance=g.tolerance, fill=color, stroke=color))
+
+    def fill(self, rule="nonzero"):
+        """Fill the area the current path encloses, in the current colour (black by default).
+
+        Open sub-paths are closed implicitly, as PostScript does; the skeletal stroke plays no
+        part (§5.1: stroking and filling are kept apart).
+        """
+        if rule not in ("nonzero", "evenodd"):
+            raise DocumentError(f"unknown fill rule {rule!r} (expected nonzero or evenodd)")
+        paths = self._take_path("fill")
+        polys = [flatten_path(p, self._g.tolerance) for p in paths]
+        color = _hex(self._g.color or (0.0, 0.0, 0.0))
+        self._page.append(DeformedItem(polys, [True] * len(polys), fill=color, stroke=None,
+                                       fill_rule=rule, stroke_width=0.0, opacity=1.0))
+
+    def eofill(self):
+        """:meth:`fill` with the even-odd rule."""
+        self.fill("evenodd")
+
+    def showpage(self):
+        """The page's shapes, in painting order; the page starts empty again."""
+        page, self._page = self._page, []
+        return page
+
+
+def flatten_path(path, tolerance=0.1):
+    """A polygon through a :class:`Path`, within ``tolerance`` of it.
+
+    Lines keep their end points exactly (a square gives its four corners); curved pieces are
+    sampled evenly in their parameter, densely enough that a chord's sagitta ``l^2 k / 8``
+    stays within the tolerance at the piece's largest curvature.
+
+    Returns
+    -------
+    ndarray of shape (N, 2)
+        A closed path does not repeat its first point.
+    """
+    from linework.skeletal.path import LINE
+
+    verts = path.vertices()
+    out = []
+    for k, kind in enumerate(path.kinds):
+        out.append(verts[k:k + 1])
+        if kind == LINE:
+            continue
+        s0, ln = path.piece_start[k], path.piece_length[k]
+        kappa = float(np.max(np.abs(path.curvature(s0 + ln * np.linspace(0, 1, 65)))))
+        # the parameter is not arc length: oversample twice to cover uneven speed
+        n = max(8, 2 * math.ceil(ln / math.sqrt(8 * tolerance / max(kappa, 1e-12))))
+        t = np.linspace(0.0, 1.0, n + 1)[1:-1]
+        out.append(path.evaluate(np.full(len(t), k), t)[0])
+    if not path.closed:
+        out.append(verts[-1:])
+    return np.vstack(out)
+
+
+# -- page output ------------------------------------------------------------------------------
+
+
+def _polys_d(item, digits=3):
+    out = []
+    for pl, closed in zip(item.polylines, item.closed, strict=True):
+        if len(pl) == 0:
+            continue
+        body = " ".join(f"{x:.{digits}f},{y:.{digits}f}" for x, y in pl)
+        out.append(f"M{body}" + (" Z" if closed else ""))
+    return " ".join(out)
+
+
+def page_to_svg(shapes, width, height, background=None, labels=()):
+    """SVG text of a page (filled paths; cosmetic strokes as stroked centre lines).
+
+    Parameters
+    ----------
+    shapes : list of DeformedItem
+    width, height : float
+    background : str, optional
+        A CSS colour painted under everything.
+    labels : iterable of (x, y, text, size)
+        Captions (the example figures use them).
+    """
+    from xml.sax.saxutils import escape
+
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}" '
+           f'height="{_fmt(height)}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">']
+    if background:
+        out.append(f'<rect width="100%" height="100%" fill="{escape(background)}"/>')
+    for it in shapes:
+        d = _polys_d(it)
+        if not d:
+            continue
+        op = "" if it.opacity >= 1 else f' opacity="{it.opacity:.4g}"'
+        if it.fill:
+            out.append(f'<path d="{d}" fill="{it.fill}" fill-rule="{it.fill_rule}"{op}/>')
+        elif it.stroke:
+            out.append(f'<path d="{d}" fill="none" stroke="{it.stroke}" '
+                       f'stroke-width="{it.stroke_width:.4g}"{op}/>')
+    for x, y, text, size in labels:
+        out.append(f'<text x="{_fmt(x)}" y="{_fmt(y)}" font-family="sans-serif" '
+                   f'font-size="{_fmt(size)}" fill="#333333">{escape(str(text))}</text>')
+    out.append("</svg>\n")
+    return "\n".join(out)
+
+
+def _fmt(x):
+    return f"{float(x):.6g}"
+
+
+def _draw_page(canvas, shapes, labels=()):
+    """Paint a page on a skia canvas (shared by the PNG and PDF writers)."""
+    import skia
+
+    paint = skia.Paint(AntiAlias=True)
+    for it in shapes:
+        color = it.fill or it.stroke
+        if color is None:
+            continue
+        path = skia.Path()
+        for pl, closed in zip(it.polylines, it.closed, strict=True):
+            if len(pl):
+                path.addPoly([skia.Point(float(x), float(y)) for x, y in pl], bool(closed))
+        c = skia.Color4f(int(color[1:3], 16) / 255, int(color[3:5], 16) / 255,
+                         int(color[5:7], 16) / 255, float(it.opacity))
+        paint.setColor4f(c)
+        if it.fill:
+            paint.setStyle(skia.Paint.kFill_Style)
+            path.setFillType(skia.PathFillType.kEvenOdd if it.fill_rule == "evenodd"
+                             else skia.PathFillType.kWinding)
+        else:
+            paint.setStyle(skia.Paint.kStroke_Style)
+            paint.setStrokeWidth(float(it.stroke_width))
+        canvas.drawPath(path, paint)
+    if labels:
+        text_paint = skia.Paint(AntiAlias=True, Color=skia.Color(0x33, 0x33, 0x33))
+        # a named family: skia's "default font" (Font(None)) is deprecated and warns
+        face = skia.Typeface.MakeFromName("sans-serif", skia.FontStyle())
+        for x, y, text, size in labels:
+            canvas.drawString(str(text), float(x), float(y), skia.Font(face, float(size)),
+                              text_paint)
+
+
+def _background(background):
+    import skia
+
+    if background is None:
+        return skia.ColorWHITE
+    b = background.lstrip("#")
+    if len(b) != 6:
+        raise RenderError(f"background must be #rrggbb, got {background!r}")
+    return skia.Color(int(b[0:2], 16), int(b[2:4], 16), int(b[4:6], 16))
+
+
+def page_to_png(shapes, width, height, scale=1.0, background=None, labels=()):
+    """PNG bytes of a page (8-bit RGB on white, or on ``background``)."""
+    import skia
+
+    from linework.marks.raster import encode_png
+
+    w, h = max(1, round(width * scale)), max(1, round(height * scale))
+    surface = skia.Surface(w, h)
+    canvas = surface.getCanvas()
+    canvas.clear(_background(background))
+    canvas.scale(scale, scale)
+    _draw_page(canvas, shapes, labels)
+    rgba = surface.makeImageSnapshot().toarray(colorType=skia.ColorType.kRGBA_8888_ColorType)
+    return encode_png(np.ascontiguousarray(rgba[..., :3]))
+
+
+def page_to_pdf(shapes, width, height, scale=1.0, background=None):
+    """PDF bytes of a page (one page, vector), through skia's PDF back end."""
+    import skia
+
+    stream = skia.DynamicMemoryWStream()
+    doc = skia.PDF.MakeDocument(stream, Creator="linework")
+    canvas = doc.beginPage(width * scale, height * scale)
+    canvas.drawColor(_background(background))
+    canvas.scale(scale, scale)
+    _draw_page(canvas, shapes)
+    doc.endPage()
+    doc.close()
+    return stream.detachAsData().bytes()
+
+
+def page_bytes(shapes, filename, width, height, scale=1.0, background=None, labels=()):
+    """The text or bytes of ``filename``'s format (.svg, .png or .pdf) for a page."""
+    suffix = os.path.splitext(str(filename))[1].lower()
+    if suffix == ".svg":
+        return page_to_svg(shapes, width, height, background, labels)
+    if suffix == ".png":
+        return page_to_png(shapes, width, height, scale, background, labels)
+    if suffix == ".pdf":
+        return page_to_pdf(shapes, width, height, scale, background)
+    raise RenderError(f"{filename}: a skeletal page is written as .svg, .png or .pdf")
+
+
+def write_page(shapes, filename, width, height, scale=1.0, background=None, labels=()):
+    """Write a page whole or not at all (:func:`linework.atomic.write_atomic`)."""
+    from linework.atomic import write_atomic
+
+    write_atomic(str(filename), page_bytes(shapes, filename, width, height, scale, background,
+                                           labels))
+
+
+__all__ = ["DrawingContext", "flatten_path", "page_bytes", "page_to_pdf", "page_to_png",
+           "page_to_svg", "write_page"]

@@ -1,0 +1,344 @@
+"""A starter library of stroke definitions, drawn by our own code and usable by name.
+
+Every picture is built here from numpy outlines and SVG path data, in definition coordinates:
+the backbone runs from (0, 0) to (L, 0) and the reference band is ``|y| <= T/2``. No picture
+reaches past the backbone's ends (``0 <= x <= L``), so a stroke starts and ends where its path
+does. Pictures meant to be read upright (the fish, the head) put their top on the −y side:
+in a document's y-down coordinates that side is visually above a path drawn left to right.
+
+``starter_definition(name)`` builds a fresh :class:`StrokeDefinition`; ``STARTER_NAMES`` lists
+the names. The head is a plain picture for now (its eyes stretch with the flesh): second-order
+anchoring (Fig 7) is a later increment. The plant records, in ``meta["branches"]``, where
+copies of itself would grow, for the recursive strokes of a later increment.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from linework.errors import DocumentError
+from linework.skeletal.definition import PictureItem, StrokeDefinition, _subpaths_from_d
+
+_N = 48  # outline samples along a profile: smooth at tolerance 0.1 on strokes a few 100 px long
+
+
+# -- path-data helpers --------------------------------------------------------------------
+
+
+def _num(x):
+    return f"{float(x):.6g}"
+
+
+def _poly_d(points, closed=True):
+    """SVG path data of a polygon (or an open polyline)."""
+    pts = np.asarray(points, dtype=np.float64)
+    body = " L".join(f"{_num(x)},{_num(y)}" for x, y in pts)
+    return f"M{body}" + (" Z" if closed else "")
+
+
+def _band_d(x, left, right):
+    """Closed outline between a left edge ``y = left(x)`` and a right edge ``y = -right(x)``."""
+    top = np.column_stack([x, left])
+    bottom = np.column_stack([x[::-1], -np.asarray(right)[::-1]])
+    return _poly_d(np.vstack([top, bottom]))
+
+
+def _ellipse_d(cx, cy, rx, ry=None):
+    """A closed ellipse as two SVG arcs (turned into cubics by the path reader)."""
+    ry = rx if ry is None else ry
+    return (f"M{_num(cx + rx)},{_num(cy)} A{_num(rx)},{_num(ry)} 0 1,1 {_num(cx - rx)},"
+            f"{_num(cy)} A{_num(rx)},{_num(ry)} 0 1,1 {_num(cx + rx)},{_num(cy)} Z")
+
+
+def _lens_d(p0, p1, half_width, n=16):
+    """A pointed lens (a leaf, a gouge) from ``p0`` to ``p1``, ``half_width`` at its middle."""
+    p0, p1 = np.asarray(p0, float), np.asarray(p1, float)
+    axis = p1 - p0
+    normal = np.array([-axis[1], axis[0]]) / np.linalg.norm(axis)
+    t = np.linspace(0.0, 1.0, n)
+    h = half_width * np.sin(np.pi * t)
+    up = p0 + t[:, None] * axis + h[:, None] * normal
+    down = p0 + t[::-1, None] * axis - h[::-1, None] * normal
+    return _poly_d(np.vstack([up, down[1:-1]]))
+
+
+def _item(d, fill, rule="nonzero", opacity=1.0):
+    return PictureItem(_subpaths_from_d(d), fill=fill, fill_rule=rule, opacity=opacity)
+
+
+def _smooth_noise(rng, n, knots=9, amplitude=1.0):
+    """Smooth random wobble on ``n`` samples: random knots, cosine-interpolated."""
+    k = rng.uniform(-amplitude, amplitude, knots)
+    x = np.linspace(0.0, knots - 1.0, n)
+    i = np.minimum(x.astype(int), knots - 2)
+    f = 0.5 - 0.5 * np.cos(np.pi * (x - i))
+    return k[i] * (1 - f) + k[i + 1] * f
+
+
+# -- the definitions ------------------------------------------------------------------------
+
+
+def _round_brush():
+    # a round brush lands as a blob and lifts off to a point
+    L, T = 100.0, 20.0
+    x = np.linspace(0.0, L, _N * 2)
+    r = T / 2
+    h = np.where(x < r, np.sqrt(np.clip(r * r - (r - x) ** 2, 0, None)),
+                 r * np.clip(1 - (x - r) / (L - r), 0, None) ** 0.75)
+    return StrokeDefinition([_item(_band_d(x, h, h), "#111111")], L, T, name="round_brush")
+
+
+def _flat_nib():
+    # a broad nib held at 45 degrees: constant width, ends cut on the slant of the nib
+    L, T = 100.0, 20.0
+    d = _poly_d([(0, -T / 2), (L - T / 2, -T / 2), (L, T / 2), (T / 2, T / 2)])
+    return StrokeDefinition([_item(d, "#1b1b3a")], L, T, name="flat_nib")
+
+
+def _calligraphic_pen():
+    # thick and thin: the two edges swell at different places, as a pen held at an angle
+    L, T = 100.0, 20.0
+    x = np.linspace(0.0, L, _N * 2)
+    u = x / L
+
+    def bump(centre):
+        w = np.where(u < centre, u / centre * 0.5, 0.5 + (u - centre) / (1 - centre) * 0.5)
+        return np.sin(np.pi * w)
+
+    left = T / 2 * (0.1 + 0.9 * bump(0.35) ** 0.8)
+    right = T / 2 * (0.1 + 0.9 * bump(0.65) ** 1.2)
+    left[0] = left[-1] = right[0] = right[-1] = 0.0
+    return StrokeDefinition([_item(_band_d(x, left, right), "#000000")], L, T,
+                            name="calligraphic_pen")
+
+
+def _wood_cut():
+    # a gouged black band: saw-toothed edges and white chips (holes, even-odd) along it
+    L, T = 100.0, 20.0
+    rng = np.random.default_rng(1994)
+    teeth = 14
+    x = np.linspace(0.0, L, teeth * 4 + 1)
+    saw = np.abs(((x / L * teeth) % 1.0) - 0.5) * 2  # 1 at tooth tips, 0 in the notches
+    left = T / 2 * (0.78 + 0.22 * saw)
+    right = T / 2 * (0.78 + 0.22 * np.roll(saw, 2))
+    parts = [_band_d(x, left, right)]
+    for row in (-0.22, 0.0, 0.22):
+        x0 = rng.uniform(3.0, 8.0)
+        while x0 < L - 14:
+            length = rng.uniform(6.0, 12.0)
+            y = row * T + rng.uniform(-0.6, 0.6)
+            parts.append(_lens_d((x0, y), (x0 + length, y + rng.uniform(-1, 1)),
+                                 rng.uniform(0.5, 0.9), n=10))
+            x0 += length + rng.uniform(4.0, 9.0)
+    return StrokeDefinition([_item(" ".join(parts), "#000000", rule="evenodd")], L, T,
+                            name="wood_cut")
+
+
+def _water_ink():
+    # wet ink: a ragged core, a pale bleed around it and blots where the brush paused
+    L, T = 100.0, 20.0
+    rng = np.random.default_rng(7)
+    x = np.linspace(0.0, L, _N * 2)
+    u = x / L
+    env = np.sin(np.pi * np.clip(u, 0, 1)) ** 0.5
+    left = T / 2 * env * (0.72 + 0.12 * _smooth_noise(rng, len(x), 11))
+    right = T / 2 * env * (0.72 + 0.12 * _smooth_noise(rng, len(x), 11))
+    bleed_l = np.minimum(left * 1.3 + 0.6 * env, T / 2)
+    bleed_r = np.minimum(right * 1.3 + 0.6 * env, T / 2)
+    blots = []
+    for _ in range(7):
+        bx = rng.uniform(0.12, 0.88) * L
+        side = rng.choice([-1.0, 1.0])
+        r = rng.uniform(0.08, 0.16) * T
+        by = side * (T / 2 * 0.72 * np.sin(np.pi * bx / L) ** 0.5 - 0.3 * r)
+        blots.append(_ellipse_d(bx, by, r, r * rng.uniform(0.7, 1.0)))
+    items = [
+        _item(_band_d(x, bleed_l, bleed_r), "#3a4a6a", opacity=0.3),
+        _item(" ".join(blots), "#2a3450", opacity=0.55),
+        _item(_band_d(x, left, right), "#141a2c", opacity=0.9),
+    ]
+    return StrokeDefinition(items, L, T, name="water_ink")
+
+
+def _taper():
+    # a round start that thins steadily to a point
+    L, T = 100.0, 20.0
+    x = np.linspace(0.0, L, _N * 2)
+    r = T / 2
+    h = np.where(x < r, np.sqrt(np.clip(r * r - (r - x) ** 2, 0, None)),
+                 r * np.clip(1 - (x - r) / (L - r), 0, None) ** 0.9)
+    return StrokeDefinition([_item(_band_d(x, h, h), "#202020")], L, T, name="taper")
+
+
+def _rope():
+    # a twisted rope: a dark core with light strands laid across it on the slant
+    L, T = 100.0, 20.0
+    core = _poly_d([(0, -T / 2), (L, -T / 2), (L, T / 2), (0, T / 2)])
+    pitch = L / 10
+    t = np.linspace(0.0, 1.0, 12)
+    strands = []
+    for k in range(-1, 11):
+        x0 = k * pitch
+        edge = x0 + t * pitch * 0.9 + 0.18 * pitch * np.sin(np.pi * t)
+        y = -T / 2 + t * T
+        a = np.column_stack([np.clip(edge, 0, L), y])
+        b = np.column_stack([np.clip(edge + 0.72 * pitch, 0, L)[::-1], y[::-1]])
+        poly = np.vstack([a, b])
+        if np.ptp(poly[:, 0]) > 1e-9:  # a strand clipped away entirely leaves nothing
+            strands.append(_poly_d(poly))
+    items = [_item(core, "#5a3b1e"), _item(" ".join(strands), "#c99a5b")]
+    return StrokeDefinition(items, L, T, name="rope")
+
+
+def _arrow():
+    L, T = 100.0, 20.0
+    s, head = 0.18 * T, L - 1.4 * T
+    d = _poly_d([(0, -s), (head, -s), (head, -T / 2), (L, 0), (head, T / 2), (head, s), (0, s)])
+    return StrokeDefinition([_item(d, "#202020")], L, T, name="arrow")
+
+
+def _fish():
+    # Fig 8's fish: a body, a forked tail, a dorsal fin on top (−y), an eye near the nose
+    L, T = 100.0, 40.0
+    x = np.linspace(24.0, L, _N)
+    w = (x - 24.0) / (L - 24.0)
+    body = T / 2 * 0.72 * np.sin(np.pi * np.clip(0.08 + 0.92 * w, 0, 1)) ** 0.6
+    body[-1] = 0.0
+    tail = _poly_d([(26, -0.12 * T), (0, -0.48 * T), (7, 0), (0, 0.48 * T), (26, 0.12 * T)])
+    fin = _poly_d([(42, -0.3 * T), (52, -0.5 * T), (66, -0.5 * T), (68, -0.3 * T)])
+    gill = _lens_d((78, -0.22 * T), (78, 0.22 * T), 1.3, n=12)
+    items = [
+        _item(tail + " " + fin, "#c0501a"),
+        _item(_band_d(x, body, body), "#e8832a"),
+        _item(gill, "#a04010"),
+        _item(_ellipse_d(88, -0.08 * T, 3.2), "#ffffff"),
+        _item(_ellipse_d(88.8, -0.08 * T, 1.6), "#000000"),
+    ]
+    return StrokeDefinition(items, L, T, name="fish")
+
+
+def _leaf():
+    # a leaf on a short stalk, with a midrib and veins
+    L, T = 100.0, 30.0
+    stalk = 14.0
+    x = np.linspace(stalk, L, _N)
+    w = (x - stalk) / (L - stalk)
+    h = T / 2 * np.sin(np.pi * w) ** 0.8 * (1.0 - 0.25 * w)
+    blade = _band_d(x, h, h)
+    stem = _poly_d([(0, -0.6), (stalk + 2, -0.8), (stalk + 2, 0.8), (0, 0.6)])
+    rib = _lens_d((stalk, 0), (L - 4, 0), 0.9, n=24)
+    veins = []
+    for k, xv in enumerate(np.linspace(stalk + 10, L - 16, 6)):
+        for side in (-1.0, 1.0):
+            reach = 0.8 * np.interp(xv + 12, x, h)
+            veins.append(_lens_d((xv, 0), (xv + 12, side * reach), 0.45, n=10))
+        del k
+    items = [_item(blade, "#3f8f3a"), _item(stem, "#2f6b2b"),
+             _item(rib + " " + " ".join(veins), "#b5dc98")]
+    return StrokeDefinition(items, L, T, name="leaf")
+
+
+def _head():
+    # a pseudo-3D head turned towards the stroke's direction (+x): the features sit off
+    # centre, the far cheek is shaded. Top of the head is −y. (Its eyes stretch with the
+    # flesh for now; second-order anchoring, Fig 7, will keep them round.)
+    L, T = 60.0, 60.0
+    cx, cy = 30.0, 0.0
+    items = [
+        _item(_ellipse_d(cx, cy, 26, 28), "#f1c9a5"),
+        _item(_lens_d((10, 6), (30, 27.5), 5.0, n=20), "#d9a27c"),  # shaded far cheek
+        # hair: a cap over the top (−y), its lower edge a shallow curve
+        _item("M4.5,-6 C6,-24 18,-29.5 30,-29.5 C44,-29.5 55,-22 55.5,-8 "
+              "C48,-16 36,-19 24,-18 C14,-17 8,-12 4.5,-6 Z", "#4a2e1a"),
+        _item(_ellipse_d(30, -2, 3.6, 2.6) + " " + _ellipse_d(45, -2, 3.2, 2.6), "#ffffff"),
+        _item(_ellipse_d(31.4, -2, 1.5) + " " + _ellipse_d(46.2, -2, 1.4), "#1a1a1a"),
+        _item("M40,2 L47,11 L40,12 Z", "#c98c66"),  # nose, pointing the way it looks
+        _item("M31,17 C35,20.5 40,20.5 44,17.5 C40,19 35,19 31,17 Z", "#a0463c"),  # mouth
+    ]
+    return StrokeDefinition(items, L, T, name="head")
+
+
+def _plant():
+    # a stem with alternate leaves and a flower; meta["branches"] marks where a recursive
+    # version would put smaller copies of itself: (u0, v0, u1, v1), start and end of each
+    L, T = 100.0, 60.0
+    stem = _poly_d([(0, -1.2), (84, -0.6), (84, 0.6), (0, 1.2)])
+    leaves, branches = [], []
+    for k, (xb, size) in enumerate([(18, 1.0), (38, 0.85), (58, 0.7), (74, 0.5)]):
+        side = 1.0 if k % 2 == 0 else -1.0
+        tip = (xb + 16 * size, side * 27 * size)
+        leaves.append(_lens_d((xb, 0), tip, 5.5 * size, n=18))
+        branches.append((xb / L, 0.0, tip[0] / L, tip[1] / T))
+    petals = " ".join(_ellipse_d(90 + 5.5 * np.cos(a), 5.5 * np.sin(a), 4.2)
+                      for a in np.linspace(0, 2 * np.pi, 6, endpoint=False))
+    items = [
+        _item(stem, "#2f6b2b"),
+        _item(" ".join(leaves), "#4f9c3f"),
+        _item(petals, "#d9487a"),
+        _item(_ellipse_d(90, 0, 3.2), "#f4d03f"),
+    ]
+    d = StrokeDefinition(items, L, T, name="plant")
+    d.meta["branches"] = branches
+    return d
+
+
+def _ribbon():
+    # a test band: crossbars show the ribs, edge lines the band (the joint figures use it)
+    L, T = 100.0, 20.0
+    band = _poly_d([(0, -T / 2), (L, -T / 2), (L, T / 2), (0, T / 2)])
+    edges = (_poly_d([(0, -T / 2), (L, -T / 2), (L, -0.4 * T), (0, -0.4 * T)]) + " "
+             + _poly_d([(0, 0.4 * T), (L, 0.4 * T), (L, T / 2), (0, T / 2)]))
+    bars = " ".join(_poly_d([(x, -T / 2), (x + 1.2, -T / 2), (x + 1.2, T / 2), (x, T / 2)])
+                    for x in np.linspace(0, L - 1.2, 11))
+    centre = _poly_d([(0, -0.4), (L, -0.4), (L, 0.4), (0, 0.4)])
+    items = [_item(band, "#9fc5e8"), _item(edges + " " + bars, "#1c3d5a"),
+             _item(centre, "#e06666")]
+    return StrokeDefinition(items, L, T, name="ribbon")
+
+
+_BUILDERS = {
+    "round_brush": _round_brush,
+    "flat_nib": _flat_nib,
+    "calligraphic_pen": _calligraphic_pen,
+    "wood_cut": _wood_cut,
+    "water_ink": _water_ink,
+    "taper": _taper,
+    "rope": _rope,
+    "arrow": _arrow,
+    "fish": _fish,
+    "leaf": _leaf,
+    "head": _head,
+    "plant": _plant,
+    "ribbon": _ribbon,
+}
+
+STARTER_NAMES = tuple(_BUILDERS)
+
+
+def starter_definition(name):
+    """A fresh copy of the starter definition ``name``.
+
+    Parameters
+    ----------
+    name : str
+        One of :data:`STARTER_NAMES`; case, hyphens and spaces are forgiven
+        (``"Round brush"`` is ``"round_brush"``).
+
+    Returns
+    -------
+    StrokeDefinition
+
+    Raises
+    ------
+    DocumentError
+        For a name not in the library.
+    """
+    key = str(name).strip().lower().replace("-", "_").replace(" ", "_")
+    if key not in _BUILDERS:
+        raise DocumentError(
+            f"unknown starter stroke {name!r} (expected one of {', '.join(STARTER_NAMES)})"
+        )
+    return _BUILDERS[key]()
+
+
+__all__ = ["STARTER_NAMES", "starter_definition"]
