@@ -284,6 +284,7 @@ TABLE = [
     S.PolygonalizationShader(3), S.RoundCapShader(), S.SamplingShader(2), S.SmoothingShader(50),
     S.SmoothingShader(20, 0.1, 0.1, 0.2, 2.0, 1.0, 1.0, 1.5),
     S.SpatialNoiseShader(4, 50, 2, True, True), S.SpatialNoiseShader(4, 50, 3, False, False),
+    S.SkeletalStrokeShader("taper", "repeat", repeat=20),
     S.SquareCapShader(), S.StrokeTextureStepShader(2), S.StrokeTextureShader("ink", "humid"),
     S.ThicknessNoiseShader(2, 20),
     S.TipRemoverShader(5), S.py2DCurvatureColorShader(), S.pyBackboneStretcherNoCuspShader(5),

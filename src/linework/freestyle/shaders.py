@@ -1244,6 +1244,67 @@ class StrokeTextureShader(StrokeShader):
         stroke.tips = self._tips
 
 
+class SkeletalStrokeShader(StrokeShader):
+    """Draw the stroke with a skeletal stroke (Hsu & Lee 1994): a picture bent along it.
+
+    A linework addition. The stroke's mark becomes the definition's picture, deformed along
+    the stroke's backbone with round joints and fold avoidance; its width follows the
+    stroke's thickness (right + left, centred between them) and its fills take the stroke's
+    colour and alpha (``linework.marks.skeletal_marks`` describes the mark backend).
+
+    Parameters
+    ----------
+    definition : str or os.PathLike
+        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``; see
+        ``linework.skeletal.library``) or a definition JSON file
+        (``StrokeDefinition.save``).
+    fit : {"stretch", "repeat"}
+        ``stretch``: the picture over the whole stroke; ``repeat``: a copy every ``repeat``
+        pixels, the last one stretched to end with the stroke.
+    colorize : {"tints", "none"}
+        ``tints``: the picture's black becomes the stroke's colour and its greys tints of it;
+        ``none``: the picture's own colours.
+    repeat : float, optional
+        Tile length in pixels for ``fit="repeat"`` (default: the definition's own length).
+
+    Raises
+    ------
+    StyleError
+        An unknown definition name, a file that does not load, an unknown fit or colouring,
+        or a repeat length that is not positive.
+    """
+
+    def __init__(self, definition, fit="stretch", colorize="tints", repeat=None):
+        import os
+
+        from linework.errors import LineworkError
+        from linework.marks.skeletal_marks import COLORIZE, FITS
+        from linework.skeletal.library import resolve
+
+        name = "SkeletalStrokeShader"
+        if not isinstance(definition, (str, os.PathLike)):
+            raise StyleError(f"{name}: definition must be a name or a file, got {definition!r}")
+        definition = os.fspath(definition)
+        try:
+            loaded = resolve(definition)
+        except LineworkError as exc:
+            raise StyleError(f"{name}: {exc}") from None
+        if fit not in FITS:
+            raise StyleError(f"{name}: unknown fit {fit!r} ({', '.join(FITS)})")
+        if colorize not in COLORIZE:
+            raise StyleError(f"{name}: unknown colorize {colorize!r} ({', '.join(COLORIZE)})")
+        self._mark = {"type": "skeletal", "definition": definition, "fit": fit,
+                      "colorize": colorize}  # fmt: skip
+        if fit == "repeat":
+            tile = loaded.length if repeat is None else _num(name, "repeat", repeat)
+            if not tile > 0:
+                raise StyleError(f"{name}: repeat must be a positive length, got {repeat!r}")
+            self._mark["repeat"] = float(tile)
+
+    def shade(self, stroke):
+        stroke.mark = dict(self._mark)
+
+
 # --- thickness shaders written in Python in Blender --------------------------------------------
 
 
@@ -2089,8 +2150,8 @@ __all__ = [
     "CalligraphicShader", "ColorNoiseShader", "ConstantColorShader", "ConstantThicknessShader",
     "ConstrainedIncreasingThicknessShader", "GuidingLinesShader", "IncreasingColorShader",
     "IncreasingThicknessShader", "PolygonalizationShader", "RoundCapShader", "SamplingShader",
-    "SmoothingShader", "SpatialNoiseShader", "SquareCapShader", "StrokeShader",
-    "StrokeTextureShader",
+    "SkeletalStrokeShader", "SmoothingShader", "SpatialNoiseShader", "SquareCapShader",
+    "StrokeShader", "StrokeTextureShader",
     "StrokeTextureStepShader", "ThicknessNoiseShader", "TipRemoverShader",
     "py2DCurvatureColorShader", "pyBackboneStretcherNoCuspShader", "pyBackboneStretcherShader",
     "pyBluePrintCirclesShader", "pyBluePrintDirectedSquaresShader", "pyBluePrintEllipsesShader",

@@ -40,6 +40,7 @@ import numpy as np
 
 from linework.errors import RenderError
 from linework.marks.outline import CAPS, outlines, stroke_mesh, visible_runs
+from linework.marks.skeletal_marks import is_skeletal, mark_fills
 
 MEDIA = ("opaque", "humid", "dry")
 TOLERANCE = 0.1  # output pixels between round joins and their polygons
@@ -339,6 +340,10 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         if not ok:
             continue
         stroke = pieces.strokes[k]
+        if is_skeletal(stroke):  # the deformed picture instead of the strip
+            _draw_skeletal(canvas, stroke, _blend(stroke.medium, inverted), scale, height,
+                           tolerance, inverted, _where(drawing, k))  # fmt: skip
+            continue
         path = _path_from_polygons(pts32, verbs, poff[a], poff[b], voff[a], voff[b])
         blend = _blend(stroke.medium, inverted)
         f = pieces.alpha_factor[a:b]
@@ -354,6 +359,40 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         factor = np.repeat(pieces.alpha_factor[a:b], np.diff(offs[a : b + 1]))
         alpha = pieces.alpha[offs[a] : offs[b]] * factor
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
+
+
+def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, where):
+    """A stroke with a skeletal mark: its deformed picture's fills (``skeletal_marks.py``).
+
+    A picture of several fills is drawn in one layer composited with the medium's blend, so
+    that its parts cover each other as in the picture and the medium acts on the whole mark.
+    """
+    skia = _skia()
+    fills = mark_fills(stroke, tolerance / scale, where)
+    if not fills:
+        return
+    paths = []
+    for f in fills:
+        path = skia.Path()
+        for poly in f.polygons:
+            xy = np.asarray(poly, float) * scale
+            path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], True)
+        if f.fill_rule == "evenodd":
+            path.setFillType(skia.PathFillType.kEvenOdd)
+        paths.append(path)
+    grouped = len(fills) > 1
+    if grouped:
+        bounds = paths[0].computeTightBounds()
+        for p in paths[1:]:
+            bounds.join(p.computeTightBounds())
+        canvas.saveLayer(bounds.makeOutset(2, 2), skia.Paint(BlendMode=blend))
+    paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
+    for f, path in zip(fills, paths, strict=True):
+        rgb = 1.0 - f.rgb if inverted else f.rgb
+        paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(f.alpha)))
+        canvas.drawPath(path, paint)
+    if grouped:
+        canvas.restore()
 
 
 def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):

@@ -22,6 +22,7 @@ import numpy as np
 
 from linework.marks.outline import outlines, visible_runs
 from linework.marks.raster import TOLERANCE, _check_kinds, _check_shapes, check_stroke
+from linework.marks.skeletal_marks import is_skeletal, mark_fills
 
 BLEND_CSS = {"opaque": None, "humid": "multiply", "dry": "darken"}
 _FORMATS = {}
@@ -139,6 +140,9 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
             _check_kinds(s, f"layer {layer.name!r}, stroke {si}")
             _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
             cap = getattr(s, "cap", "butt")
+            if is_skeletal(s):  # drawn from its deformed picture below
+                check_stroke(s, f"layer {layer.name!r}, stroke {si}")
+                continue
             if _uniform(s):
                 runs = visible_runs(s.visible)
                 pieces = [(lo, hi, s.color[lo], float(s.alpha[lo]), True, True)
@@ -178,6 +182,10 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
         for si, s in enumerate(layer.strokes):
+            if is_skeletal(s):
+                out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
+                                                                      f"stroke {si}"))
+                continue
             subs = []
             while k < len(items) and items[k][:2] == (li, si):
                 n = poff[k + 1] - poff[k]
@@ -208,6 +216,31 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
         return template % ()
     rows = np.repeat(kept, np.diff(poff))
     return template % tuple(poly[rows].reshape(-1).tolist())
+
+
+def _skeletal_svg(stroke, height, where):
+    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths.
+
+    One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
+    so that the picture's parts cover each other and the medium acts on the whole mark.
+    """
+    fills = mark_fills(stroke, TOLERANCE, where)
+    paths = []
+    for f in fills:
+        d = []
+        for poly in f.polygons:
+            xy = np.asarray(poly, float).copy()
+            xy[:, 1] = height - xy[:, 1]
+            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + "Z")
+        opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
+        rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
+        paths.append(f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}')
+    blend = _blend_attr(stroke.medium)
+    if len(paths) == 1:
+        return [paths[0] + f"{blend}/>"]
+    if not paths:
+        return []
+    return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
 
 
 def _paper_layer(drawing, paper):

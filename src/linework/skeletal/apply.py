@@ -47,7 +47,8 @@ class DeformedItem:
 
 
 def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=False,
-                 joint="mitre", miter_limit=4.0, tolerance=0.1, fill=None, stroke=None):
+                 joint="mitre", miter_limit=4.0, tolerance=0.1, fill=None, stroke=None,
+                 fold_step=0.0):
     """Redraw ``definition``'s picture along ``path`` (§4.1).
 
     Parameters
@@ -66,6 +67,9 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
         Largest distance between the output polylines and the exact deformation.
     fill, stroke : str, optional
         Colour overrides (the definition is left untouched).
+    fold_step : float
+        Smallest spacing of the ribs that fold avoidance tests densely (see
+        :class:`SkeletalMap`).
 
     Returns
     -------
@@ -77,7 +81,8 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
         raise DocumentError(f"tolerance must be positive, got {tolerance!r}")
     smap = SkeletalMap(path, width=definition.thickness if width is None else width,
                        shear=shear, twist=twist, reverse=reverse, joint=joint,
-                       miter_limit=miter_limit, extent=definition.extent())
+                       miter_limit=miter_limit, extent=definition.extent(),
+                       fold_step=fold_step)
     scale = np.array([definition.length, definition.thickness])
     # all sub-paths of all items in one batch: one vectorised subdivision
     ctrls, lines, owners = [], [], []

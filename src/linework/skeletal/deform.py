@@ -149,6 +149,10 @@ class SkeletalMap:
     nonlocal_folds : bool
         Also stop each rib half way to another part of the path it would reach (a hairpin
         whose legs are closer than the width), so that ribs from distant parts do not cross.
+    fold_step : float
+        Smallest spacing of the dense ribs that look for crossings (path units; 0: D/64
+        only). Marks on thin strokes set it to their output tolerance: sampling finer than
+        the drawing can show only costs time.
     """
 
     path: Path
@@ -160,6 +164,7 @@ class SkeletalMap:
     miter_limit: float = 4.0
     extent: tuple = (0.5, 0.5)
     nonlocal_folds: bool = True
+    fold_step: float = 0.0
     _j: _Joints = field(init=False, repr=False)
 
     def __post_init__(self):
@@ -505,7 +510,7 @@ class SkeletalMap:
             # dense sampling, coarsened where the ribs overlap so much that the pairs to
             # test would exceed a fixed budget (a path winding over itself many times)
             total = float(np.sum(run_hi - run_lo))
-            step = max(dmax / 64.0, total / _MAX_DENSE)
+            step = max(dmax / 64.0, total / _MAX_DENSE, min(self.fold_step, dmax / 4.0))
             cur = None
             while step <= dmax:
                 dense = np.concatenate([np.linspace(a, b, max(int((b - a) / step), 1) + 1)
