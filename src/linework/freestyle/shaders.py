@@ -40,7 +40,6 @@ import math
 from math import pi
 
 import numpy as np
-from scipy.signal import lfilter
 
 from linework.errors import StyleError
 from linework.freestyle import functions as _functions
@@ -885,6 +884,8 @@ class SmoothingShader(StrokeShader):
             # every weight is fp: y_i = fp y_(i-1) + (1 - 2 fp) m_i + fp nxt_i, a linear filter
             c = (1.0 - 2.0 * fp) * m + fp * nxt
             c[0] += fp * first
+            from scipy.signal import lfilter  # imported on first use: it costs half a second
+
             return lfilter([1.0], [1.0, -fp], c, axis=0)
         out = np.empty_like(m)
         px, py = float(first[0]), float(first[1])

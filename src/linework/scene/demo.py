@@ -1,6 +1,7 @@
 """The built-in demo scene: a torus in front of a box and a sphere, made by our own code.
 
-It exercises smooth silhouettes with T-vertices and cusps (the torus seen obliquely),
+Every mesh is generated with numpy here (no mesh library is imported for it). It exercises
+smooth silhouettes with T-vertices and cusps (the torus seen obliquely),
 creases (the box, kept sharp although the scene is smooth-shaded), and occlusion between
 objects (QI > 0, occluders).
 """
@@ -28,17 +29,34 @@ def _torus(major=1.0, minor=0.35, n_major=96, n_minor=48):
 
 
 def _box(centre, size):
-    import trimesh
+    """An axis-aligned box: 8 vertices, 12 triangles wound counter-clockwise from outside."""
+    half = np.asarray(size, float) / 2.0
+    corners = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)], float)
+    verts = corners * half + np.asarray(centre, float)
+    # each face as a quad (a, b, c, d), counter-clockwise seen from outside
+    quads = [(0, 1, 3, 2), (4, 6, 7, 5), (0, 4, 5, 1), (2, 3, 7, 6), (0, 2, 6, 4), (1, 5, 7, 3)]
+    faces = [tri for a, b, c, d in quads for tri in ((a, b, c), (a, c, d))]
+    return verts, np.array(faces)
 
-    box = trimesh.creation.box(extents=size)
-    return np.asarray(box.vertices) + np.asarray(centre), np.asarray(box.faces)
 
-
-def _sphere(centre, radius):
-    import trimesh
-
-    s = trimesh.creation.icosphere(subdivisions=4, radius=radius)
-    return np.asarray(s.vertices) + np.asarray(centre), np.asarray(s.faces)
+def _sphere(centre, radius, n_lat=32, n_lon=64):
+    """A UV sphere: poles, rings of vertices, triangles wound counter-clockwise from outside."""
+    lat = np.linspace(0, np.pi, n_lat + 1)[1:-1]
+    lon = np.linspace(0, 2 * np.pi, n_lon, endpoint=False)
+    la, lo = np.meshgrid(lat, lon, indexing="ij")
+    ring = np.stack([np.sin(la) * np.cos(lo), np.sin(la) * np.sin(lo), np.cos(la)], -1)
+    verts = np.concatenate([[[0, 0, 1.0]], ring.reshape(-1, 3), [[0, 0, -1.0]]])
+    top, bottom = 0, len(verts) - 1
+    j = np.arange(n_lon)
+    jn = (j + 1) % n_lon
+    faces = [np.stack([np.full(n_lon, top), 1 + j, 1 + jn], 1)]
+    for i in range(n_lat - 2):
+        a, b = 1 + i * n_lon + j, 1 + i * n_lon + jn
+        c, d = 1 + (i + 1) * n_lon + jn, 1 + (i + 1) * n_lon + j
+        faces += [np.stack([a, d, c], 1), np.stack([a, c, b], 1)]
+    last = 1 + (n_lat - 2) * n_lon
+    faces.append(np.stack([last + j, np.full(n_lon, bottom), last + jn], 1))
+    return verts * radius + np.asarray(centre, float), np.concatenate(faces)
 
 
 def demo_scene_spec():
