@@ -276,3 +276,26 @@ def test_closed_stroke_is_a_closed_path():
     ring = np.vstack(fill.polygons)
     r = np.hypot(ring[:, 0] - 50, ring[:, 1] - 50)
     assert r.min() > 25.9 and r.max() < 34.1
+
+
+def test_causal_density_counts_skeletal_marks_as_drawn():
+    from linework.style.curve import Stroke
+    from linework.style.density import CausalDensity
+
+    def density(mark):
+        pts = np.c_[np.linspace(10, 110, 30), np.full(30, 45.0)]
+        s = Stroke._from_points(None, [-1] * 30, [-1] * 30, [0.0] * 30, pts)
+        s.thickness_array[:] = 3.0
+        s.mark = mark
+        d = CausalDensity(120, 90)
+        d.add(s)
+        return d.density(60.0, 45.0, 1.0), d.density(60.0, 52.0, 1.0)
+
+    plain = density(None)
+    rect = density({"type": "skeletal", "definition": "rectangle", "fit": "stretch",
+                    "colorize": "tints"})  # fmt: skip
+    arrow = density({"type": "skeletal", "definition": "taper", "fit": "repeat",
+                     "colorize": "tints", "repeat": 5.0})  # fmt: skip
+    assert rect[0] == pytest.approx(plain[0], abs=0.05)  # a rectangle mark inks as a strip
+    assert arrow[0] < rect[0]  # a repeated taper leaves gaps: less ink counted
+    assert rect[1] < 0.05  # nothing beyond the mark's width
