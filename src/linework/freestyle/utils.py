@@ -134,13 +134,18 @@ def getCurrentScene():  # noqa: N802 - Blender's name
 # --- small values and types --------------------------------------------------------------------
 
 
-class BoundedProperty(namedtuple("BoundedProperty", ["min", "max", "delta"])):
-    """A (min, max, delta) triple; ``delta`` defaults to the span ``|max - min|``."""
+_BoundedTriple = namedtuple("BoundedProperty", ("min", "max", "delta"))
+
+
+class BoundedProperty(_BoundedTriple):
+    """A (min, max, delta) triple for mapping values into [0, 1]; without a ``delta``, the
+    distance between the two bounds."""
+
+    __slots__ = ()
 
     def __new__(cls, minimum, maximum, delta=None):
-        if delta is None:
-            delta = abs(maximum - minimum)
-        return super().__new__(cls, minimum, maximum, delta)
+        span = maximum - minimum if maximum >= minimum else minimum - maximum
+        return _BoundedTriple.__new__(cls, minimum, maximum, span if delta is None else delta)
 
     def interpolate(self, val):
         """Where ``val`` lies between min and max, in [0, 1] (1 at max)."""
