@@ -31,7 +31,7 @@ from linework.style.elements import SVertex, ViewEdge
 from linework.viewmap import nature as N
 from linework.viewmap.build import build_viewmap
 
-API = Path("/work/shared/reference/freestyle_api.json")
+API = Path(__file__).parent / "data" / "freestyle_api.json"  # Blender 5.0.1's API listing
 
 
 def free_stroke(points):
