@@ -53,8 +53,11 @@ class Mesh:
     @cached_property
     def face_cross(self):
         """Unnormalised face normals (twice the area), ndarray of shape (F, 3)."""
-        v = self.vertices[self.faces]
-        return np.cross(v[:, 1] - v[:, 0], v[:, 2] - v[:, 0])
+        v0 = self.vertices[self.faces[:, 0]]
+        e1 = self.vertices[self.faces[:, 1]] - v0
+        e2 = self.vertices[self.faces[:, 2]]
+        e2 -= v0
+        return np.cross(e1, e2)
 
     @cached_property
     def face_areas(self):
@@ -80,33 +83,47 @@ class Mesh:
 
     @cached_property
     def _edge_topology(self):
-        # face edge k runs from corner k to corner k+1
-        a = self.faces
-        b = np.roll(self.faces, -1, axis=1)
+        # face edge k runs from corner k to corner k+1; indices fit 32 bits, and every
+        # temporary array counts (a fresh large array costs its page faults)
+        small = np.int32 if self.n_vertices < 2**31 else np.int64
+        a = self.faces.astype(small)
+        b = a[:, [1, 2, 0]]
         lo = np.minimum(a, b).ravel()
         hi = np.maximum(a, b).ravel()
-        key = lo * np.int64(max(self.n_vertices, 1)) + hi
+        del a, b
+        key = lo.astype(np.int64)
+        key *= np.int64(max(self.n_vertices, 1))
+        key += hi
         # one sort gives the unique edges, each face edge's index and the faces of each edge;
         # packing the face-edge index into the low bits lets a plain sort stand for argsort
         n_keys = len(key)
         idx_bits = max(int(n_keys).bit_length(), 1)
         key_bits = int(max(int(key.max()) if n_keys else 0, 1)).bit_length()
         if key_bits + idx_bits <= 62:
-            packed = np.sort((key << idx_bits) | np.arange(n_keys, dtype=np.int64))
-            order = packed & ((1 << idx_bits) - 1)
-            sorted_key = packed >> idx_bits
+            key <<= idx_bits
+            key |= np.arange(n_keys, dtype=np.int64)
+            key.sort()
+            order = np.bitwise_and(key, (1 << idx_bits) - 1).astype(np.int64)
+            key >>= idx_bits
+            sorted_key = key
         else:
             order = np.argsort(key)
             sorted_key = key[order]
-        is_first = np.r_[True, sorted_key[1:] != sorted_key[:-1]] if len(key) else np.zeros(0, bool)
-        starts = np.nonzero(is_first)[0]
-        counts = np.diff(np.r_[starts, len(key)])
-        edge_of_sorted = np.cumsum(is_first) - 1
-        face_edges = np.empty(len(key), np.int64)
-        face_edges[order] = edge_of_sorted.astype(np.int64)
+        is_first = np.empty(n_keys, bool)
+        if n_keys:
+            is_first[0] = True
+            np.not_equal(sorted_key[1:], sorted_key[:-1], out=is_first[1:])
+        del sorted_key, key
+        starts = np.flatnonzero(is_first)
+        counts = np.diff(np.append(starts, n_keys))
+        edge_of_sorted = np.cumsum(is_first, dtype=np.int64)
+        edge_of_sorted -= 1
+        face_edges = np.empty(n_keys, np.int64)
+        face_edges[order] = edge_of_sorted
+        del edge_of_sorted, is_first
         face_edges = face_edges.reshape(-1, 3)
         first = order[starts]
-        edges = np.stack([lo[first], hi[first]], axis=1).reshape(-1, 2)
+        edges = np.stack([lo[first], hi[first]], axis=1).reshape(-1, 2).astype(np.int64)
         edge_faces = np.full((len(starts), 2), -1, np.int64)
         edge_faces[:, 0] = first // 3
         two = counts >= 2
@@ -145,6 +162,8 @@ class Mesh:
         ef = self.edge_faces
         n = self.face_normals
         inner = ef[:, 1] >= 0
+        if inner.all():  # a closed mesh: no masked copies of the big index arrays
+            return np.einsum("ij,ij->i", n[ef[:, 0]], n[ef[:, 1]])
         out = np.ones(len(ef))
         out[inner] = np.einsum("ij,ij->i", n[ef[inner, 0]], n[ef[inner, 1]])
         return out
