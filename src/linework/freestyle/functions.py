@@ -360,7 +360,22 @@ def _call0d(self, it):
 
 
 def _is_vectorised(func):
-    return type(func).__call__ is _call0d and hasattr(func, "_values")
+    return type(func).__call__ is _ArrayF0D.__call__ and hasattr(func, "_values")
+
+
+class _ArrayF0D:
+    """Base of the built-in 0D functions evaluated over whole arrays of points.
+
+    A subclass defines ``_values(g, k)`` (the values at points ``k`` of the geometry ``g``);
+    ``__call__`` evaluates one point through it, and :func:`integrate` many at once. ``_box``
+    turns one value into what Freestyle returns (a float here; vectors and natures override
+    it).
+    """
+
+    _box = staticmethod(float)
+
+    def __call__(self, it):
+        return _call0d(self, it)
 
 
 def _as_vector(v):
@@ -618,81 +633,57 @@ def read_map_pixels(map_name, level, x, y):
 # --- 0D functions: geometry ------------------------------------------------------------------
 
 
-class GetXF0D(UnaryFunction0DDouble):
+class GetXF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The X 3D coordinate of the point."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.p3(k)[:, 0]
 
 
-class GetYF0D(UnaryFunction0DDouble):
+class GetYF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The Y 3D coordinate of the point."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.p3(k)[:, 1]
 
 
-class GetZF0D(UnaryFunction0DDouble):
+class GetZF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The Z 3D coordinate of the point."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.p3(k)[:, 2]
 
 
-class GetProjectedXF0D(UnaryFunction0DDouble):
+class GetProjectedXF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The projected (2D, pixels) X coordinate of the point."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.xy(k)[:, 0]
 
 
-class GetProjectedYF0D(UnaryFunction0DDouble):
+class GetProjectedYF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The projected (2D, pixels) Y coordinate of the point."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.xy(k)[:, 1]
 
 
-class GetProjectedZF0D(UnaryFunction0DDouble):
+class GetProjectedZF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The projected z of the point: the camera z (minus the depth), as Freestyle gives it."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.z(k)
 
 
-class GetCurvilinearAbscissaF0D(UnaryFunction0DFloat):
+class GetCurvilinearAbscissaF0D(_ArrayF0D, UnaryFunction0DFloat):
     """The curvilinear abscissa (2D arc length from the start) of the point."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return g.abscissa()[k]
 
 
-class GetParameterF0D(UnaryFunction0DFloat):
+class GetParameterF0D(_ArrayF0D, UnaryFunction0DFloat):
     """The parameter u in [0, 1] of the point (arc length over the element's length)."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         s = g.abscissa()
@@ -700,7 +691,7 @@ class GetParameterF0D(UnaryFunction0DFloat):
         return s[k] / total if total > 0 else np.zeros(len(k))
 
 
-class Curvature2DAngleF0D(UnaryFunction0DDouble):
+class Curvature2DAngleF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The 2D curvature at the point as an angle (radians, in [0, pi]): the turn between
     the segments before and after it (0 on a straight line, pi/2 at a right-angle corner).
 
@@ -708,9 +699,6 @@ class Curvature2DAngleF0D(UnaryFunction0DDouble):
     or a point whose two segments both have zero length, gives 0. A single zero-length
     segment also gives 0 (Freestyle would report pi/2 there).
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         n = g.n
@@ -757,7 +745,7 @@ def _tangents(g, k):
     return d1, d2
 
 
-class Normal2DF0D(UnaryFunction0DVec2f):
+class Normal2DF0D(_ArrayF0D, UnaryFunction0DVec2f):
     """The unit 2D normal of the element at the point.
 
     As in Freestyle it is computed from the FEdges around the point (the underlying view
@@ -766,7 +754,6 @@ class Normal2DF0D(UnaryFunction0DVec2f):
     free vertices) use the directions to their neighbours instead.
     """
 
-    __call__ = _call0d
     _box = staticmethod(_as_vector)
 
     def _values(self, g, k):
@@ -775,21 +762,19 @@ class Normal2DF0D(UnaryFunction0DVec2f):
         return _unit(n)
 
 
-class VertexOrientation2DF0D(UnaryFunction0DVec2f):
+class VertexOrientation2DF0D(_ArrayF0D, UnaryFunction0DVec2f):
     """The unit 2D tangent of the element at the point (the mean of the unit directions of
     the segments before and after it)."""
 
-    __call__ = _call0d
     _box = staticmethod(_as_vector)
 
     def _values(self, g, k):
         return _orientation(g, k, g.xy)
 
 
-class VertexOrientation3DF0D(UnaryFunction0DVec3f):
+class VertexOrientation3DF0D(_ArrayF0D, UnaryFunction0DVec3f):
     """The unit 3D tangent of the element at the point."""
 
-    __call__ = _call0d
     _box = staticmethod(_as_vector)
 
     def _values(self, g, k):
@@ -805,23 +790,17 @@ def _orientation(g, k, points):
     return _unit(_unit(b - a) + _unit(c - b))
 
 
-class pyInverseCurvature2DAngleF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's name
+class pyInverseCurvature2DAngleF0D(_ArrayF0D, UnaryFunction0DDouble):  # noqa: N801 - Blender's name
     """pi minus :class:`Curvature2DAngleF0D` (the angle between the two segments: pi where
     the line is straight)."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return np.pi - Curvature2DAngleF0D()._values(g, k)
 
 
-class pyCurvilinearLengthF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's name
+class pyCurvilinearLengthF0D(_ArrayF0D, UnaryFunction0DDouble):  # noqa: N801 - Blender's name
     """The ``t2d`` parameter of the curve point (its position between its two SVertices;
     0 for an SVertex)."""
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         return np.asarray(g.abt(k)[2], float)
@@ -830,12 +809,11 @@ class pyCurvilinearLengthF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's n
 # --- 0D functions: the view map around the point ---------------------------------------------
 
 
-class QuantitativeInvisibilityF0D(UnaryFunction0DUnsigned):
+class QuantitativeInvisibilityF0D(_ArrayF0D, UnaryFunction0DUnsigned):
     """The quantitative invisibility at the point: that of the ViewEdge of the FEdge before
     it (after it at the start), which settles the ambiguity of a TVertex from the element's
     own line. 0 where the point has no FEdge."""
 
-    __call__ = _call0d
     _box = staticmethod(int)
 
     def _values(self, g, k):
@@ -845,10 +823,9 @@ class QuantitativeInvisibilityF0D(UnaryFunction0DUnsigned):
         return np.where(ve1 >= 0, g.vm.ve_qi[np.maximum(ve1, 0)], 0).astype(np.int64)
 
 
-class CurveNatureF0D(UnaryFunction0DEdgeNature):
+class CurveNatureF0D(_ArrayF0D, UnaryFunction0DEdgeNature):
     """The nature of the element at the point: the natures of the FEdges around it, OR-ed."""
 
-    __call__ = _call0d
     _box = staticmethod(lambda v: Nature(int(v)))
 
     def _values(self, g, k):
@@ -861,7 +838,7 @@ class CurveNatureF0D(UnaryFunction0DEdgeNature):
         )
 
 
-class ZDiscontinuityF0D(UnaryFunction0DDouble):
+class ZDiscontinuityF0D(_ArrayF0D, UnaryFunction0DDouble):
     """Distance between the point and the surface that lies behind it, normalised to [0, 1].
 
     Freestyle's definition, per FEdge: 0 for an FEdge that is neither a silhouette nor a
@@ -871,9 +848,6 @@ class ZDiscontinuityF0D(UnaryFunction0DDouble):
     bounding box. At a point the FEdges around it are averaged. (Blender measures from half
     the FEdge's vector instead of its midpoint, a slip this does not repeat.)
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def _values(self, g, k):
         fe1, fe2 = g.fedges_at(k)
@@ -885,7 +859,7 @@ class ZDiscontinuityF0D(UnaryFunction0DDouble):
         return np.where(fe2 >= 0, 0.5 * (v1 + v2), v1)
 
 
-class LocalAverageDepthF0D(UnaryFunction0DDouble):
+class LocalAverageDepthF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The mean view depth around the point: the depth buffer averaged in a Gaussian window
     of standard deviation ``mask_size / 2`` pixels (background excluded; a window over the
     background alone gives the camera's far distance).
@@ -894,9 +868,6 @@ class LocalAverageDepthF0D(UnaryFunction0DDouble):
     ----------
     mask_size : float
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, mask_size=5.0):
         try:
@@ -916,7 +887,7 @@ class LocalAverageDepthF0D(UnaryFunction0DDouble):
         return np.where(np.isfinite(d), d, vm.camera.far)
 
 
-class DensityF0D(UnaryFunction0DDouble):
+class DensityF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The causal density at the point: how much of the image around it the strokes drawn
     so far cover (Gaussian-weighted mean coverage in [0, 1]; see
     :class:`linework.style.density.CausalDensity`).
@@ -926,9 +897,6 @@ class DensityF0D(UnaryFunction0DDouble):
     sigma : float
         Standard deviation of the Gaussian window, pixels.
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, sigma=2.0):
         try:
@@ -955,7 +923,7 @@ def _causal_density(x, y, sigma):
     return out
 
 
-class ReadMapPixelF0D(UnaryFunction0DFloat):
+class ReadMapPixelF0D(_ArrayF0D, UnaryFunction0DFloat):
     """The value of a map loaded with ``ContextFunctions.load_map`` at the point's pixel.
 
     Parameters
@@ -963,9 +931,6 @@ class ReadMapPixelF0D(UnaryFunction0DFloat):
     map_name : str
     level : int
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, map_name, level):
         self._map = str(map_name)
@@ -976,16 +941,13 @@ class ReadMapPixelF0D(UnaryFunction0DFloat):
         return read_map_pixels(self._map, self._level, _pixel(xy[:, 0]), _pixel(xy[:, 1]))
 
 
-class ReadCompleteViewMapPixelF0D(UnaryFunction0DFloat):
+class ReadCompleteViewMapPixelF0D(_ArrayF0D, UnaryFunction0DFloat):
     """The complete view-map density at the point's pixel, read at a pyramid level.
 
     Parameters
     ----------
     level : int
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, level):
         self._level = _check_level(level)
@@ -995,7 +957,7 @@ class ReadCompleteViewMapPixelF0D(UnaryFunction0DFloat):
         return read_view_map_pixels(_viewmap_of(g), self._level, _pixel(xy[:, 0]), _pixel(xy[:, 1]))
 
 
-class ReadSteerableViewMapPixelF0D(UnaryFunction0DFloat):
+class ReadSteerableViewMapPixelF0D(_ArrayF0D, UnaryFunction0DFloat):
     """The density of one directional view map (E, NE, N, NW) at the point's pixel.
 
     Parameters
@@ -1004,9 +966,6 @@ class ReadSteerableViewMapPixelF0D(UnaryFunction0DFloat):
         0..3 (E, NE, N, NW); 4 reads the complete map.
     level : int
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, orientation, level):
         self._orientation = _check_orientation(orientation)
@@ -1031,7 +990,7 @@ def _gradient(g, k, level):
     return np.stack([gx, gy], axis=1)
 
 
-class GetViewMapGradientNormF0D(UnaryFunction0DFloat):
+class GetViewMapGradientNormF0D(_ArrayF0D, UnaryFunction0DFloat):
     """The norm of the gradient of the complete view-map density at the point (forward
     differences ``2**level`` pixels apart).
 
@@ -1040,9 +999,6 @@ class GetViewMapGradientNormF0D(UnaryFunction0DFloat):
     level : int
     """
 
-    __call__ = _call0d
-    _box = staticmethod(float)
-
     def __init__(self, level):
         self._level = _check_level(level)
 
@@ -1050,7 +1006,7 @@ class GetViewMapGradientNormF0D(UnaryFunction0DFloat):
         return np.linalg.norm(_gradient(g, k, self._level), axis=1)
 
 
-class pyViewMapGradientVectorF0D(UnaryFunction0DVec2f):  # noqa: N801 - Blender's name
+class pyViewMapGradientVectorF0D(_ArrayF0D, UnaryFunction0DVec2f):  # noqa: N801 - Blender's name
     """The gradient vector of the complete view-map density at the point.
 
     Parameters
@@ -1058,7 +1014,6 @@ class pyViewMapGradientVectorF0D(UnaryFunction0DVec2f):  # noqa: N801 - Blender'
     level : int
     """
 
-    __call__ = _call0d
     _box = staticmethod(_as_vector)
 
     def __init__(self, level):
@@ -1069,7 +1024,7 @@ class pyViewMapGradientVectorF0D(UnaryFunction0DVec2f):  # noqa: N801 - Blender'
         return _gradient(g, k, self._l)
 
 
-class pyViewMapGradientNormF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's name
+class pyViewMapGradientNormF0D(_ArrayF0D, UnaryFunction0DDouble):  # noqa: N801 - Blender's name
     """The norm of :class:`pyViewMapGradientVectorF0D`.
 
     Parameters
@@ -1077,9 +1032,6 @@ class pyViewMapGradientNormF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's
     l : int
         Pyramid level.
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, l):  # noqa: E741 - Blender's argument name
         self._l = _check_level(l)
@@ -1089,7 +1041,7 @@ class pyViewMapGradientNormF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's
         return np.linalg.norm(_gradient(g, k, self._l), axis=1)
 
 
-class pyDensityAnisotropyF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's name
+class pyDensityAnisotropyF0D(_ArrayF0D, UnaryFunction0DDouble):  # noqa: N801 - Blender's name
     """Anisotropy of the view-map density at the point: the spread of the four directional
     densities (max - min) over the complete density (0 where that is 0).
 
@@ -1097,9 +1049,6 @@ class pyDensityAnisotropyF0D(UnaryFunction0DDouble):  # noqa: N801 - Blender's n
     ----------
     level : int
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, level):
         self._level = _check_level(level)
@@ -1383,7 +1332,7 @@ class GetOccludeeF1D(UnaryFunction1DVectorViewShape):
         return [ViewShape(vm, int(s)) for s in occ[occ >= 0]]
 
 
-class LocalDepthVarianceF0D(UnaryFunction0DDouble):
+class LocalDepthVarianceF0D(_ArrayF0D, UnaryFunction0DDouble):
     """The variance of the view depth around the point (linework's addition, §2.6): the
     depth buffer's variance in a Gaussian window of standard deviation ``mask_size / 2``
     pixels, background excluded. Large where surfaces at different depths meet.
@@ -1392,9 +1341,6 @@ class LocalDepthVarianceF0D(UnaryFunction0DDouble):
     ----------
     mask_size : float
     """
-
-    __call__ = _call0d
-    _box = staticmethod(float)
 
     def __init__(self, mask_size=5.0):
         self._mask = LocalAverageDepthF0D(mask_size)._mask
