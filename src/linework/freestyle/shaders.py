@@ -1056,7 +1056,24 @@ class CalligraphicShader(StrokeShader):
         _set_thickness(stroke, t)
 
 
-class ThicknessNoiseShader(StrokeShader):
+class _NoiseAlongStroke(StrokeShader):
+    """Smooth noise of an amplitude and a period (pixels of arc length) along a stroke."""
+
+    def __init__(self, amplitude, period):
+        self._amplitude = _num(self.name, "amplitude", amplitude)
+        self._period = _num(self.name, "period", period)
+        self._noise = _ValueNoise()
+
+    def _along(self, stroke, count):
+        """``count`` independent noises times the amplitude, ndarray of shape (n, count)."""
+        s = stroke._abscissa()
+        x = s / self._period if self._period != 0 else np.zeros(len(s))
+        offsets = _rng().uniform(0.0, _ValueNoise.SIZE, count)
+        noise = [self._noise.turbulence(x + offsets[k], 2) for k in range(count)]
+        return self._amplitude * np.stack(noise, axis=1)
+
+
+class ThicknessNoiseShader(_NoiseAlongStroke):
     """Add smooth noise of amplitude ``amplitude`` and period ``period`` (pixels of arc
     length) to the thickness; each side gets its own noise (kept at or above 0).
 
@@ -1065,22 +1082,10 @@ class ThicknessNoiseShader(StrokeShader):
     amplitude, period : float
     """
 
-    def __init__(self, amplitude, period):
-        self._amplitude = _num("ThicknessNoiseShader", "amplitude", amplitude)
-        self._period = _num("ThicknessNoiseShader", "period", period)
-        self._noise = _ValueNoise()
-
     def shade(self, stroke):
-        n = len(stroke)
-        if not n:
-            return
-        s = stroke._abscissa()
-        x = s / self._period if self._period != 0 else np.zeros(n)
-        offsets = _rng().uniform(0.0, _ValueNoise.SIZE, 2)
-        for side in (0, 1):
-            bruit = self._noise.turbulence(x + offsets[side], 2)
-            th = stroke.thickness_array[:, side]
-            stroke.thickness_array[:, side] = np.maximum(th + self._amplitude * bruit, 0.0)
+        if len(stroke):
+            th = stroke.thickness_array
+            th[:] = np.maximum(th + self._along(stroke, 2), 0.0)
 
 
 # --- Freestyle's C++ shaders: colour ----------------------------------------------------------
@@ -1124,7 +1129,7 @@ class IncreasingColorShader(StrokeShader):
         stroke.alpha_array[:] = rgba[:, 3]
 
 
-class ColorNoiseShader(StrokeShader):
+class ColorNoiseShader(_NoiseAlongStroke):
     """Add smooth noise of amplitude ``amplitude`` and period ``period`` (pixels of arc
     length) to the colour (the same noise on red, green and blue).
 
@@ -1133,20 +1138,9 @@ class ColorNoiseShader(StrokeShader):
     amplitude, period : float
     """
 
-    def __init__(self, amplitude, period):
-        self._amplitude = _num("ColorNoiseShader", "amplitude", amplitude)
-        self._period = _num("ColorNoiseShader", "period", period)
-        self._noise = _ValueNoise()
-
     def shade(self, stroke):
-        n = len(stroke)
-        if not n:
-            return
-        s = stroke._abscissa()
-        x = s / self._period if self._period != 0 else np.zeros(n)
-        offset = _rng().uniform(0.0, _ValueNoise.SIZE)
-        bruit = self._noise.turbulence(x + offset, 2)
-        stroke.color_array[:] += self._amplitude * bruit[:, None]
+        if len(stroke):
+            stroke.color_array[:] += self._along(stroke, 1)
 
 
 # --- Freestyle's C++ shaders: texture -----------------------------------------------------------
