@@ -42,6 +42,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linework.errors import DocumentError
+from linework.skeletal.deform_lines import deform_lines, line_tables
 from linework.skeletal.path import Path
 
 JOINTS = ("mitre", "bevel", "round")
@@ -177,11 +178,16 @@ class SkeletalMap:
         self._width = _profile(self.width, "width")
         self._shear = _profile(self.shear, "shear")
         self._twist = _profile(self.twist, "twist")
+        self._const = None
+        if all(hasattr(f, "constant") for f in (self._width, self._shear, self._twist)):
+            self._const = (self._width.constant * math.cos(self._twist.constant),
+                           math.tan(self._shear.constant))
         self._ext = (max(0.5, float(self.extent[0])), max(0.5, float(self.extent[1])))
         self.length = self.path.length
         self._j = _joints(self.path, self.joint, float(self.miter_limit))
         self._end_factors()
         self._fast = None
+        self._lines = None
         self._breaks = None
         self._cap = None
         if self.nonlocal_folds:
@@ -194,9 +200,18 @@ class SkeletalMap:
         """Arc length ``s`` on the path, offset ``d`` (left positive) and the signed width."""
         u = np.asarray(u, dtype=np.float64)
         v = np.asarray(v, dtype=np.float64)
-        w = self._width(u) * np.cos(self._twist(u))
-        d = v * w
-        s = u * self.length + d * np.tan(self._shear(u))
+        if self._const is not None:
+            # constant profiles: scalars, no per-point trigonometry
+            wc, tan_shear = self._const
+            w = np.broadcast_to(wc, u.shape)
+            d = v * wc
+            s = u * self.length
+            if tan_shear != 0.0:
+                s = s + d * tan_shear
+        else:
+            w = self._width(u) * np.cos(self._twist(u))
+            d = v * w
+            s = u * self.length + d * np.tan(self._shear(u))
         if self.reverse:
             s = self.length - s
             d = -d
@@ -557,7 +572,10 @@ class SkeletalMap:
         """Per-segment constants for polylines of constant width: the same map, cheaper.
 
         On a line segment the curvature is 0 and ``κ_eff`` is constant, so the compression
-        is one number per segment and side; only the joint outlines and the caps vary.
+        is one number per segment and side; only the joint outlines and the caps vary. The
+        constants are kept as separate contiguous columns (one ``take`` each is far cheaper
+        than gathering rows of a table) and side-dependent ones interleaved as ``2 k + side``
+        (side 1 on the left).
         """
         path = self.path
         if not path.all_lines or not all(hasattr(f, "constant")
@@ -583,64 +601,176 @@ class SkeletalMap:
         reach = max(dl, dr) * np.maximum(np.abs(j.tau0), np.abs(j.tau1)) / path.piece_length
         wedge0 = np.where(j.start_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
         wedge1 = np.where(j.end_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
-        lf0 = np.stack([np.log(fr0), np.log(fl0)], axis=1)
-        lf1 = np.stack([np.log(fr1), np.log(fl1)], axis=1)
-        table = np.column_stack([
-            path.piece_start, 1.0 / path.piece_length, a, e, t, n, j.tau0, j.tau1 - j.tau0,
-            cr, lf0[:, 0], lf1[:, 0], cl, lf0[:, 1], lf1[:, 1],
-        ])
+
+        def sides(right, left):
+            out = np.empty(2 * len(right))
+            out[0::2], out[1::2] = right, left
+            return out
+
+        # only the convex side of a bevel or round joint has an outline: elsewhere the
+        # wedge test is skipped outright (-1: no σ is that close)
+        def convex(jid, side):
+            ok = jid >= 0
+            if len(j.kind) == 0:
+                return ok
+            jj = np.where(ok, jid, 0)
+            return ok & (j.kind[jj] > 0) & (-np.sign(j.turn[jj]) == side)
+
+        w0 = sides(np.where(convex(j.start_joint, -1), wedge0, -1.0),
+                   np.where(convex(j.start_joint, 1), wedge0, -1.0))
+        w1 = sides(np.where(convex(j.end_joint, -1), wedge1, -1.0),
+                   np.where(convex(j.end_joint, 1), wedge1, -1.0))
+        lf0 = sides(np.log(fr0), np.log(fl0))
+        lf1 = sides(np.log(fr1), np.log(fl1))
+        cc = sides(cr, cl)
+        # the joint outlines in each segment's frame (T, N), per segment end (0 start, 1 end):
+        # a point at distance ξ from the joint along T, rib N + τT, convex side σ = ±1,
+        # extent D has its rib's tip at (ξ + σDτ) T + σD N; see _outline_lines
+        # rows 2 k + end (0 start, 1 end) of one table: a few hundred points near joints
+        # then cost one row gather
+        outl = np.zeros((2 * len(t), 10))
+        if len(j.kind):
+            for end, jid in enumerate((j.start_joint, j.end_joint)):
+                jj = np.maximum(jid, 0)
+                na, nb, mit = j.na[jj], j.nb[jj], j.mitre[jj]
+                bhat = mit / np.linalg.norm(mit, axis=1)[:, None]
+                sgn = -np.sign(j.turn[jj])
+                outl[end::2] = np.column_stack([
+                    t[:, 0] * na[:, 1] - t[:, 1] * na[:, 0],  # T × N_a
+                    n[:, 0] * na[:, 1] - n[:, 1] * na[:, 0],  # N × N_a
+                    t[:, 0] * nb[:, 1] - t[:, 1] * nb[:, 0],  # T × N_b
+                    n[:, 0] * nb[:, 1] - n[:, 1] * nb[:, 0],  # N × N_b
+                    np.sum(na * bhat, axis=1), np.sum(t * bhat, axis=1),
+                    np.sum(n * bhat, axis=1), j.kind[jj] == 2, sgn,
+                    np.where(sgn > 0, dl, dr)])
         return {
-            "table": table,
-            "wedge0": wedge0, "wedge1": wedge1,
-            "a": a, "e": e, "t": t, "n": n, "tau0": j.tau0, "dtau": j.tau1 - j.tau0,
-            "c": np.stack([cr, cl], axis=1),
-            "lf0": np.stack([np.log(fr0), np.log(fl0)], axis=1),
-            "lf1": np.stack([np.log(fr1), np.log(fl1)], axis=1),
-            "dl": dl, "dr": dr, "outline": bool(np.any(j.kind > 0)),
+            "ps": path.piece_start, "inv": 1.0 / path.piece_length,
+            "ax": a[:, 0].copy(), "ay": a[:, 1].copy(), "ex": e[:, 0].copy(),
+            "ey": e[:, 1].copy(), "tx": t[:, 0].copy(), "ty": t[:, 1].copy(),
+            "nx": n[:, 0].copy(), "ny": n[:, 1].copy(), "tau0": j.tau0,
+            "dtau": j.tau1 - j.tau0,
+            # m = c f0^(1-σ) f1^σ = m0 exp(β σ)
+            "m0": cc * np.exp(lf0), "beta": lf1 - lf0, "c": cc, "lf0": lf0, "lf1": lf1,
+            "w0": w0, "w1": w1, "wedge0": wedge0, "wedge1": wedge1,
+            "dl": dl, "dr": dr, "outline": bool(np.any(w0 >= 0) or np.any(w1 >= 0)),
+            "outl": outl, "ell": path.piece_length,
+            "any_beta": bool(np.any(lf1 != lf0)),
         }
 
-    def _map_lines(self, s, d):
-        """:meth:`map_uv` after the pre-map, for polylines of constant width."""
+    def _outline_lines(self, row, xi, tau):
+        """:meth:`_outline`'s factor on polyline segments, for points on the convex side.
+
+        The same geometry in the segment's frame: the point lies at ``ξ`` along ``T`` from
+        the joint, its ray ``σ(N + τT)`` reaches the tip ``(ξ + σDτ) T + σD N``.
+
+        Parameters
+        ----------
+        row : ndarray of shape (M,), int
+            ``2 k + end``: segment ``k``'s start (``end`` 0) or end joint.
+        xi, tau : ndarray of shape (M,)
+            Signed distance from the joint along ``T`` and rib tilt of each point (all on
+            the convex side).
+
+        Returns
+        -------
+        ndarray of shape (M,)
+            The factor ``q`` (1 outside the joint's wedge).
+        """
+        o = self._fast["outl"].take(row, axis=0)
+        sg, dd = o[:, 8], o[:, 9]
+        al = xi + sg * dd * tau
+        be = sg * dd
+        # past the incoming normal's foot and before the outgoing one's
+        wedge = ((al * o[:, 2] + be * o[:, 3]) < 0) & ((al * o[:, 0] + be * o[:, 1]) > 0)
+        q = np.ones(len(row))
+        sel = np.flatnonzero(wedge)
+        if len(sel) == 0:
+            return q
+        o, xi, tau, sg, dd = o[sel], xi[sel], tau[sel], sg[sel], dd[sel]
+        rnd = o[:, 7] > 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # round: |ξT + λσ(N + τT)| = D, the larger root
+            a = 1.0 + tau * tau
+            b = 2.0 * sg * xi * tau
+            disc = b * b - 4.0 * a * (xi * xi - dd * dd)
+            okr = rnd & (disc >= 0)
+            lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
+            # bevel: the chord between the feet, across the bisector
+            den = o[:, 6] + tau * o[:, 5]
+            okb = ~rnd & (den > 0)
+            lam = np.where(okb, (dd * o[:, 4] - sg * xi * o[:, 5]) / den, lam)
+            qs = np.where(np.isfinite(lam) & (lam > 0), lam / dd, 1.0)
+        q[sel] = np.clip(qs, 1e-300, 1.0)
+        return q
+
+    def _line_tables(self):
+        """Tables of the closed-form subdivision of picture lines (built on first use)."""
+        if self._lines is None:
+            self._lines = line_tables(self)
+        return self._lines
+
+    def _map_lines(self, s, d, k=None):
+        """:meth:`map_uv` after the pre-map, for polylines of constant width.
+
+        ``k`` (the segment of each query, as the path's knot index finds it) may be given
+        by callers that know it already. Returns an ndarray of shape (M, 2).
+        """
+        x, y = self._map_lines_xy(s, d, k)
+        out = np.empty((len(x), 2))
+        out[:, 0] = x
+        out[:, 1] = y
+        return out
+
+    def _map_lines_xy(self, s, d, k=None):
+        """:meth:`_map_lines` as two coordinate arrays of shape (M,)."""
         f = self._fast
         path = self.path
         sc = np.clip(s, 0.0, path.length)
-        k = np.searchsorted(path.piece_start, sc, side="right") - 1
-        np.clip(k, 0, len(path.kinds) - 1, out=k)
-        # one gather of every per-segment constant (fancy indexing dominates the cost)
-        g = f["table"][k]
-        sigma = (sc - g[:, 0]) * g[:, 1]
+        if k is None:
+            k = path.knot_index().counts(sc)[0] - 1
+            np.clip(k, 0, len(path.kinds) - 1, out=k)
+        sigma = (sc - f["ps"].take(k)) * f["inv"].take(k)
         np.clip(sigma, 0.0, 1.0, out=sigma)
-        t = g[:, 6:8]
-        p = g[:, 2:4] + sigma[:, None] * g[:, 4:6]
+        tx, ty = f["tx"].take(k), f["ty"].take(k)
+        px = f["ax"].take(k) + sigma * f["ex"].take(k)
+        py = f["ay"].take(k) + sigma * f["ey"].take(k)
+        tau = f["tau0"].take(k) + sigma * f["dtau"].take(k)
         ext = s - sc
-        tau = g[:, 10] + sigma * g[:, 11]
         if np.any(ext != 0):
-            p += ext[:, None] * t
+            px += ext * tx
+            py += ext * ty
             tau[ext != 0] = 0.0
-        r = g[:, 8:10] + tau[:, None] * t
+        rx = f["nx"].take(k) + tau * tx
+        ry = f["ny"].take(k) + tau * ty
         left = d > 0
-        # columns 12-17: c, log f0, log f1 for the right side, then for the left
-        cm = np.where(left[:, None], g[:, 15:18], g[:, 12:15])
-        m = cm[:, 0] * np.exp(cm[:, 1] * (1.0 - sigma) + cm[:, 2] * sigma)
         side = left.astype(np.intp)
+        ks = 2 * k + side
+        m = f["m0"].take(ks)
+        if f["any_beta"]:
+            beta = f["beta"].take(ks)
+            nz = np.flatnonzero(beta)
+            if len(nz):
+                m[nz] *= np.exp(beta[nz] * sigma[nz])
         if f["outline"]:
-            j = self._j
-            for jid_of, near in ((j.start_joint, sigma <= f["wedge0"][k]),
-                                 (j.end_joint, (1.0 - sigma) <= f["wedge1"][k])):
-                sub = np.flatnonzero(near)
-                if len(sub) == 0:
-                    continue
-                ks = k[sub]
-                ql = np.ones(len(sub))
-                qr = np.ones(len(sub))
-                need = np.where(side[sub] == 1, 1.0, -1.0)
-                self._outline(jid_of[ks], p[sub], r[sub], np.full(len(sub), f["dl"]),
-                              np.full(len(sub), f["dr"]), ql, qr, need)
-                m[sub] *= np.where(side[sub] == 1, ql, qr)
+            s0 = np.flatnonzero(sigma <= f["w0"].take(ks))
+            s1 = np.flatnonzero((1.0 - sigma) <= f["w1"].take(ks))
+            if len(s0) or len(s1):
+                # both joints at once (a point near both takes both factors)
+                sub = np.concatenate([s0, s1])
+                end = np.repeat(np.array([0, 1]), [len(s0), len(s1)])
+                ksub = k[sub]
+                # distance from the joint along T (beyond a closed path's ends too)
+                xi = (sigma[sub] - end) * f["ell"].take(ksub) + ext[sub]
+                q = self._outline_lines(2 * ksub + end, xi, tau[sub])
+                m[s0] *= q[: len(s0)]
+                m[s1] *= q[len(s0):]
         if self._cap is not None:
             cs, cl, cr = self._cap
-            m *= np.where(side == 1, np.interp(s, cs, cl), np.interp(s, cs, cr))
-        return p + (d * m)[:, None] * r
+            m *= np.where(left, np.interp(s, cs, cl), np.interp(s, cs, cr))
+        g = d * m
+        rx *= g
+        ry *= g
+        return px + rx, py + ry
 
     def map_uv(self, u, v):
         """Map parametric picture coordinates to the plane.
@@ -810,6 +940,33 @@ def deform_segments(smap, ctrl, is_line, tolerance=0.1, max_depth=24):
     """
     ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
     k = len(ctrl)
+    line_seg = np.asarray(is_line, bool).reshape(-1)
+    if (k == 0 or smap._fast is None or not hasattr(smap._shear, "constant")
+            or not np.any(line_seg)):
+        return _deform_adaptive(smap, ctrl, line_seg, tolerance, max_depth)
+    # lines on a polyline of constant width and shear: closed-form chord errors
+    if np.all(line_seg):
+        return deform_lines(smap, ctrl, tolerance, max_depth, _deform_adaptive)
+    lines = np.flatnonzero(line_seg)
+    curves = np.flatnonzero(~line_seg)
+    ls, lt, lx, le = deform_lines(smap, ctrl[lines], tolerance, max_depth, _deform_adaptive)
+    cs, ct, cx, ce = _deform_adaptive(smap, ctrl[curves], line_seg[curves], tolerance,
+                                      max_depth)
+    seg = np.concatenate([lines[ls], curves[cs]])
+    # both parts are ordered by (segment, t) and hold different segments: a stable sort by
+    # segment merges them
+    order = np.argsort(seg, kind="stable")
+    end = np.empty((k, 2))
+    end[lines] = le
+    end[curves] = ce
+    return (seg[order], np.concatenate([lt, ct])[order], np.concatenate([lx, cx])[order],
+            end)
+
+
+def _deform_adaptive(smap, ctrl, is_line, tolerance, max_depth):
+    """:func:`deform_segments` by midpoint tests: any path, any picture segment."""
+    ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
+    k = len(ctrl)
     if k == 0:
         z = np.zeros(0)
         return z.astype(int), z, np.zeros((0, 2)), np.zeros((0, 2))
@@ -890,6 +1047,11 @@ def deform_segments(smap, ctrl, is_line, tolerance=0.1, max_depth=24):
     ts = np.concatenate(t0)
     order = np.lexsort((ts, seg))
     seg, ts = seg[order], ts[order]
+    # knots from different sources may coincide: keep one (no zero-length chords)
+    dup = np.zeros(len(seg), bool)
+    dup[1:] = (seg[1:] == seg[:-1]) & (ts[1:] == ts[:-1])
+    if np.any(dup):
+        seg, ts = seg[~dup], ts[~dup]
     # each interval runs from (seg, ts[i]) to the next knot of the same segment, or t = 1
     nxt_t = np.ones_like(ts)
     same = seg[1:] == seg[:-1]

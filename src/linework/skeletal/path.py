@@ -70,6 +70,74 @@ def _arc_from_endpoints(p0, p1, rx, ry, phi, large, sweep):
     return np.array([cx, cy]), rx, ry, th0, dth
 
 
+class SortedKnots:
+    """Counts of sorted knots at or below a query value, in constant time per query.
+
+    ``np.searchsorted`` costs about 90 ns per unsorted query on this machine, far more than
+    the arithmetic around it. Knots starting at 0 are bucketed instead: buckets of a
+    power-of-two width ``h`` make ``floor(s / h)`` exact, each bucket stores how many knots lie
+    before it, and the few knots inside a bucket (at most 4) are compared directly. Knot sets
+    too uneven for that keep the binary search.
+
+    Parameters
+    ----------
+    knots : ndarray of shape (N,)
+        Sorted ascending, finite, ``knots[0] == 0`` for the buckets to be used.
+    """
+
+    _MAX_PER_BUCKET = 4
+
+    def __init__(self, knots):
+        self.knots = np.asarray(knots, dtype=np.float64)
+        self._first = None
+        kn = self.knots
+        n = len(kn)
+        if n < 2 or kn[0] != 0.0 or not kn[-1] > 0.0 or not np.all(np.isfinite(kn)):
+            return
+        gaps = np.diff(kn)
+        gaps = gaps[gaps > 0]
+        span = float(kn[-1])
+        # no bucket narrower than the closest knots need, nor more than 4 per knot
+        h = 2.0 ** math.floor(math.log2(max(float(gaps.min()), span / (4.0 * n))))
+        nb = int(span / h) + 1  # exact: h is a power of two
+        first = np.searchsorted(kn, np.arange(nb) * h, side="left")
+        per = np.diff(np.append(first, n))
+        self._per = int(per.max())
+        if self._per > self._MAX_PER_BUCKET:
+            return
+        self._first = first.astype(np.intp)
+        self._inv_h = 1.0 / h
+        self._span = span
+        self._nb = nb
+        self._pad = np.append(kn, np.full(self._per, np.inf))
+
+    def counts(self, s):
+        """Numbers of knots ``<= s`` and ``< s``.
+
+        Parameters
+        ----------
+        s : ndarray of shape (M,)
+
+        Returns
+        -------
+        le, lt : ndarray of shape (M,), int
+        """
+        s = np.asarray(s, dtype=np.float64)
+        if self._first is None:
+            return (np.searchsorted(self.knots, s, side="right"),
+                    np.searchsorted(self.knots, s, side="left"))
+        b = (np.clip(s, 0.0, self._span) * self._inv_h).astype(np.intp)
+        np.minimum(b, self._nb - 1, out=b)
+        f = self._first.take(b)
+        le = f.copy()
+        lt = f.copy()
+        for i in range(self._per):
+            kn = self._pad.take(f + i if i else f)
+            le += kn <= s
+            lt += kn < s
+        return le, lt
+
+
 class Path:
     """One connected path of lines, cubic Béziers and elliptical arcs.
 
@@ -99,6 +167,7 @@ class Path:
         if len(self.kinds) == 0:
             raise _error("path has no segments")
         self.all_lines = bool(np.all(self.kinds == LINE))
+        self._knot_index = None
         self._build_table()
 
     # -- construction --------------------------------------------------------------------------
@@ -299,6 +368,12 @@ class Path:
 
     # -- lookups -------------------------------------------------------------------------------
 
+    def knot_index(self):
+        """The arc-length table's knots (``_sub_cum``; piece boundaries for polylines)."""
+        if self._knot_index is None:
+            self._knot_index = SortedKnots(self._sub_cum)
+        return self._knot_index
+
     def locate(self, s):
         """Piece index and parameter at arc length ``s`` (clamped to [0, length]).
 
@@ -312,7 +387,7 @@ class Path:
         t : ndarray of shape (M,)
         """
         s = np.clip(np.asarray(s, dtype=np.float64), 0.0, self.length)
-        k = np.searchsorted(self._sub_cum, s, side="right") - 1
+        k = self.knot_index().counts(s)[0] - 1
         k = np.clip(k, 0, len(self._sub_piece) - 1)
         piece = self._sub_piece[k]
         t0, t1 = self._sub_t0[k], self._sub_t1[k]

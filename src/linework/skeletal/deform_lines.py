@@ -1,0 +1,408 @@
+"""Picture lines along polylines: exact joint crossings and closed-form chord errors.
+
+On segment ``k`` of a polyline path of constant width the map of
+:class:`~linework.skeletal.deform.SkeletalMap` is, at arc length ``s`` and offset ``d``,
+
+    X(s, d) = A_k + (s − s_k) T_k + d m(s) (N_k + τ(s) T_k),
+    τ = τ_0 + σ Δτ,   m = c f_0^{1−σ} f_1^σ · q · cap,   σ = (s − s_k) / ℓ_k,
+
+and along a picture line both ``s`` and ``d`` are affine in the line's parameter (constant
+width and shear). So between two consecutive crossings of segment boundaries the image is a
+smooth curve whose second derivative is bounded in closed form, and where the factors ``q``
+(bevel and round outlines) and ``cap`` (non-local folds) are 1 it is an exponential blend
+of parabolas. The chord between the ends of an interval of length ``Δs`` then stays within
+
+    Δs² / 8 · max |X''| ≤ Δs² (|δ| a_k + |d|max b_k),   δ = dd/ds,
+
+of the image (the interpolation error of a C² curve), with per-segment constants ``a_k``,
+``b_k`` computed once per path (:func:`line_tables`). An interval is accepted, or split into
+the exact number of equal pieces that this bound asks for, without evaluating the map
+inside it. The outline factor is bounded below on each segment (``q ≥ √(1 − τ_max²)`` for
+round joints, ``q ≥ 1 / (1 + |tan(θ/2)| τ_max)`` for bevels, from the geometry of the rays
+in the joint's wedge), which adds at most ``2 |d| m (1 − q_min) |r|`` to the chord error
+where an interval touches a joint's wedge. Intervals that this cannot settle (sharp bevel
+or round joints, segments where the non-local caps act, the straight extensions of a closed
+path) go to the general adaptive subdivision, as do picture curves.
+
+The knots at segment boundaries are ``X_b + d · V_b`` with the boundary's point and rib
+vector per side tabulated once; so a picture line costs one map evaluation at each of its
+ends and a multiply-add per crossing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+_MAX_PIECES = 4096  # most equal pieces of one interval; beyond, adaptive subdivision
+
+
+def _sides(right, left):
+    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
+    out[0::2], out[1::2] = right, left
+    return out
+
+
+def _leaves_far_side(smap, on, end):
+    """Whether a rib's tip can leave a joint's wedge on its far side (where q jumps to 1).
+
+    The tip enters the wedge at the segment's own normal foot, where ``q = 1``; while it
+    moves on towards the bisector ``q`` is continuous. Where the rib tilt changes faster
+    than the tip advances (``D |dτ/ds| > 1``) the tip can turn back and cross the other
+    normal's line inside the segment: the tip's coordinate along ``T`` is affine in ``σ``,
+    so that crossing has one closed-form position.
+
+    Parameters
+    ----------
+    on : ndarray of shape (M,), int
+        Entries ``2 k + side`` with an outline at segment ``k``'s start (``end`` 0) or end.
+
+    Returns
+    -------
+    ndarray of shape (M,), bool
+    """
+    f = smap._fast
+    k = on // 2
+    o = f["outl"][2 * k + end]
+    ell = smap.path.piece_length[k]
+    sg, dd = o[:, 8], o[:, 9]
+    a0 = -end * ell + sg * dd * f["tau0"][k]
+    a1 = ell + sg * dd * f["dtau"][k]
+    be = sg * dd
+    # far side: the other segment's normal (N_b after an end joint, N_a before a start)
+    ct, cn = (o[:, 2], o[:, 3]) if end == 1 else (o[:, 0], o[:, 1])
+    nt, nn = (o[:, 0], o[:, 1]) if end == 1 else (o[:, 2], o[:, 3])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        a_star = -be * cn / ct
+        sig = (a_star - a0) / a1
+        near = a_star * nt + be * nn
+        inside = (near > 0) if end == 1 else (near < 0)
+        return (sig >= 0.0) & (sig <= 1.0) & inside & np.isfinite(sig)
+
+
+def line_tables(smap):
+    """Per-path tables of the analytic line subdivision (see the module docstring).
+
+    Regions ``r = 0 .. P + 1`` are the path's straight extension before its start, its
+    segments ``r − 1``, and the extension after its end; region ``r`` lies between knots
+    ``r − 1`` and ``r`` of the arc-length table ``bounds`` (``P + 1`` knots). Side-dependent
+    entries are interleaved as ``2 r + side`` (side 1 on the left).
+
+    Returns
+    -------
+    dict
+    """
+    path = smap.path
+    f = smap._fast
+    j = smap._j
+    npc = len(path.kinds)
+    bounds = path._sub_cum
+    nb = len(bounds)
+    zero = np.zeros(nb)
+    kb = np.minimum(np.arange(nb), npc - 1)
+    x0 = smap._map_lines(bounds, zero, kb)
+    xl = smap._map_lines(bounds, zero + 1.0, kb)
+    xr = smap._map_lines(bounds, zero - 1.0, kb)
+    ell = path.piece_length
+    ell2 = np.repeat(ell, 2)
+    beta = np.abs(f["lf1"] - f["lf0"])
+    mbar = f["c"] * np.exp(np.maximum(f["lf0"], f["lf1"]))  # the largest m on the segment
+    tau0, dtau = f["tau0"], f["dtau"]
+    taum = np.maximum(np.abs(tau0), np.abs(tau0 + dtau))
+    rmax = np.repeat(np.sqrt(1.0 + taum * taum), 2)  # |N + τT| ≤ √(1 + τ²)
+    adt = np.repeat(np.abs(dtau), 2)
+    # |X''| ≤ |(dm)''| |r| + 2 |(dm)'| |Δτ| / ℓ, with (dm)' = δ m + d m β / ℓ and
+    # (dm)'' = 2 δ m β / ℓ + d m β² / ℓ²; the 1/8 of the interpolation error folded in
+    coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
+    coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
+    # the outline factor q on the convex side of bevel and round joints: a lower bound and
+    # a bound of |dq/ds| over the joint's wedge (a point near both joints takes both
+    # factors: their product, and the sum of the slopes). In the wedge the rib's tip is
+    # within D τ_max of the joint along T, and so is the hit Z of the outline:
+    # round: q = λ / D = √(D² − ζ²) / D with ζ the hit's T coordinate, |ζ| ≤ D τ_max, and
+    #   ζ = ξ ± τ λ gives ζ' = (1 ± κ λ) / (1 ± τ ζ / λ);
+    # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
+    qlo = np.ones(2 * npc)
+    dq = np.zeros(2 * npc)
+    taum2 = np.repeat(taum, 2)
+    kap = adt / ell2
+    dd2 = np.tile([f["dr"], f["dl"]], npc)
+    for end, wcol, jid in ((0, f["w0"], j.start_joint), (1, f["w1"], j.end_joint)):
+        on = np.flatnonzero(wcol >= 0)
+        if len(on) == 0:
+            continue
+        jj = np.repeat(jid, 2)[on]
+        tm, kp, dd = taum2[on], kap[on], dd2[on]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
+            den_r = c * (1.0 - tm * tm / c)
+            q_r = c
+            dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
+            h = 0.5 * np.abs(j.turn[jj])
+            cs, sn = np.cos(h), np.sin(h)
+            den_b = cs - tm * sn
+            q_b = np.where(den_b > 0, (cs - tm * sn) / (cs + tm * sn), 0.0)
+            dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
+        rnd = j.kind[jj] == 2
+        qlo[on] *= np.where(rnd, q_r, q_b)
+        dq[on] += np.where(_leaves_far_side(smap, on, end), np.inf, np.where(rnd, dq_r, dq_b))
+    # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
+    # most 2 max|Y| ≤ |d| w0, or h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
+    # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|
+    coef_w = 2.0 * mbar * rmax * (1.0 - qlo)
+    coef_w1 = 0.5 * mbar * rmax * (1.0 - qlo)
+    with np.errstate(invalid="ignore"):
+        coef_w2 = 0.5 * mbar * ((beta / ell2) * (1.0 - qlo) * rmax + dq * rmax
+                                + (1.0 - qlo) * kap)
+    coef_w2 = np.where(qlo < 1.0, coef_w2, 0.0)
+    ps2 = np.repeat(path.piece_start, 2)
+    with np.errstate(invalid="ignore"):
+        z0 = np.where(f["w0"] >= 0, ps2 + f["w0"] * ell2, -np.inf)
+        z1 = np.where(f["w1"] >= 0, ps2 + (1.0 - f["w1"]) * ell2, np.inf)
+    # fallback regions: where the caps act, and a closed path's extensions (its first
+    # segment's joint outline reaches into them)
+    fb = np.zeros(npc + 2, bool)
+    fb[[0, -1]] = path.closed
+    if smap._cap is not None:
+        cs, cl, cr = smap._cap
+        act = np.flatnonzero((cl < 1.0) | (cr < 1.0))
+        if len(act):
+            # the factors are linear between samples: below 1 on (cs[i-1], cs[i+1])
+            lo = cs[np.maximum(act - 1, 0)]
+            hi = cs[np.minimum(act + 1, len(cs) - 1)]
+            # regions r cover [bounds[r-1], bounds[r]): from the one ending at lo (counted
+            # generously) to the one holding hi
+            r_lo = path.knot_index().counts(lo)[1]
+            r_hi = path.knot_index().counts(hi)[0]
+            diff = np.zeros(npc + 3, np.int64)
+            np.add.at(diff, r_lo, 1)
+            np.add.at(diff, r_hi + 1, -1)
+            fb |= np.cumsum(diff)[: npc + 2] > 0
+
+    def regions(col, fill):
+        return np.concatenate([[fill, fill], col, [fill, fill]])
+
+    a_r, b_r, w_r = regions(coef_a, 0.0), regions(coef_b, 0.0), regions(coef_w, 0.0)
+    w1_r, w2_r = regions(coef_w1, 0.0), regions(coef_w2, 0.0)
+    ok = ~np.repeat(fb, 2)
+    sel = [np.flatnonzero(ok[side::2]) for side in (0, 1)]
+    return {
+        "bounds": bounds, "bounds2": np.repeat(bounds, 2),
+        "bpx2": np.repeat(x0[:, 0], 2), "bpy2": np.repeat(x0[:, 1], 2),
+        "bvx": _sides(x0[:, 0] - xr[:, 0], xl[:, 0] - x0[:, 0]),
+        "bvy": _sides(x0[:, 1] - xr[:, 1], xl[:, 1] - x0[:, 1]),
+        "a": a_r, "b": b_r, "w": w_r, "w1": w1_r, "w2": w2_r,
+        "qlo": regions(qlo, 1.0), "dq": regions(dq, 0.0),
+        "z0": regions(z0, -np.inf), "z1": regions(z1, np.inf),
+        "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]),
+        "ell_max": float(ell.max()),
+        # per side (rows), over the regions that need no fallback: the largest a, b, w
+        "max": np.array([[float(c[side::2][s].max(initial=0.0)) for c in (a_r, b_r, w_r)]
+                         for side, s in enumerate(sel)]),
+    }
+
+
+def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
+    """Deform picture lines along a polyline path of constant width (see the module doc).
+
+    Parameters
+    ----------
+    smap : SkeletalMap
+        With its polyline tables (``smap._fast``) and a constant shear.
+    ctrl : ndarray of shape (K, 4, 2)
+        Picture lines (only rows 0 and 3 are used).
+    tolerance : float
+    max_depth : int
+    adaptive : callable
+        ``adaptive(smap, ctrl, is_line, tolerance, max_depth)``, the general subdivision,
+        for the intervals the closed-form bound cannot settle.
+
+    Returns
+    -------
+    seg, t, points, end
+        As :func:`~linework.skeletal.deform.deform_segments`.
+    """
+    tab = smap._line_tables()
+    path = smap.path
+    npc = len(path.kinds)
+    k = len(ctrl)
+    a = ctrl[:, 0]
+    b = ctrl[:, 3]
+    # picture nodes: each line's start, and its end unless the next line starts there
+    shared = np.zeros(k, bool)
+    shared[:-1] = (b[:-1, 0] == a[1:, 0]) & (b[:-1, 1] == a[1:, 1])
+    own_end = np.flatnonzero(~shared)
+    end_node = np.arange(1, k + 1)
+    end_node[own_end] = k + np.arange(len(own_end))
+    if len(own_end) == 1:
+        nu = np.append(a[:, 0], b[own_end, 0])
+        nv = np.append(a[:, 1], b[own_end, 1])
+    else:
+        nu = np.concatenate([a[:, 0], b[own_end, 0]])
+        nv = np.concatenate([a[:, 1], b[own_end, 1]])
+    s, d, _ = smap._pre(nu, nv)
+    na = np.arange(k)
+    nb = end_node
+    sub_seg = na
+    t0 = np.zeros(k)
+    t1 = np.ones(k)
+    # the two sides have their own lateral factors: split lines where they cross v = 0
+    da, db = d[:k], d.take(nb)
+    cross = np.flatnonzero(da * db < 0)
+    if len(cross):
+        na_c, nb_c = na[cross], nb[cross]
+        tv = da[cross] / (da[cross] - d[nb_c])
+        sv = s[na_c] + tv * (s[nb_c] - s[na_c])
+        vnode = len(s) + np.arange(len(cross))
+        s = np.concatenate([s, sv])
+        d = np.concatenate([d, np.zeros(len(cross))])
+        two = np.ones(k, np.intp)
+        two[cross] = 2
+        sub_seg = np.repeat(na, two)
+        first = np.cumsum(two) - two
+        na = sub_seg.copy()
+        nb = end_node.take(sub_seg)
+        t0 = np.zeros(len(sub_seg))
+        t1 = np.ones(len(sub_seg))
+        nb[first[cross]] = vnode
+        na[first[cross] + 1] = vnode
+        t1[first[cross]] = tv
+        t0[first[cross] + 1] = tv
+    le, lt = path.knot_index().counts(s)
+    xn, yn = smap._map_lines_xy(s, d, np.clip(le - 1, 0, npc - 1))
+    sa, sb, da, db = s.take(na), s.take(nb), d.take(na), d.take(nb)
+    inc = sb > sa
+    ilo = np.where(inc, le.take(na), le.take(nb))
+    ihi = np.where(inc, lt.take(nb), lt.take(na))
+    cnt = np.maximum(ihi - ilo, 0)
+    side = (da + db > 0).astype(np.intp)
+    nsub = len(sa)
+    # crossings of segment boundaries, in order along each line: boundary bidx of the j-th
+    # crossing is base + step j, its entries per side at 2 bidx + side
+    nk = int(cnt.sum())
+    rep = np.repeat(np.arange(nsub), cnt)
+    koff = np.cumsum(cnt) - cnt
+    step2 = np.where(inc, 2, -2)
+    c0 = 2 * np.where(inc, ilo, ihi - 1) + side - step2 * koff
+    bk = c0.take(rep) + step2.take(rep) * np.arange(nk)
+    bs = tab["bounds2"].take(bk)
+    # d and t are affine in s along each line: d = d0 + s δ, t = τ0 + s τ1
+    dsa = sb - sa
+    # lines along a rib (no crossings) keep 0 here
+    inv_ds = np.divide(1.0, dsa, out=np.zeros(nsub), where=dsa != 0)
+    dsl = (db - da) * inv_ds
+    tsl = (t1 - t0) * inv_ds
+    dk = (da - sa * dsl).take(rep) + bs * dsl.take(rep)
+    xk = tab["bpx2"].take(bk) + dk * tab["bvx"].take(bk)
+    yk = tab["bpy2"].take(bk) + dk * tab["bvy"].take(bk)
+    tk = (t0 - sa * tsl).take(rep) + bs * tsl.take(rep)
+    # intervals: each line's start, then one per crossing
+    n_iv = nsub + nk
+    first = koff + np.arange(nsub)
+    kpos = np.arange(1, nk + 1) + rep
+    iv_x = np.empty(n_iv)
+    iv_y = np.empty(n_iv)
+    iv_t = np.empty(n_iv)
+    iv_x[first] = xn.take(na)
+    iv_y[first] = yn.take(na)
+    iv_t[first] = t0
+    iv_x[kpos] = xk
+    iv_y[kpos] = yk
+    iv_t[kpos] = tk
+    # a cheap test per line first: every interval is at most min(Δs, ℓ_max) long
+    dabs = np.maximum(np.abs(da), np.abs(db))
+    span = np.minimum(np.abs(sb - sa), tab["ell_max"])
+    amax, bmax, wmax = (tab["max"][:, c].take(side) for c in range(3))
+    coarse = np.abs(db - da) * span * amax + dabs * (span * span * bmax + wmax)
+    fbc = tab["fb_cum"]
+    line_ok = (coarse <= tolerance) & (fbc.take(np.maximum(ilo, ihi) + 1)
+                                       == fbc.take(np.minimum(ilo, ihi)))
+    seg_iv = np.repeat(sub_seg, cnt + 1)
+    end = np.empty((k, 2))
+    end[:, 0] = xn.take(end_node)
+    end[:, 1] = yn.take(end_node)
+    if np.all(line_ok):
+        out = np.empty((n_iv, 2))
+        out[:, 0] = iv_x
+        out[:, 1] = iv_y
+        return seg_iv, iv_t, out, end
+    # the per-interval bound where the cheap test fails
+    bidx = bk // 2
+    iv_s = np.empty(n_iv)
+    iv_s[first] = sa
+    iv_s[kpos] = bs
+    iv_d = np.empty(n_iv)
+    iv_d[first] = da
+    iv_d[kpos] = dk
+    last = first + cnt
+    iv_s1 = np.empty(n_iv)
+    iv_s1[:-1] = iv_s[1:]
+    iv_s1[last] = sb
+    iv_d1 = np.empty(n_iv)
+    iv_d1[:-1] = iv_d[1:]
+    iv_d1[last] = db
+    iv_t1 = np.empty(n_iv)
+    iv_t1[:-1] = iv_t[1:]
+    iv_t1[last] = t1
+    region = np.empty(n_iv, np.intp)
+    region[first] = np.where(inc, ilo, ihi)
+    region[kpos] = bidx + inc[rep]
+    rs = 2 * region + np.repeat(side, cnt + 1)
+    lo_s = np.minimum(iv_s, iv_s1)
+    hi_s = np.maximum(iv_s, iv_s1)
+    ds = hi_s - lo_s
+    dmax = np.maximum(np.abs(iv_d), np.abs(iv_d1))
+    # |δ| Δs² = |Δd| Δs
+    smooth = np.abs(iv_d1 - iv_d) * ds * tab["a"][rs] + dmax * ds * ds * tab["b"][rs]
+    margin = 1e-9 * tab["ell_max"]
+    touch = (lo_s <= tab["z0"][rs] + margin) | (hi_s >= tab["z1"][rs] - margin)
+    wedge = np.where(touch, dmax * tab["w"][rs], 0.0)
+    with np.errstate(invalid="ignore"):  # 0 · ∞ where no slope bound exists: no bound
+        lip = np.abs(iv_d1 - iv_d) * tab["w1"][rs] + dmax * ds * tab["w2"][rs]
+    lip = np.where(touch, np.where(np.isnan(lip), np.inf, lip), 0.0)
+    # n equal pieces: smooth / n² + min(wedge, lip / n) ≤ tolerance
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        n_a = np.where(wedge < tolerance,
+                       np.ceil(np.sqrt(smooth / np.maximum(tolerance - wedge, 1e-300))), np.inf)
+        x = 2.0 * tolerance / (lip + np.sqrt(lip * lip + 4.0 * smooth * tolerance))
+        n_b = np.ceil(1.0 / x)
+    pieces = np.maximum(np.minimum(n_a, n_b), 1.0)
+    pieces = np.where(smooth + np.minimum(wedge, lip) <= tolerance, 1.0, pieces)
+    cap = min(_MAX_PIECES, 2 ** min(max_depth, 12))
+    fallback = tab["fb"][region] | ~(pieces <= cap)
+    # a line with an unsettled interval goes whole to the general subdivision (which then
+    # sees it exactly as it would without this fast path)
+    fb_seg = np.zeros(k, bool)
+    fb_seg[seg_iv[fallback]] = True
+    keep = ~fb_seg[seg_iv]
+    count = np.where(keep, pieces, 0).astype(np.intp)
+    pos = np.cumsum(count) - count
+    total = int(count.sum())
+    out_x = np.empty((total, 2))
+    out_t = np.empty(total)
+    out_x[pos[keep], 0] = iv_x[keep]
+    out_x[pos[keep], 1] = iv_y[keep]
+    out_t[pos[keep]] = iv_t[keep]
+    split = np.flatnonzero(keep & (count > 1))
+    if len(split):
+        # equal pieces in s (and t): evaluate the inner points on the known segment
+        nin = count[split] - 1
+        rs_ = np.repeat(np.arange(len(split)), nin)
+        jj = np.arange(int(nin.sum())) - np.repeat(np.cumsum(nin) - nin, nin) + 1
+        iv = split[rs_]
+        fr = jj / count[iv]
+        ss = iv_s[iv] + fr * (iv_s1[iv] - iv_s[iv])
+        dd = iv_d[iv] + fr * (iv_d1[iv] - iv_d[iv])
+        kk = np.clip(region[iv] - 1, 0, npc - 1)
+        out_x[pos[iv] + jj] = smap._map_lines(ss, dd, kk)
+        out_t[pos[iv] + jj] = iv_t[iv] + fr * (iv_t1[iv] - iv_t[iv])
+    out_seg = np.repeat(seg_iv, count)
+    fb_lines = np.flatnonzero(fb_seg)
+    if len(fb_lines) == 0:
+        return out_seg, out_t, out_x, end
+    f_seg, f_t, f_x, _ = adaptive(smap, ctrl[fb_lines], np.ones(len(fb_lines), bool),
+                                  tolerance, max_depth)
+    seg_all = np.concatenate([out_seg, fb_lines[f_seg]])
+    # both parts are ordered by (line, t) and hold different lines: a stable sort merges
+    order = np.argsort(seg_all, kind="stable")
+    return (seg_all[order], np.concatenate([out_t, f_t])[order],
+            np.concatenate([out_x, f_x])[order], end)
