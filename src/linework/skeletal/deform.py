@@ -70,6 +70,13 @@ def _profile(value, name):
     return lambda u: np.interp(u, ku, kv)
 
 
+def _sides(right, left):
+    """Interleave per-segment values of the right and left side as ``2 k + side``."""
+    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
+    out[0::2], out[1::2] = right, left
+    return out
+
+
 @dataclass
 class _Joints:
     tau0: np.ndarray  # (P,) rib tilt at each piece's start
@@ -94,8 +101,11 @@ def _joints(path, joint, miter_limit):
     if path.closed:
         prev = np.append(prev, n - 1)
         nxt = np.append(nxt, 0)
-    ta, tb = te[prev], ts[nxt]
-    turn = np.arctan2(ta[:, 0] * tb[:, 1] - ta[:, 1] * tb[:, 0], np.sum(ta * tb, axis=1))
+        ta, tb = te[prev], ts[nxt]
+    else:
+        ta, tb = te[:-1], ts[1:]
+    turn = np.arctan2(ta[:, 0] * tb[:, 1] - ta[:, 1] * tb[:, 0],
+                      ta[:, 0] * tb[:, 0] + ta[:, 1] * tb[:, 1])
     turn = np.clip(turn, -_MAX_TURN, _MAX_TURN)
     half = np.tan(0.5 * turn)
     na = np.stack([-ta[:, 1], ta[:, 0]], axis=1)
@@ -115,9 +125,9 @@ def _joints(path, joint, miter_limit):
     base = JOINTS.index(joint)
     kind = np.full(len(prev), base)
     # SVG's rule: the mitre length over the width is 1 / cos(θ/2) = |mitre vector|
-    too_long = np.linalg.norm(mitre, axis=1) > miter_limit * (1.0 + 1e-12)
+    too_long = np.hypot(mitre[:, 0], mitre[:, 1]) > miter_limit * (1.0 + 1e-12)
     kind[(kind == 0) & too_long] = 1
-    point = verts[nxt] if len(nxt) else np.zeros((0, 2))
+    point = (verts[nxt] if path.closed else verts[1:-1]) if len(nxt) else np.zeros((0, 2))
     s = path.piece_start[nxt] if len(nxt) else np.zeros(0)
     return _Joints(tau0, tau1, start_joint, end_joint, point, s, turn, na, nb, mitre, kind)
 
@@ -185,6 +195,7 @@ class SkeletalMap:
         self._ext = (max(0.5, float(self.extent[0])), max(0.5, float(self.extent[1])))
         self.length = self.path.length
         self._j = _joints(self.path, self.joint, float(self.miter_limit))
+        self._geo = self._polyline_geometry()
         self._end_factors()
         self._fast = None
         self._lines = None
@@ -192,7 +203,7 @@ class SkeletalMap:
         self._cap = None
         if self.nonlocal_folds:
             self._cap = self._nonlocal_caps()
-        self._fast = self._polyline_tables()
+        self._fast = self._polyline_tables(self._geo)
 
     # -- the pre-map: picture (u, v) -> arc length and lateral offset ---------------------------
 
@@ -335,9 +346,9 @@ class SkeletalMap:
         path = self.path
         n = len(path.kinds)
         idx = np.arange(n)
-        ends = []
+        ends = [] if self._geo is None else self._polyline_end_factors()
         ts, te = path.end_tangents()
-        for sig in (0.0, 1.0):
+        for sig in (0.0, 1.0) if self._geo is None else ():
             sg = np.full(n, sig)
             pp, d1, d2 = path.evaluate(idx, sg)
             t = ts if sig == 0.0 else te
@@ -364,6 +375,42 @@ class SkeletalMap:
             f1[prev] = shared / a1[prev]
             f0[nxt] = shared / a0[nxt]
             self._f[name] = (np.minimum(f0, 1.0), np.minimum(f1, 1.0))
+
+    def _polyline_end_factors(self):
+        """:meth:`_raw_factors` at both ends of every polyline segment, from its constants.
+
+        Returns
+        -------
+        list of two (m_left, m_right) pairs, at σ = 0 and σ = 1, of shape (P,) each
+        """
+        g = self._geo
+        j = self._j
+        npc = len(g["ell"])
+        has = []
+        for jid in (j.start_joint, j.end_joint):
+            ok = jid >= 0
+            ok[ok] = j.kind[jid[ok]] > 0
+            has.append(ok)
+        ends = []
+        for sig in (0, 1):
+            # the segment's own joint at this end, and the other one where its wedge
+            # reaches across the whole segment (nowhere else can it act at this end)
+            own = np.flatnonzero(has[sig])
+            reach = g["wedge1"] if sig == 0 else g["wedge0"]
+            other = np.flatnonzero(has[1 - sig] & (reach >= 1.0))
+            k = np.concatenate([own, other])
+            end = np.repeat(np.array([sig, 1 - sig]), [len(own), len(other)])
+            ql = np.ones(npc)
+            qr = np.ones(npc)
+            if len(k):
+                q = self._outline_lines(2 * k + end, (sig - end) * g["ell"][k],
+                                        g["tau0"][k] + sig * g["dtau"][k])
+                left = g["outl"][8, 2 * k + end] > 0
+                # the smaller factor of the two joints, as _raw_factors takes it
+                np.minimum.at(ql, k[left], q[left])
+                np.minimum.at(qr, k[~left], q[~left])
+            ends.append((g["cl"] * ql, g["cr"] * qr))
+        return ends
 
     def factors(self, s, need=None):
         """Lateral factors, rib directions and effective curvature at arc lengths ``s``.
@@ -416,6 +463,8 @@ class SkeletalMap:
         from scipy.spatial import cKDTree
 
         path = self.path
+        if self._geo is not None and self._polyline_far_from_itself():
+            return None
         sub_s = path._sub_cum
         curved = path.kinds[path._sub_piece] != 0
         inner = sub_s[:-1, None] + np.diff(sub_s)[:, None] * np.array([0.25, 0.5, 0.75])
@@ -566,16 +615,51 @@ class SkeletalMap:
             np.minimum(ratio, np.minimum(fwd, bwd), out=ratio)
         return rib_s, ratio_l, ratio_r
 
+    def _polyline_far_from_itself(self):
+        """Whether :meth:`_nonlocal_caps` would find nothing to adjust on this polyline.
+
+        The same two tests that start it, from per-segment constants and without sampling
+        any rib: no bend tight for the width (``|κ_eff| D > 1/2`` on some segment) and no
+        pair of path chunks near each other but far apart along the path, searched with a
+        radius at least as large as the one :meth:`_nonlocal_caps` uses (every rib reaches
+        at most ``D √(1 + τ²)``, the lateral factors being at most 1). A polyline that is far
+        from itself then costs one neighbour query of its coarse chunks.
+        """
+        g = self._geo
+        path = self.path
+        dmax = abs(self._width.constant * math.cos(self._twist.constant)) * max(self._ext)
+        if not dmax > 0:
+            return True
+        keff = g["keff"]
+        if np.any(keff * g["dl"] > 0.5) or np.any(-keff * g["dr"] > 0.5):
+            return False
+        from scipy.spatial import cKDTree
+
+        taum = float(np.max(np.abs(np.concatenate([self._j.tau0, self._j.tau1]))))
+        radius = (2.0 * max(g["dl"], g["dr"]) * math.sqrt(1.0 + taum * taum)
+                  + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
+        step = 0.5 * dmax
+        cs = np.linspace(0.0, path.length, int(math.ceil(path.length / step)) + 1)
+        cp = path.position(cs)
+        cpairs = cKDTree(cp).query_pairs(radius + step, output_type="ndarray")
+        if len(cpairs) == 0:
+            return True
+        dist = np.linalg.norm(cp[cpairs[:, 0]] - cp[cpairs[:, 1]], axis=1)
+        dsc = np.abs(cs[cpairs[:, 0]] - cs[cpairs[:, 1]])
+        if path.closed:
+            dsc = np.minimum(dsc, path.length - dsc)
+        return not np.any(dsc > np.maximum(2.0 * dmax, 2.0 * dist - 3.0 * step))
+
     # -- the map -------------------------------------------------------------------------------
 
-    def _polyline_tables(self):
-        """Per-segment constants for polylines of constant width: the same map, cheaper.
+    def _polyline_geometry(self):
+        """Per-segment constants for polylines of constant width (the end factors aside).
 
         On a line segment the curvature is 0 and ``κ_eff`` is constant, so the compression
         is one number per segment and side; only the joint outlines and the caps vary. The
         constants are kept as separate contiguous columns (one ``take`` each is far cheaper
         than gathering rows of a table) and side-dependent ones interleaved as ``2 k + side``
-        (side 1 on the left).
+        (side 1 on the left). ``None`` for other paths.
         """
         path = self.path
         if not path.all_lines or not all(hasattr(f, "constant")
@@ -587,25 +671,19 @@ class SkeletalMap:
         e = c[:, 3] - c[:, 0]
         t = e / path.piece_length[:, None]
         n = np.stack([-t[:, 1], t[:, 0]], axis=1)
-        keff = -(j.tau1 - j.tau0) / path.piece_length
+        dtau = j.tau1 - j.tau0
+        keff = -dtau / path.piece_length
         w = self._width.constant * math.cos(self._twist.constant)
         dl, dr = self._extents(np.array([w]))
         dl, dr = float(dl[0]), float(dr[0])
         with np.errstate(divide="ignore", invalid="ignore"):
             cl = np.where(keff * dl > 1.0, 1.0 / (keff * dl), 1.0)
             cr = np.where(-keff * dr > 1.0, -1.0 / (keff * dr), 1.0)
-        fl0, fl1 = self._f["l"]
-        fr0, fr1 = self._f["r"]
         # how far from each joint (as a fraction of the segment) a ray's full-width point
         # can fall in the joint's wedge: tip·T = σℓ ± D τ, so only where σℓ < D max|τ|
         reach = max(dl, dr) * np.maximum(np.abs(j.tau0), np.abs(j.tau1)) / path.piece_length
         wedge0 = np.where(j.start_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
         wedge1 = np.where(j.end_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
-
-        def sides(right, left):
-            out = np.empty(2 * len(right))
-            out[0::2], out[1::2] = right, left
-            return out
 
         # only the convex side of a bevel or round joint has an outline: elsewhere the
         # wedge test is skipped outright (-1: no σ is that close)
@@ -616,46 +694,61 @@ class SkeletalMap:
             jj = np.where(ok, jid, 0)
             return ok & (j.kind[jj] > 0) & (-np.sign(j.turn[jj]) == side)
 
-        w0 = sides(np.where(convex(j.start_joint, -1), wedge0, -1.0),
-                   np.where(convex(j.start_joint, 1), wedge0, -1.0))
-        w1 = sides(np.where(convex(j.end_joint, -1), wedge1, -1.0),
-                   np.where(convex(j.end_joint, 1), wedge1, -1.0))
-        lf0 = sides(np.log(fr0), np.log(fl0))
-        lf1 = sides(np.log(fr1), np.log(fl1))
-        cc = sides(cr, cl)
+        w0 = _sides(np.where(convex(j.start_joint, -1), wedge0, -1.0),
+                    np.where(convex(j.start_joint, 1), wedge0, -1.0))
+        w1 = _sides(np.where(convex(j.end_joint, -1), wedge1, -1.0),
+                    np.where(convex(j.end_joint, 1), wedge1, -1.0))
         # the joint outlines in each segment's frame (T, N), per segment end (0 start, 1 end):
         # a point at distance ξ from the joint along T, rib N + τT, convex side σ = ±1,
         # extent D has its rib's tip at (ξ + σDτ) T + σD N; see _outline_lines
-        # rows 2 k + end (0 start, 1 end) of one table: a few hundred points near joints
-        # then cost one row gather
-        outl = np.zeros((2 * len(t), 10))
+        # columns 2 k + end (0 start, 1 end) of one table, one row per quantity
+        outl = np.zeros((10, 2 * len(t)))
         if len(j.kind):
+            tx, ty, nx, ny = t[:, 0], t[:, 1], n[:, 0], n[:, 1]
             for end, jid in enumerate((j.start_joint, j.end_joint)):
                 jj = np.maximum(jid, 0)
-                na, nb, mit = j.na[jj], j.nb[jj], j.mitre[jj]
-                bhat = mit / np.linalg.norm(mit, axis=1)[:, None]
-                sgn = -np.sign(j.turn[jj])
-                outl[end::2] = np.column_stack([
-                    t[:, 0] * na[:, 1] - t[:, 1] * na[:, 0],  # T × N_a
-                    n[:, 0] * na[:, 1] - n[:, 1] * na[:, 0],  # N × N_a
-                    t[:, 0] * nb[:, 1] - t[:, 1] * nb[:, 0],  # T × N_b
-                    n[:, 0] * nb[:, 1] - n[:, 1] * nb[:, 0],  # N × N_b
-                    np.sum(na * bhat, axis=1), np.sum(t * bhat, axis=1),
-                    np.sum(n * bhat, axis=1), j.kind[jj] == 2, sgn,
-                    np.where(sgn > 0, dl, dr)])
+                nax, nay = j.na[:, 0].take(jj), j.na[:, 1].take(jj)
+                nbx, nby = j.nb[:, 0].take(jj), j.nb[:, 1].take(jj)
+                mx, my = j.mitre[:, 0].take(jj), j.mitre[:, 1].take(jj)
+                inv = 1.0 / np.sqrt(mx * mx + my * my)
+                bx, by = mx * inv, my * inv  # the bisector's unit vector
+                sgn = -np.sign(j.turn.take(jj))
+                o = outl[:, end::2]
+                o[0] = tx * nay - ty * nax  # T × N_a
+                o[1] = nx * nay - ny * nax  # N × N_a
+                o[2] = tx * nby - ty * nbx  # T × N_b
+                o[3] = nx * nby - ny * nbx  # N × N_b
+                o[4] = nax * bx + nay * by
+                o[5] = tx * bx + ty * by
+                o[6] = nx * bx + ny * by
+                o[7] = j.kind.take(jj) == 2
+                o[8] = sgn
+                o[9] = np.where(sgn > 0, dl, dr)
         return {
             "ps": path.piece_start, "inv": 1.0 / path.piece_length,
             "ax": a[:, 0].copy(), "ay": a[:, 1].copy(), "ex": e[:, 0].copy(),
             "ey": e[:, 1].copy(), "tx": t[:, 0].copy(), "ty": t[:, 1].copy(),
-            "nx": n[:, 0].copy(), "ny": n[:, 1].copy(), "tau0": j.tau0,
-            "dtau": j.tau1 - j.tau0,
-            # m = c f0^(1-σ) f1^σ = m0 exp(β σ)
-            "m0": cc * np.exp(lf0), "beta": lf1 - lf0, "c": cc, "lf0": lf0, "lf1": lf1,
+            "nx": n[:, 0].copy(), "ny": n[:, 1].copy(), "tau0": j.tau0, "dtau": dtau,
+            "keff": keff, "cl": cl, "cr": cr, "c": _sides(cr, cl),
             "w0": w0, "w1": w1, "wedge0": wedge0, "wedge1": wedge1,
             "dl": dl, "dr": dr, "outline": bool(np.any(w0 >= 0) or np.any(w1 >= 0)),
             "outl": outl, "ell": path.piece_length,
-            "any_beta": bool(np.any(lf1 != lf0)),
         }
+
+    def _polyline_tables(self, geo):
+        """:meth:`_polyline_geometry` completed by the end factors: the fast map's tables."""
+        if geo is None:
+            return None
+        fl0, fl1 = self._f["l"]
+        fr0, fr1 = self._f["r"]
+        lf0 = _sides(np.log(fr0), np.log(fl0))
+        lf1 = _sides(np.log(fr1), np.log(fl1))
+        geo.update({
+            # m = c f0^(1-σ) f1^σ = m0 exp(β σ)
+            "m0": geo["c"] * np.exp(lf0), "beta": lf1 - lf0, "lf0": lf0, "lf1": lf1,
+            "any_beta": bool(np.any(lf1 != lf0)),
+        })
+        return geo
 
     def _outline_lines(self, row, xi, tau):
         """:meth:`_outline`'s factor on polyline segments, for points on the convex side.
@@ -676,18 +769,19 @@ class SkeletalMap:
         ndarray of shape (M,)
             The factor ``q`` (1 outside the joint's wedge).
         """
-        o = self._fast["outl"].take(row, axis=0)
-        sg, dd = o[:, 8], o[:, 9]
+        o = self._geo["outl"].take(row, axis=1)
+        sg, dd = o[8], o[9]
         al = xi + sg * dd * tau
         be = sg * dd
         # past the incoming normal's foot and before the outgoing one's
-        wedge = ((al * o[:, 2] + be * o[:, 3]) < 0) & ((al * o[:, 0] + be * o[:, 1]) > 0)
+        wedge = ((al * o[2] + be * o[3]) < 0) & ((al * o[0] + be * o[1]) > 0)
         q = np.ones(len(row))
         sel = np.flatnonzero(wedge)
         if len(sel) == 0:
             return q
-        o, xi, tau, sg, dd = o[sel], xi[sel], tau[sel], sg[sel], dd[sel]
-        rnd = o[:, 7] > 0
+        if len(sel) < len(row):
+            o, xi, tau, sg, dd = o[:, sel], xi[sel], tau[sel], sg[sel], dd[sel]
+        rnd = o[7] > 0
         with np.errstate(divide="ignore", invalid="ignore"):
             # round: |ξT + λσ(N + τT)| = D, the larger root
             a = 1.0 + tau * tau
@@ -696,9 +790,9 @@ class SkeletalMap:
             okr = rnd & (disc >= 0)
             lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
             # bevel: the chord between the feet, across the bisector
-            den = o[:, 6] + tau * o[:, 5]
+            den = o[6] + tau * o[5]
             okb = ~rnd & (den > 0)
-            lam = np.where(okb, (dd * o[:, 4] - sg * xi * o[:, 5]) / den, lam)
+            lam = np.where(okb, (dd * o[4] - sg * xi * o[5]) / den, lam)
             qs = np.where(np.isfinite(lam) & (lam > 0), lam / dd, 1.0)
         q[sel] = np.clip(qs, 1e-300, 1.0)
         return q
@@ -723,6 +817,16 @@ class SkeletalMap:
 
     def _map_lines_xy(self, s, d, k=None):
         """:meth:`_map_lines` as two coordinate arrays of shape (M,)."""
+        px, py, rx, ry, k, sigma, tau, ext = self._line_frame(s, k)
+        g = d * self._line_factor(k, sigma, tau, ext, d > 0, s)
+        rx *= g
+        ry *= g
+        return px + rx, py + ry
+
+    def _line_frame(self, s, k=None):
+        """Point ``p`` and rib ``r`` on a polyline at arc lengths ``s`` (straight beyond the
+        ends), with the segment ``k``, its parameter ``σ``, the tilt ``τ`` and the distance
+        ``ext`` beyond the path's ends, all of shape (M,)."""
         f = self._fast
         path = self.path
         sc = np.clip(s, 0.0, path.length)
@@ -742,9 +846,12 @@ class SkeletalMap:
             tau[ext != 0] = 0.0
         rx = f["nx"].take(k) + tau * tx
         ry = f["ny"].take(k) + tau * ty
-        left = d > 0
-        side = left.astype(np.intp)
-        ks = 2 * k + side
+        return px, py, rx, ry, k, sigma, tau, ext
+
+    def _line_factor(self, k, sigma, tau, ext, left, s):
+        """The lateral factor ``m`` on the ``left`` (bool, shape (M,)) or right side."""
+        f = self._fast
+        ks = 2 * k + left
         m = f["m0"].take(ks)
         if f["any_beta"]:
             beta = f["beta"].take(ks)
@@ -767,10 +874,7 @@ class SkeletalMap:
         if self._cap is not None:
             cs, cl, cr = self._cap
             m *= np.where(left, np.interp(s, cs, cl), np.interp(s, cs, cr))
-        g = d * m
-        rx *= g
-        ry *= g
-        return px + rx, py + ry
+        return m
 
     def map_uv(self, u, v):
         """Map parametric picture coordinates to the plane.

@@ -42,7 +42,7 @@ def _sides(right, left):
     return out
 
 
-def _leaves_far_side(smap, on, end):
+def _leaves_far_side(smap, k, end):
     """Whether a rib's tip can leave a joint's wedge on its far side (where q jumps to 1).
 
     The tip enters the wedge at the segment's own normal foot, where ``q = 1``; while it
@@ -53,29 +53,27 @@ def _leaves_far_side(smap, on, end):
 
     Parameters
     ----------
-    on : ndarray of shape (M,), int
-        Entries ``2 k + side`` with an outline at segment ``k``'s start (``end`` 0) or end.
+    k : ndarray of shape (M,), int
+        Segments with an outline at their start (``end`` 0) or end (``end`` 1).
 
     Returns
     -------
     ndarray of shape (M,), bool
     """
     f = smap._fast
-    k = on // 2
-    o = f["outl"][2 * k + end]
-    ell = smap.path.piece_length[k]
-    sg, dd = o[:, 8], o[:, 9]
-    a0 = -end * ell + sg * dd * f["tau0"][k]
-    a1 = ell + sg * dd * f["dtau"][k]
-    be = sg * dd
+    col = 2 * k + end
+    o = f["outl"]
+    ell = smap.path.piece_length.take(k)
+    be = o[8].take(col) * o[9].take(col)
+    a0 = -end * ell + be * f["tau0"].take(k)
+    a1 = ell + be * f["dtau"].take(k)
     # far side: the other segment's normal (N_b after an end joint, N_a before a start)
-    ct, cn = (o[:, 2], o[:, 3]) if end == 1 else (o[:, 0], o[:, 1])
-    nt, nn = (o[:, 0], o[:, 1]) if end == 1 else (o[:, 2], o[:, 3])
+    far, near = ((2, 3), (0, 1)) if end == 1 else ((0, 1), (2, 3))
     with np.errstate(divide="ignore", invalid="ignore"):
-        a_star = -be * cn / ct
+        a_star = -be * o[far[1]].take(col) / o[far[0]].take(col)
         sig = (a_star - a0) / a1
-        near = a_star * nt + be * nn
-        inside = (near > 0) if end == 1 else (near < 0)
+        side = a_star * o[near[0]].take(col) + be * o[near[1]].take(col)
+        inside = (side > 0) if end == 1 else (side < 0)
         return (sig >= 0.0) & (sig <= 1.0) & inside & np.isfinite(sig)
 
 
@@ -93,15 +91,14 @@ def line_tables(smap):
     """
     path = smap.path
     f = smap._fast
-    j = smap._j
     npc = len(path.kinds)
     bounds = path._sub_cum
     nb = len(bounds)
-    zero = np.zeros(nb)
     kb = np.minimum(np.arange(nb), npc - 1)
-    x0 = smap._map_lines(bounds, zero, kb)
-    xl = smap._map_lines(bounds, zero + 1.0, kb)
-    xr = smap._map_lines(bounds, zero - 1.0, kb)
+    # the map at a boundary is p + d m r with one factor m per side
+    px, py, rx, ry, k_, sig_, tau_, ext_ = smap._line_frame(bounds, kb)
+    m_r = smap._line_factor(k_, sig_, tau_, ext_, np.zeros(nb, bool), bounds)
+    m_l = smap._line_factor(k_, sig_, tau_, ext_, np.ones(nb, bool), bounds)
     ell = path.piece_length
     ell2 = np.repeat(ell, 2)
     beta = np.abs(f["lf1"] - f["lf0"])
@@ -123,28 +120,28 @@ def line_tables(smap):
     # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
     qlo = np.ones(2 * npc)
     dq = np.zeros(2 * npc)
-    taum2 = np.repeat(taum, 2)
-    kap = adt / ell2
-    dd2 = np.tile([f["dr"], f["dl"]], npc)
-    for end, wcol, jid in ((0, f["w0"], j.start_joint), (1, f["w1"], j.end_joint)):
+    kap_p = np.abs(dtau) / ell
+    kap = np.repeat(kap_p, 2)
+    outl = f["outl"]
+    for end, wcol in ((0, f["w0"]), (1, f["w1"])):
         on = np.flatnonzero(wcol >= 0)
         if len(on) == 0:
             continue
-        jj = np.repeat(jid, 2)[on]
-        tm, kp, dd = taum2[on], kap[on], dd2[on]
+        k = on >> 1
+        col = 2 * k + end
+        tm, kp, dd = taum.take(k), kap_p.take(k), outl[9].take(col)
         with np.errstate(divide="ignore", invalid="ignore"):
             c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
             den_r = c * (1.0 - tm * tm / c)
-            q_r = c
             dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
-            h = 0.5 * np.abs(j.turn[jj])
-            cs, sn = np.cos(h), np.sin(h)
+            # cos and sin of half the turn: the bisector against N and T
+            cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
             den_b = cs - tm * sn
-            q_b = np.where(den_b > 0, (cs - tm * sn) / (cs + tm * sn), 0.0)
+            q_b = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
             dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
-        rnd = j.kind[jj] == 2
-        qlo[on] *= np.where(rnd, q_r, q_b)
-        dq[on] += np.where(_leaves_far_side(smap, on, end), np.inf, np.where(rnd, dq_r, dq_b))
+        rnd = outl[7].take(col) > 0
+        qlo[on] *= np.where(rnd, c, q_b)
+        dq[on] += np.where(_leaves_far_side(smap, k, end), np.inf, np.where(rnd, dq_r, dq_b))
     # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
     # most 2 max|Y| ≤ |d| w0, or h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
     # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|
@@ -187,9 +184,8 @@ def line_tables(smap):
     sel = [np.flatnonzero(ok[side::2]) for side in (0, 1)]
     return {
         "bounds": bounds, "bounds2": np.repeat(bounds, 2),
-        "bpx2": np.repeat(x0[:, 0], 2), "bpy2": np.repeat(x0[:, 1], 2),
-        "bvx": _sides(x0[:, 0] - xr[:, 0], xl[:, 0] - x0[:, 0]),
-        "bvy": _sides(x0[:, 1] - xr[:, 1], xl[:, 1] - x0[:, 1]),
+        "bpx2": np.repeat(px, 2), "bpy2": np.repeat(py, 2),
+        "bvx": _sides(m_r * rx, m_l * rx), "bvy": _sides(m_r * ry, m_l * ry),
         "a": a_r, "b": b_r, "w": w_r, "w1": w1_r, "w2": w2_r,
         "qlo": regions(qlo, 1.0), "dq": regions(dq, 0.0),
         "z0": regions(z0, -np.inf), "z1": regions(z1, np.inf),

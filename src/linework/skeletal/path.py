@@ -168,6 +168,7 @@ class Path:
             raise _error("path has no segments")
         self.all_lines = bool(np.all(self.kinds == LINE))
         self._knot_index = None
+        self._end_tan = None
         self._build_table()
 
     # -- construction --------------------------------------------------------------------------
@@ -480,7 +481,19 @@ class Path:
 
     def end_tangents(self):
         """Unit tangents at the start and end of every piece, shapes (P, 2) and (P, 2)."""
+        if self._end_tan is None:
+            self._end_tan = self._end_tangents()
+        ts, te = self._end_tan
+        return ts.copy(), te.copy()
+
+    def _end_tangents(self):
         n = len(self.kinds)
+        if self.all_lines:
+            # a line's derivative is its chord at both ends
+            c = self.ctrl
+            d1 = c[:, 3] - c[:, 0]
+            t = d1 / np.linalg.norm(d1, axis=1)[:, None]
+            return t, t
         idx = np.arange(n)
         # evaluate by piece directly (a lookup at a shared s would pick the neighbour)
         out = []
@@ -502,6 +515,9 @@ class Path:
     def vertices(self):
         """Start point of every piece and the path's end point, shape (P + 1, 2)."""
         n = len(self.kinds)
+        if self.all_lines:
+            c = self.ctrl
+            return np.vstack([c[:, 0], c[-1, 0] + (c[-1, 3] - c[-1, 0])])
         p0 = self.evaluate(np.arange(n), np.zeros(n))[0]
         p1 = self.evaluate(np.array([n - 1]), np.ones(1))[0]
         return np.vstack([p0, p1])
