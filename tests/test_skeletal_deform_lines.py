@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from linework.skeletal.deform import SkeletalMap, _deform_adaptive, deform_segments
-from linework.skeletal.deform_lines import deform_lines
+from linework.skeletal.deform_lines import deform_lines, line_details
 from linework.skeletal.path import Path, SortedKnots
 
 
@@ -132,7 +132,7 @@ def test_chord_bound_covers_the_second_derivative_and_is_tight():
     rng = np.random.default_rng(4)
     path = Path.polyline(_gentle_polyline(rng, 30, 0.5))
     smap = SkeletalMap(path, width=5.0, joint="mitre")
-    tab = smap._line_tables()
+    tab = line_details(smap, smap._line_tables())
     ratios = []
     for k in range(1, 29):
         s0, ell = path.piece_start[k], path.piece_length[k]
@@ -158,7 +158,7 @@ def test_outline_factor_bounds_hold_in_every_wedge(joint):
     rng = np.random.default_rng(12)
     path = Path.polyline(_gentle_polyline(rng, 40, 0.6))
     smap = SkeletalMap(path, width=5.0, joint=joint, extent=(0.7, 0.5))
-    f, tab = smap._fast, smap._line_tables()
+    f, tab = smap._fast, line_details(smap, smap._line_tables())
     checked = 0
     for k in range(40):
         for end, wcol in ((0, f["w0"]), (1, f["w1"])):
@@ -287,3 +287,24 @@ def test_degenerate_lines():
     assert np.sum(seg == 0) == 1 and np.sum(seg == 4) == 2  # the rib splits at v = 0 only
     empty = deform_segments(smap, np.zeros((0, 4, 2)), np.zeros(0, bool))
     assert [len(e) for e in empty] == [0, 0, 0, 0]
+
+
+def test_maps_on_one_path_share_their_tables():
+    rng = np.random.default_rng(13)
+    path = Path.polyline(_gentle_polyline(rng, 30, 0.3))
+    a = SkeletalMap(path, width=3.0, joint="round")
+    ctrl = _lines(rng.uniform([0, -0.5], [1, 0.5], (20, 2)),
+                  rng.uniform([0, -0.5], [1, 0.5], (20, 2)))
+    out_a = deform_segments(a, ctrl, np.ones(20, bool), tolerance=0.05)
+    b = SkeletalMap(path, width=3.0, joint="round")
+    assert b._fast is a._fast and b._shared["lines"] is a._shared["lines"]
+    out_b = deform_segments(b, ctrl, np.ones(20, bool), tolerance=0.05)
+    for x, y in zip(out_a, out_b, strict=True):
+        assert np.array_equal(x, y)
+    # other parameters, or a profile given as a callable, build their own
+    assert SkeletalMap(path, width=3.5, joint="round")._fast is not a._fast
+    assert SkeletalMap(path, width=3.0, joint="bevel")._fast is not a._fast
+    c = SkeletalMap(path, width=lambda u: np.full(np.shape(u), 3.0), joint="round")
+    assert c._shared is not a._shared
+    assert np.allclose(c.map_uv(ctrl[:, 0, 0], ctrl[:, 0, 1]),
+                       a.map_uv(ctrl[:, 0, 0], ctrl[:, 0, 1]), atol=1e-12 * path.length)

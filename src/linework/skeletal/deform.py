@@ -49,6 +49,7 @@ JOINTS = ("mitre", "bevel", "round")
 _MAX_TURN = math.pi - 1e-6  # a full reversal has no bisector; stop just short of it
 _MAX_DENSE = 200_000  # most ribs sampled for the crossing resolution
 _MAX_PAIRS = 4_000_000  # most rib pairs tested at once; beyond, sampling is coarsened
+_MAX_CACHED = 8  # maps' tables kept per path (see SkeletalMap._cache_key)
 
 
 def _profile(value, name):
@@ -194,16 +195,43 @@ class SkeletalMap:
                            math.tan(self._shear.constant))
         self._ext = (max(0.5, float(self.extent[0])), max(0.5, float(self.extent[1])))
         self.length = self.path.length
+        # the tables depend on the path and the parameters only: an application along a
+        # path that already has a map with the same parameters shares its tables
+        cache = getattr(self.path, "_map_cache", None)
+        key = None if cache is None else self._cache_key()
+        if key is not None and key in cache:
+            self._shared = cache[key]
+            (self._j, self._geo, self._f, self._cap,
+             self._fast) = (self._shared[n] for n in ("j", "geo", "f", "cap", "fast"))
+            return
+        self._shared = {"lines": None, "breaks": None}
         self._j = _joints(self.path, self.joint, float(self.miter_limit))
         self._geo = self._polyline_geometry()
         self._end_factors()
         self._fast = None
-        self._lines = None
-        self._breaks = None
         self._cap = None
         if self.nonlocal_folds:
             self._cap = self._nonlocal_caps()
         self._fast = self._polyline_tables(self._geo)
+        if key is not None:
+            self._shared.update(j=self._j, geo=self._geo, f=self._f, cap=self._cap,
+                                fast=self._fast)
+            if len(cache) >= _MAX_CACHED:
+                cache.pop(next(iter(cache)))
+            cache[key] = self._shared
+
+    def _cache_key(self):
+        """Hashable parameters of the map's tables, ``None`` where a profile is a callable."""
+        prof = []
+        for value in (self.width, self.shear, self.twist):
+            if callable(value):
+                return None
+            if np.isscalar(value):
+                prof.append(float(value))
+            else:
+                prof.append(tuple(map(tuple, np.asarray(value, dtype=np.float64).tolist())))
+        return (*prof, self.reverse, self.joint, float(self.miter_limit), self._ext,
+                self.nonlocal_folds, float(self.fold_step))
 
     # -- the pre-map: picture (u, v) -> arc length and lateral offset ---------------------------
 
@@ -799,9 +827,9 @@ class SkeletalMap:
 
     def _line_tables(self):
         """Tables of the closed-form subdivision of picture lines (built on first use)."""
-        if self._lines is None:
-            self._lines = line_tables(self)
-        return self._lines
+        if self._shared["lines"] is None:
+            self._shared["lines"] = line_tables(self)
+        return self._shared["lines"]
 
     def _map_lines(self, s, d, k=None):
         """:meth:`map_uv` after the pre-map, for polylines of constant width.
@@ -919,7 +947,7 @@ class SkeletalMap:
         and an interval that turns far could fool a midpoint test. Where the non-local
         adjustment is active, its samples (kinks of the piecewise linear factors) too.
         """
-        if self._breaks is None:
+        if self._shared["breaks"] is None:
             path = self.path
             s = [self._j.s, path.piece_start[1:]]
             curved = np.flatnonzero(path.kinds[path._sub_piece] != 0)
@@ -941,8 +969,8 @@ class SkeletalMap:
                 act[1:] |= act[:-1].copy()
                 act[:-1] |= act[1:].copy()
                 s.append(cs[act])
-            self._breaks = np.unique(np.concatenate(s))
-        s = self._breaks
+            self._shared["breaks"] = np.unique(np.concatenate(s))
+        s = self._shared["breaks"]
         u = s / self.length
         if self.reverse:
             u = 1.0 - u

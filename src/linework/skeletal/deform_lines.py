@@ -119,9 +119,6 @@ def line_tables(smap):
     #   ζ = ξ ± τ λ gives ζ' = (1 ± κ λ) / (1 ± τ ζ / λ);
     # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
     qlo = np.ones(2 * npc)
-    dq = np.zeros(2 * npc)
-    kap_p = np.abs(dtau) / ell
-    kap = np.repeat(kap_p, 2)
     outl = f["outl"]
     for end, wcol in ((0, f["w0"]), (1, f["w1"])):
         on = np.flatnonzero(wcol >= 0)
@@ -129,32 +126,17 @@ def line_tables(smap):
             continue
         k = on >> 1
         col = 2 * k + end
-        tm, kp, dd = taum.take(k), kap_p.take(k), outl[9].take(col)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
-            den_r = c * (1.0 - tm * tm / c)
-            dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
+        tm = taum.take(k)
+        with np.errstate(invalid="ignore"):
             # cos and sin of half the turn: the bisector against N and T
             cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
             den_b = cs - tm * sn
             q_b = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
-            dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
-        rnd = outl[7].take(col) > 0
-        qlo[on] *= np.where(rnd, c, q_b)
-        dq[on] += np.where(_leaves_far_side(smap, k, end), np.inf, np.where(rnd, dq_r, dq_b))
+        qlo[on] *= np.where(outl[7].take(col) > 0, np.sqrt(np.maximum(1.0 - tm * tm, 0.0)),
+                            q_b)
     # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
-    # most 2 max|Y| ≤ |d| w0, or h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
-    # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|
+    # most 2 max|Y| ≤ |d| w
     coef_w = 2.0 * mbar * rmax * (1.0 - qlo)
-    coef_w1 = 0.5 * mbar * rmax * (1.0 - qlo)
-    with np.errstate(invalid="ignore"):
-        coef_w2 = 0.5 * mbar * ((beta / ell2) * (1.0 - qlo) * rmax + dq * rmax
-                                + (1.0 - qlo) * kap)
-    coef_w2 = np.where(qlo < 1.0, coef_w2, 0.0)
-    ps2 = np.repeat(path.piece_start, 2)
-    with np.errstate(invalid="ignore"):
-        z0 = np.where(f["w0"] >= 0, ps2 + f["w0"] * ell2, -np.inf)
-        z1 = np.where(f["w1"] >= 0, ps2 + (1.0 - f["w1"]) * ell2, np.inf)
     # fallback regions: where the caps act, and a closed path's extensions (its first
     # segment's joint outline reaches into them)
     fb = np.zeros(npc + 2, bool)
@@ -174,27 +156,88 @@ def line_tables(smap):
             np.add.at(diff, r_lo, 1)
             np.add.at(diff, r_hi + 1, -1)
             fb |= np.cumsum(diff)[: npc + 2] > 0
-
-    def regions(col, fill):
-        return np.concatenate([[fill, fill], col, [fill, fill]])
-
-    a_r, b_r, w_r = regions(coef_a, 0.0), regions(coef_b, 0.0), regions(coef_w, 0.0)
-    w1_r, w2_r = regions(coef_w1, 0.0), regions(coef_w2, 0.0)
-    ok = ~np.repeat(fb, 2)
-    sel = [np.flatnonzero(ok[side::2]) for side in (0, 1)]
+    ok = ~fb[1:-1]  # segments that need no fallback (the extensions have no bound terms)
     return {
         "bounds": bounds, "bounds2": np.repeat(bounds, 2),
         "bpx2": np.repeat(px, 2), "bpy2": np.repeat(py, 2),
         "bvx": _sides(m_r * rx, m_l * rx), "bvy": _sides(m_r * ry, m_l * ry),
-        "a": a_r, "b": b_r, "w": w_r, "w1": w1_r, "w2": w2_r,
-        "qlo": regions(qlo, 1.0), "dq": regions(dq, 0.0),
-        "z0": regions(z0, -np.inf), "z1": regions(z1, np.inf),
         "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]),
         "ell_max": float(ell.max()),
-        # per side (rows), over the regions that need no fallback: the largest a, b, w
-        "max": np.array([[float(c[side::2][s].max(initial=0.0)) for c in (a_r, b_r, w_r)]
-                         for side, s in enumerate(sel)]),
+        # per side (rows): the largest a, b, w over the segments that need no fallback
+        "max": np.array([[float(c[side::2][ok].max(initial=0.0))
+                          for c in (coef_a, coef_b, coef_w)] for side in (0, 1)]),
+        # kept for the per-interval bounds (line_details)
+        "seg": {"a": coef_a, "b": coef_b, "w": coef_w, "qlo": qlo, "mbar": mbar,
+                "rmax": rmax, "beta": beta, "taum": taum},
+        "detail": None,
     }
+
+
+def line_details(smap, tab):
+    """The per-interval bound terms (built on first need, kept in ``tab``).
+
+    Per region and side (``2 r + side``): ``a``, ``b``, ``w`` as in :func:`line_tables`;
+    ``w1``, ``w2``, the slope terms of the outline's share; ``z0``, ``z1``, where each
+    segment's start and end wedges end and begin; ``qlo``, ``dq``, the outline factor's
+    lower bound and slope bound.
+    """
+    if tab["detail"] is not None:
+        return tab["detail"]
+    f = smap._fast
+    path = smap.path
+    npc = len(path.kinds)
+    g = tab["seg"]
+    ell = path.piece_length
+    ell2 = np.repeat(ell, 2)
+    taum, qlo, mbar, rmax, beta = g["taum"], g["qlo"], g["mbar"], g["rmax"], g["beta"]
+    # a bound of |dq/ds| over each wedge (a point near both joints takes both factors:
+    # the sum of the slopes). In the wedge the rib's tip is within D τ_max of the joint
+    # along T, and so is the hit Z of the outline:
+    # round: q = λ / D = √(D² − ζ²) / D with ζ the hit's T coordinate, |ζ| ≤ D τ_max, and
+    #   ζ = ξ ± τ λ gives ζ' = (1 ± κ λ) / (1 ± τ ζ / λ);
+    # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
+    dq = np.zeros(2 * npc)
+    kap_p = np.abs(f["dtau"]) / ell
+    kap = np.repeat(kap_p, 2)
+    outl = f["outl"]
+    for end, wcol in ((0, f["w0"]), (1, f["w1"])):
+        on = np.flatnonzero(wcol >= 0)
+        if len(on) == 0:
+            continue
+        k = on >> 1
+        col = 2 * k + end
+        tm, kp, dd = taum.take(k), kap_p.take(k), outl[9].take(col)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
+            den_r = c * (1.0 - tm * tm / c)
+            dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
+            cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
+            den_b = cs - tm * sn
+            dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
+        rnd = outl[7].take(col) > 0
+        dq[on] += np.where(_leaves_far_side(smap, k, end), np.inf, np.where(rnd, dq_r, dq_b))
+    # the chord error of Y is also at most h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
+    # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|
+    coef_w1 = 0.5 * mbar * rmax * (1.0 - qlo)
+    with np.errstate(invalid="ignore"):
+        coef_w2 = 0.5 * mbar * ((beta / ell2) * (1.0 - qlo) * rmax + dq * rmax
+                                + (1.0 - qlo) * kap)
+    coef_w2 = np.where(qlo < 1.0, coef_w2, 0.0)
+    ps2 = np.repeat(path.piece_start, 2)
+    with np.errstate(invalid="ignore"):
+        z0 = np.where(f["w0"] >= 0, ps2 + f["w0"] * ell2, -np.inf)
+        z1 = np.where(f["w1"] >= 0, ps2 + (1.0 - f["w1"]) * ell2, np.inf)
+
+    def regions(col, fill):
+        return np.concatenate([[fill, fill], col, [fill, fill]])
+
+    tab["detail"] = {
+        "a": regions(g["a"], 0.0), "b": regions(g["b"], 0.0), "w": regions(g["w"], 0.0),
+        "w1": regions(coef_w1, 0.0), "w2": regions(coef_w2, 0.0),
+        "qlo": regions(qlo, 1.0), "dq": regions(dq, 0.0),
+        "z0": regions(z0, -np.inf), "z1": regions(z1, np.inf),
+    }
+    return tab["detail"]
 
 
 def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
@@ -343,17 +386,18 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     region[first] = np.where(inc, ilo, ihi)
     region[kpos] = bidx + inc[rep]
     rs = 2 * region + np.repeat(side, cnt + 1)
+    det = line_details(smap, tab)
     lo_s = np.minimum(iv_s, iv_s1)
     hi_s = np.maximum(iv_s, iv_s1)
     ds = hi_s - lo_s
     dmax = np.maximum(np.abs(iv_d), np.abs(iv_d1))
     # |δ| Δs² = |Δd| Δs
-    smooth = np.abs(iv_d1 - iv_d) * ds * tab["a"][rs] + dmax * ds * ds * tab["b"][rs]
+    smooth = np.abs(iv_d1 - iv_d) * ds * det["a"][rs] + dmax * ds * ds * det["b"][rs]
     margin = 1e-9 * tab["ell_max"]
-    touch = (lo_s <= tab["z0"][rs] + margin) | (hi_s >= tab["z1"][rs] - margin)
-    wedge = np.where(touch, dmax * tab["w"][rs], 0.0)
+    touch = (lo_s <= det["z0"][rs] + margin) | (hi_s >= det["z1"][rs] - margin)
+    wedge = np.where(touch, dmax * det["w"][rs], 0.0)
     with np.errstate(invalid="ignore"):  # 0 · ∞ where no slope bound exists: no bound
-        lip = np.abs(iv_d1 - iv_d) * tab["w1"][rs] + dmax * ds * tab["w2"][rs]
+        lip = np.abs(iv_d1 - iv_d) * det["w1"][rs] + dmax * ds * det["w2"][rs]
     lip = np.where(touch, np.where(np.isnan(lip), np.inf, lip), 0.0)
     # n equal pieces: smooth / n² + min(wedge, lip / n) ≤ tolerance
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):

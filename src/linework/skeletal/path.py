@@ -169,6 +169,7 @@ class Path:
         self.all_lines = bool(np.all(self.kinds == LINE))
         self._knot_index = None
         self._end_tan = None
+        self._map_cache = {}  # SkeletalMap tables along this path, by their parameters
         self._build_table()
 
     # -- construction --------------------------------------------------------------------------
