@@ -36,6 +36,22 @@ import numpy as np
 _MAX_PIECES = 4096  # most equal pieces of one interval; beyond, adaptive subdivision
 
 
+def _raise_malloc_mmap_threshold():
+    """Let the allocator keep the few-hundred-KiB temporaries of a call on its heap.
+
+    glibc serves allocations above its mmap threshold (128 KiB at start) with fresh pages
+    from the kernel, each of which faults on first touch; freeing one such block raises the
+    threshold to its size. A subdivision of 30,000 output points makes a dozen temporaries
+    of 160–480 KiB: about 950 page faults, a third of its time here, until something frees
+    a large block. Allocating and freeing 4 MiB once, untouched, does that. Elsewhere it
+    is a no-op.
+    """
+    np.empty(1 << 19)
+
+
+_raise_malloc_mmap_threshold()
+
+
 def _sides(right, left):
     out = np.empty(2 * len(right), dtype=np.result_type(right, left))
     out[0::2], out[1::2] = right, left
