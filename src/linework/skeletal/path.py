@@ -7,9 +7,11 @@ rotation and angular range. Quadratic Béziers are raised to cubics, which is ex
 Arc length is tabulated once: each curved piece is split adaptively into sub-intervals of its
 parameter on which 16-point Gauss–Legendre quadrature is exact to rounding (the halves agree
 with the whole), and a cumulative table over all sub-intervals of all pieces is kept. A lookup
-``s -> (piece, t)`` is a binary search in that table (``np.searchsorted``, logarithmic in the
-number of sub-intervals) followed by a safeguarded Newton iteration inside one sub-interval.
-Lines are inverted in closed form. Everything is vectorised over arrays of ``s``.
+``s -> (piece, t)`` finds the sub-interval in that table (:class:`SortedKnots`: a bucket of
+power-of-two width and at most 4 comparisons, constant time, or a binary search where the
+knots are too uneven for buckets) followed by a safeguarded Newton iteration inside one
+sub-interval. Lines are inverted in closed form. Everything is vectorised over arrays of
+``s``.
 """
 
 from __future__ import annotations
@@ -320,6 +322,19 @@ class Path:
     def _build_table(self):
         npieces = len(self.kinds)
         c = self.ctrl
+        if self.all_lines:
+            # one sub-interval per line: the table is the cumulative chord lengths
+            dx, dy = c[:, 3, 0] - c[:, 0, 0], c[:, 3, 1] - c[:, 0, 1]
+            ln = np.sqrt(dx * dx + dy * dy)
+            self._sub_piece = np.arange(npieces)
+            self._sub_t0, self._sub_t1 = np.zeros(npieces), np.ones(npieces)
+            self._sub_cum = np.concatenate([[0.0], np.cumsum(ln)])
+            self.length = float(self._sub_cum[-1])
+            if not self.length > 0.0:
+                raise _error("zero-length path: its total length is 0")
+            self.piece_length = ln
+            self.piece_start = self._sub_cum[:-1]
+            return
         line_len = np.linalg.norm(c[:, 3] - c[:, 0], axis=1)
         scale = max(float(np.max(np.abs(c))), float(np.max(np.abs(self.arcs[:, :4]))), 1.0)
         # seed every curved piece with 8 sub-intervals, then halve where halves disagree
