@@ -235,14 +235,20 @@ def test_batched_sampling_equals_one_stroke_at_a_time():
 
 
 @pytest.mark.parametrize(
-    "args", [(100, 0.1, 0.0, 0.2, 0, 0, 0, 1.0), (40, 0.2, 0.3, 0.1, 0.0, 2.0, 1.5, 1.5)]
+    "args",
+    [
+        (100, 0.1, 0.0, 0.2, 0, 0, 0, 1.0),
+        (40, 0.2, 0.3, 0.1, 0.0, 2.0, 1.5, 1.5),
+        (300, 0.05, 0, 0.2, 0, 0, 0, 0.5),  # sketchy_topology_preserved's
+    ],
 )
 def test_batched_smoothing_equals_one_stroke_at_a_time(args):
     from linework.freestyle.shaders import SmoothingShader
 
     rng = np.random.default_rng(11)
     made = []
-    for n in (3, 4, 5, 9, 16, 2):
+    # long strokes too: the sweep's recurrence reaches further than a few vertices
+    for n in (3, 4, 5, 9, 16, 2, 40, 90, 300):
         pts = np.cumsum(rng.uniform(-6, 6, (n, 2)), axis=0)
         made.append(Stroke._from_points(None, [-1] * n, [-1] * n, [0.0] * n, pts))
     one = [Stroke(s) for s in made]
@@ -252,6 +258,23 @@ def test_batched_smoothing_equals_one_stroke_at_a_time(args):
     SmoothingShader(*args).shade_many(many)
     for a, b in zip(one, many, strict=True):
         assert np.allclose(a.points, b.points, atol=1e-9)
+
+
+@pytest.mark.parametrize("args", [(3, 0.05, 0, 0.2, 0, 0, 0, 0.5), (2, 0.3, 0.4, 0.1, 0, 1, 2, 1)])
+def test_batched_smoothing_equals_the_vertex_by_vertex_sweep(args):
+    """A few iterations (many amplify rounding chaotically) against Freestyle's loop."""
+    from linework.freestyle.shaders import SmoothingShader
+
+    rng = np.random.default_rng(5)
+    shader = SmoothingShader(*args)
+    for n in (3, 5, 12, 200):
+        pts = np.cumsum(rng.uniform(-6, 6, (n, 2)), axis=0)
+        made = Stroke._from_points(None, [-1] * n, [-1] * n, [0.0] * n, pts)
+        batched, swept = Stroke(made), Stroke(made)
+        shader.shade_many([batched])
+        shader._sweep(swept, closed=False)
+        assert np.abs(batched.points - swept.points).max() < 1e-9
+        assert np.abs(batched.points - pts).max() > 1e-3  # it did smooth
 
 
 def test_stroke_texture_shader_sets_the_mark_style(tmp_path, cube_viewmap):

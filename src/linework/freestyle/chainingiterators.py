@@ -128,21 +128,48 @@ def _natural_walk(ve, orientation):
     Yields ``(edge, back_at_start)``; the second is True (once, last) when the walk comes
     back to ``ve``. Every edge is given at most once, so the walk always ends.
     """
-    it = pyChainSilhouetteGenericIterator(False, False)
-    it._held = None  # this walk watches for the way back to ``ve`` itself
-    it.begin = ve
-    it.current_edge = ve
-    it.orientation = orientation
+    vm = ve._vm
+    steps = _natural_steps(vm)
+    e, o = ve._i, bool(orientation)
     seen = set()
-    while not it.is_end:
-        edge = it.current_edge
-        if edge._i in seen:
-            if edge == ve:
-                yield edge, True
+    while e is not None:
+        if e in seen:
+            if e == ve._i:
+                yield ViewEdge(vm, e), True
             return
-        seen.add(edge._i)
-        yield edge, False
-        it.increment()
+        seen.add(e)
+        yield ViewEdge(vm, e), False
+        key = (e, o)
+        if key not in steps:
+            steps[key] = _natural_step(vm, e, o)
+        e, o = steps[key]
+
+
+def _natural_steps(vm):
+    """The memo of :func:`_natural_step` for one view map: (edge, orientation) -> next.
+
+    The unrestricted natural walk depends on the view map alone, and gap filling and chain
+    lengths walk the same lines again and again.
+    """
+    steps = vm.__dict__.get("_natural_steps")
+    if steps is None:
+        steps = vm.__dict__["_natural_steps"] = {}
+    return steps
+
+
+def _natural_step(vm, e, orientation):
+    """(edge, orientation) after ViewEdge ``e`` on the unrestricted natural walk, or
+    (None, None) where it stops."""
+    it = pyChainSilhouetteGenericIterator(False, False)
+    it._held = None  # the walker above watches for the way back to its start itself
+    edge = ViewEdge(vm, e)
+    it.begin = edge
+    it.current_edge = edge
+    it.orientation = orientation
+    it.increment()
+    if it.is_end:
+        return None, None
+    return it.current_edge._i, bool(it.orientation)
 
 
 def _candidates(it):

@@ -915,6 +915,21 @@ class pyClosedCurveUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
 # --- binary 1D predicates --------------------------------------------------------------------
 
 
+class _GreaterValueBP1D(BinaryPredicate1D):
+    """``inter1`` comes first when its value (``_value``) is greater than ``inter2``'s.
+
+    Sorting knows these predicates: it evaluates ``_value`` once per element and sorts by it
+    (stable, so ties keep their order, as a comparison sort with this predicate does) instead
+    of evaluating the predicate twice per comparison.
+    """
+
+    def _value(self, inter):
+        raise NotImplementedError
+
+    def __call__(self, inter1, inter2):
+        return bool(self._value(inter1) > self._value(inter2))
+
+
 class TrueBP1D(BinaryPredicate1D):
     """Always true."""
 
@@ -961,7 +976,7 @@ class NotBP1D(BinaryPredicate1D):
         return not self.predicate(i1, i2)
 
 
-class Length2DBP1D(BinaryPredicate1D):
+class Length2DBP1D(_GreaterValueBP1D):
     """``inter1`` is longer (in 2D) than ``inter2``: as a sort predicate, the longest first.
 
     Blender's documentation says "less than", but Blender 5.0 answers "greater than" (its
@@ -969,8 +984,8 @@ class Length2DBP1D(BinaryPredicate1D):
     draw in Blender's order.
     """
 
-    def __call__(self, inter1, inter2):
-        return bool(inter1.length_2d > inter2.length_2d)
+    def _value(self, inter):
+        return inter.length_2d
 
 
 class SameShapeIdBP1D(BinaryPredicate1D):
@@ -981,7 +996,7 @@ class SameShapeIdBP1D(BinaryPredicate1D):
         return any(s.id in ids for s in GetShapeF1D()(inter2))
 
 
-class ViewMapGradientNormBP1D(BinaryPredicate1D):
+class ViewMapGradientNormBP1D(_GreaterValueBP1D):
     """The view-map gradient norm (:class:`GetViewMapGradientNormF1D`) is higher along
     ``inter1`` than along ``inter2``.
 
@@ -995,8 +1010,8 @@ class ViewMapGradientNormBP1D(BinaryPredicate1D):
     def __init__(self, level, integration_type=IntegrationType.MEAN, sampling=2.0):
         self._func = GetViewMapGradientNormF1D(level, integration_type, sampling)
 
-    def __call__(self, inter1, inter2):
-        return bool(self._func(inter1) > self._func(inter2))
+    def _value(self, inter):
+        return self._func(inter)
 
 
 def _end_materials(inter):
@@ -1017,51 +1032,51 @@ class MaterialBP1D(BinaryPredicate1D):
         return len(set(_end_materials(i1)) | set(_end_materials(i2))) < 2
 
 
-class pyZBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyZBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater Z 3D coordinate (:class:`GetZF1D`) than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetZF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self.func(i1) > self.func(i2))
+    def _value(self, inter):
+        return self.func(inter)
 
 
-class pyProjectedXBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyProjectedXBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater projected X than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedXF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self.func(i1) > self.func(i2))
+    def _value(self, inter):
+        return self.func(inter)
 
 
-class pyProjectedYBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyProjectedYBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater projected Y than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedYF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self.func(i1) > self.func(i2))
+    def _value(self, inter):
+        return self.func(inter)
 
 
-class pyZDiscontinuityBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyZDiscontinuityBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater depth discontinuity (:class:`ZDiscontinuityF1D`) than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self._GetZDiscontinuity = ZDiscontinuityF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self._GetZDiscontinuity(i1) > self._GetZDiscontinuity(i2))
+    def _value(self, inter):
+        return self._GetZDiscontinuity(inter)
 
 
-class pyLengthBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyLengthBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` is longer (in 2D) than ``i2``."""
 
-    def __call__(self, i1, i2):
-        return bool(i1.length_2d > i2.length_2d)
+    def _value(self, inter):
+        return inter.length_2d
 
 
 class pySilhouetteFirstBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name

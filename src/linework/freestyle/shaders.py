@@ -143,6 +143,41 @@ def _projected_z(stroke):
     return za + stroke._t * (zb - za)
 
 
+def _segment_fedges(stroke):
+    """The FEdge joining each vertex of a stroke to the next, -1 for none, shape (n - 1,).
+
+    As ``StrokeVertex.get_fedge``: the SVertices each vertex lies between (first, then
+    second) are tried in pairs, the first FEdge found wins.
+    """
+    from linework.freestyle.functions import _lookup
+
+    a, b = np.asarray(stroke._a, np.int64), np.asarray(stroke._b, np.int64)
+    out = np.full(max(len(a) - 1, 0), -1, np.int64)
+    if len(out) == 0:
+        return out
+    look = _lookup(stroke._vm)
+    for u, v in ((a[:-1], a[1:]), (a[:-1], b[1:]), (b[:-1], a[1:]), (b[:-1], b[1:])):
+        miss = out < 0
+        if not miss.any():
+            break
+        out[miss] = look.find(u[miss], v[miss])
+    return out
+
+
+def _view_vertex_mask(stroke):
+    """Which vertices of a stroke sit on a ViewVertex, shape (n,) bool (its Nature has
+    VIEW_VERTEX: a vertex at an SVertex that a ViewVertex holds)."""
+    from linework.style.elements import graph
+
+    vm = stroke._vm
+    a, b, t = (np.asarray(x) for x in (stroke._a, stroke._b, stroke._t))
+    sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+    sv = np.where(a >= 0, sv, -1)
+    vv = np.where(sv >= 0, graph(vm).vv_of_sv[np.maximum(sv, 0)], -1)
+    nature = np.where(vv >= 0, np.asarray(vm.vv_nature, np.int64)[np.maximum(vv, 0)], 0)
+    return (nature & int(Nature.VIEW_VERTEX)) != 0
+
+
 def _nature_at(stroke, k):
     """The Nature of vertex ``k`` (0 for a stroke outside any view map)."""
     if stroke._vm is None or stroke._a[k] < 0:
@@ -736,6 +771,21 @@ class SmoothingShader(StrokeShader):
         if n < 3 or self._iterations == 0:
             return
         closed = n >= 4 and np.linalg.norm(p[0] - p[-1]) < 1e-6
+        if not self._one_by_one(closed):
+            # the same arithmetic as a batch: smoothing many iterations amplifies rounding
+            self.shade_many([stroke])
+            return
+        self._sweep(stroke, closed)
+
+    def _one_by_one(self, closed):
+        """Whether a stroke needs the vertex-by-vertex sweep rather than the batched filter:
+        closed strokes (their seam), the edge-stopping variant and strong point diffusion."""
+        return closed or self._ap != 0.0 or not 0.0 <= self._fp < 0.5
+
+    def _sweep(self, stroke, closed):
+        """Smooth one stroke vertex by vertex (:meth:`_iteration`), as Freestyle's loop."""
+        p = stroke.points
+        n = len(p)
         q = p.copy()
         for _ in range(self._iterations):
             self._iteration(q, closed, normal_moves=n > 4)
@@ -743,13 +793,14 @@ class SmoothingShader(StrokeShader):
         stroke.update_length()
 
     def shade_many(self, strokes):
-        """Smooth many open strokes together, their vertices concatenated, with the same
-        arithmetic as :meth:`shade` (closed strokes, strong point diffusion and the
-        edge-stopping variant go one by one).
+        """Smooth many open strokes together, their vertices concatenated (closed strokes,
+        strong point diffusion and the edge-stopping variant go one by one, :meth:`_sweep`).
 
         The one-after-the-other sweep is the recurrence y_i = fp y_(i-1) + c_i along each
-        stroke; its terms fade as fp^k, so it is summed over the K previous vertices of the
-        same stroke where fp^K is below double precision.
+        stroke, a first-order linear filter. The strokes are laid out with K empty slots
+        between them, where fp^K is below double precision, and one filter runs over all.
+        A stroke smoothed alone takes this same path (:meth:`shade`): hundreds of
+        curvature-flow iterations amplify any difference in rounding.
         """
         fp = self._fp
         batch, rest = [], []
@@ -759,10 +810,10 @@ class SmoothingShader(StrokeShader):
             if n < 3 or self._iterations == 0:
                 continue
             closed = n >= 4 and np.linalg.norm(p[0] - p[-1]) < 1e-6
-            single = closed or self._ap != 0.0 or not 0.0 <= fp < 0.5
-            (rest if single else batch).append(st)
-        for st in rest:
-            self.shade(st)
+            (rest if self._one_by_one(closed) else batch).append((st, closed))
+        for st, closed in rest:
+            self._sweep(st, closed)
+        batch = [st for st, _ in batch]
         if not batch:
             return
         lengths = np.array([len(st) for st in batch], np.int64)
@@ -782,44 +833,50 @@ class SmoothingShader(StrokeShader):
         starts_next = np.zeros(len(idx), bool)
         starts_next[np.searchsorted(idx, starts + 1)] = True  # first moving vertex of a stroke
         horizon = int(np.ceil(np.log(1e-17) / np.log(fp))) if fp > 0 else 0
-        shifts = [
-            (k, fp**k, np.concatenate([np.zeros(k, bool), run[k:] == run[:-k]]))
-            for k in range(1, min(horizon, len(idx) - 1) + 1)
-        ]
+        # the strokes' moving vertices laid out with ``horizon`` empty slots between strokes:
+        # one linear filter over the whole layout then sums each stroke's recurrence, what
+        # leaks from the stroke before having faded below double precision
+        pos = idx + run * horizon
+        padded = np.zeros((int(pos[-1]) + 1 if len(pos) else 0, 2))
+        from scipy.signal import lfilter  # imported on first use: it costs half a second
+
         prev_i, next_i = idx - 1, idx + 1
         first_of = starts[np.searchsorted(starts, idx, side="right") - 1]
+        padded = padded[:, 0].astype(complex)
+        # 2D points as complex numbers: a difference, a length and a turn by 90° are one
+        # operation each, which matters over hundreds of iterations
+        z = q[:, 0] + 1j * q[:, 1]
+        k = np.zeros(n_all)
+        fc, fcd, an, ac = self._fc, self._fcd, self._an, self._ac
         for _ in range(self._iterations):
-            ba = q[prev_i] - q[idx]
-            bc = q[next_i] - q[idx]
-            lba = np.sqrt((ba**2).sum(-1))
-            lbc = np.sqrt((bc**2).sum(-1))
-            uba = ba / np.where(lba > 0, lba, 1.0)[:, None]
-            ubc = bc / np.where(lbc > 0, lbc, 1.0)[:, None]
-            d = ubc - uba
-            perp = np.stack([-d[:, 1], d[:, 0]], axis=-1)
-            lp = np.sqrt((perp**2).sum(-1))
-            normal = perp / np.where(lp > 0, lp, 1.0)[:, None]
-            bend = ((uba + ubc) * normal).sum(-1)
+            edge = z[1:] - z[:-1]  # every edge, those between strokes unused
+            length = np.abs(edge)
+            unit = edge / np.where(length > 0, length, 1.0)
+            lba, lbc = length[prev_i], length[idx]
+            uba, ubc = -unit[prev_i], unit[idx]
+            perp = 1j * (ubc - uba)
+            lp = np.abs(perp)
+            normal = perp / np.where(lp > 0, lp, 1.0)
+            bend = ((uba + ubc) * normal.conjugate()).real
             den = 0.5 * lba + lbc
             k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
-            k = np.empty(n_all)
             k[idx] = k_in
             # the ends take their neighbours' curvature
             k[starts] = k[starts + 1]
             k[ends - 1] = k[ends - 2]
-            m = q[idx].copy()
-            kc = k_in
-            dc1, dc2 = kc - k[prev_i], kc - k[next_i]
-            move = self._fc * kc * _stop(kc, self._an) + self._fcd * (
-                _stop(dc1, self._ac) * dc1 + _stop(dc2, self._ac) * dc2
+            dc1, dc2 = k_in - k[prev_i], k_in - k[next_i]
+            move = fc * k_in * _stop(k_in, an) + fcd * (
+                _stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2
             )
-            m += np.where(moves_normal, move, 0.0)[:, None] * normal
-            c = (1.0 - 2.0 * fp) * m + fp * q[next_i]
-            c[starts_next] += fp * q[first_of[starts_next]]
-            y = c.copy()
-            for shift, weight, same in shifts:
-                y[shift:] += weight * np.where(same[shift:, None], c[:-shift], 0.0)
-            q[idx] = y
+            m = z[idx] + np.where(moves_normal, move, 0.0) * normal
+            c = (1.0 - 2.0 * fp) * m + fp * z[next_i]
+            c[starts_next] += fp * z[first_of[starts_next]]
+            if fp > 0:
+                padded[pos] = c
+                z[idx] = lfilter([1.0], [1.0, -fp], padded)[pos]
+            else:
+                z[idx] = c
+        q = np.stack([z.real, z.imag], axis=-1)
         out = p0 + self._carricature * (q - p0)
         for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
             st.points[:] = out[lo:hi]
@@ -1812,19 +1869,22 @@ class pyHLRShader(StrokeShader):  # noqa: N801
 
     def shade(self, stroke):
         n = len(stroke)
-        if n < 4 or stroke._vm is None:
+        vm = stroke._vm
+        if n < 4 or vm is None:
             return
-        vertices = list(stroke)
-        visible = None
-        view_vertex = int(Nature.VIEW_VERTEX)
-        for k in range(n - 1):
-            v1 = vertices[k]
-            if visible is None or _nature_at(stroke, k) & view_vertex:
-                fe = v1.get_fedge(vertices[k + 1])
-                if fe is not None:
-                    visible = fe.viewedge.qi == 0
-            if visible is not None:
-                stroke.visible_array[k] = visible
+        fedge = _segment_fedges(stroke)
+        found = np.flatnonzero(fedge >= 0)
+        if len(found) == 0:
+            return
+        # visibility is read where a view vertex starts a segment on an FEdge, and at the
+        # first segment that has one; it holds from there to the next such segment
+        k = np.arange(n - 1)
+        update = (_view_vertex_mask(stroke)[:-1] & (fedge >= 0)) | (k == found[0])
+        update[: found[0]] = False
+        last = np.maximum.accumulate(np.where(update, k, -1))
+        qi0 = vm.ve_qi[vm.fe_viewedge[np.maximum(fedge, 0)]] == 0
+        held = last >= 0
+        stroke.visible_array[k[held]] = qi0[last[held]]
 
 
 class pySinusDisplacementShader(StrokeShader):  # noqa: N801

@@ -257,7 +257,27 @@ class Curve(Interface1D):
             self._id = Id(args[0])
 
     def _sequence(self):
+        return self._cached(None, self._build_sequence)
+
+    def _build_sequence(self):
         return _PointSequence(self._vm, self._a, self._b, self._t)
+
+    def _cached(self, key, build):
+        """``build()``, kept until the curve changes.
+
+        Curves only ever grow (vertices and ViewEdges are pushed, never removed in place), so
+        the lengths of the point and SVertex lists tell whether a cached sequence is stale.
+        Predicates, functions and sorts ask for the same sequences many times over.
+        """
+        stamp = (len(self._a), len(getattr(self, "_svs", ())), id(self._vm))
+        cache = self.__dict__.get("_seq_cache")
+        if cache is None or cache[0] != stamp:
+            cache = (stamp, {})
+            self.__dict__["_seq_cache"] = cache
+        out = cache[1].get(key)
+        if out is None:
+            out = cache[1][key] = build()
+        return out
 
     def _vertex_sequence(self):
         return self._sequence()
@@ -266,8 +286,12 @@ class Curve(Interface1D):
         seq = self._sequence()
         if t <= 0 or len(seq) < 2:
             return seq
-        a, b, tt = _sample(self._vm, seq.a, seq.b, seq.t, seq.abscissa, t)
-        return _PointSequence(self._vm, a, b, tt)
+
+        def build():
+            a, b, tt = _sample(self._vm, seq.a, seq.b, seq.t, seq.abscissa, t)
+            return _PointSequence(self._vm, a, b, tt)
+
+        return self._cached(float(t), build)
 
     @property
     def id(self):
@@ -331,10 +355,10 @@ class Chain(Curve):
             self._edges = list(args[0]._edges)
             self._svs = list(args[0]._svs)
 
-    def _sequence(self):
+    def _build_sequence(self):
         if self._svs and not self._a:
             return _PointSequence(self._vm, *_vertices_as_points(self._vm, self._svs))
-        return super()._sequence()
+        return super()._build_sequence()
 
     def __len__(self):
         return len(self._svs) if self._svs and not self._a else super().__len__()

@@ -285,19 +285,35 @@ def recursive_split(func, *args):
         ctx.chains = out
 
 
+def _sorts_by_value(pred):
+    """Whether ``pred`` is a built-in "greater value first" predicate left as it is."""
+    from linework.freestyle.predicates import _GreaterValueBP1D
+
+    return (isinstance(pred, _GreaterValueBP1D)
+            and type(pred).__call__ is _GreaterValueBP1D.__call__)
+
+
 def sort(pred):
     """Sort the active set with a binary 1D predicate (``pred(a, b)``: a comes first)."""
     ctx = current_context()
     with ctx.running(f"Operators.sort({_name(pred)})"):
 
-        def cmp(a, b):
-            if _call_predicate(pred, a, b):
-                return -1
-            if _call_predicate(pred, b, a):
-                return 1
-            return 0
+        if _sorts_by_value(pred):
+            # one value per element instead of two predicate calls per comparison; a stable
+            # descending sort orders ties as the comparison sort below does
+            values = [pred._value(x) for x in ctx.active]
+            order = sorted(range(len(values)), key=values.__getitem__, reverse=True)
+            ctx.active = [ctx.active[k] for k in order]
+        else:
 
-        ctx.active = sorted(ctx.active, key=functools.cmp_to_key(cmp))
+            def cmp(a, b):
+                if _call_predicate(pred, a, b):
+                    return -1
+                if _call_predicate(pred, b, a):
+                    return 1
+                return 0
+
+            ctx.active = sorted(ctx.active, key=functools.cmp_to_key(cmp))
         if ctx.active_kind == "chains":
             ctx.chains = list(ctx.active)
 

@@ -166,8 +166,8 @@ class ViewMap:
 
     def viewedge_svertices(self, i):
         """SVertex ids along ViewEdge ``i``, ndarray of shape (k + 1,) for k FEdges."""
-        fes = self.ve_fedges[self.ve_offsets[i] : self.ve_offsets[i + 1]]
-        return np.r_[self.fe_vertices[fes[0], 0], self.fe_vertices[fes, 1]]
+        off = self.polyline_offsets
+        return self.polyline_svertices[off[i] : off[i + 1]]
 
     @cached_property
     def polyline_offsets(self):
@@ -190,6 +190,7 @@ class ViewMap:
         mask[starts] = False
         out[starts] = first
         out[mask] = ends
+        out.flags.writeable = False  # handed out in slices (viewedge_svertices)
         return out
 
     def viewedge_points2d(self, i):
@@ -212,16 +213,17 @@ class ViewMap:
         return self.ve_occluders[self.ve_occluder_offsets[i] : self.ve_occluder_offsets[i + 1]]
 
     def edges_around(self, v):
-        """(viewedge, incoming, svertex) triples around ViewVertex ``v``, CCW."""
-        s, e = self.vv_edge_offsets[v], self.vv_edge_offsets[v + 1]
-        return list(
-            zip(
-                self.vv_edges[s:e].tolist(),
-                self.vv_edge_incoming[s:e].tolist(),
-                self.vv_edge_svertex[s:e].tolist(),
-                strict=True,
-            )
-        )
+        """(viewedge, incoming, svertex) triples around ViewVertex ``v``, CCW (a new list)."""
+        return list(self._edges_around_table[v])
+
+    @cached_property
+    def _edges_around_table(self):
+        """:meth:`edges_around` of every ViewVertex as Python tuples: chaining asks for the
+        same vertices over and over, one at a time."""
+        triples = list(zip(self.vv_edges.tolist(), self.vv_edge_incoming.tolist(),
+                           self.vv_edge_svertex.tolist(), strict=True))  # fmt: skip
+        off = self.vv_edge_offsets.tolist()
+        return [tuple(triples[off[v] : off[v + 1]]) for v in range(len(off) - 1)]
 
     # --- auxiliary maps -----------------------------------------------------------------
 
