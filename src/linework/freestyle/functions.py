@@ -1140,10 +1140,19 @@ class MaterialF0D(UnaryFunction0DMaterial):
         g = _Geom.of(it, self.name)
         if it.is_end:
             raise StyleError(f"{self.name}: the iterator is at its end, there is no point there")
-        fe1, _ = g.fedges_at(np.array([it._k], np.int64))
-        if fe1[0] < 0:
-            return Material()
-        return _material_of_fedge(g.vm, fe1[0], "left")
+        return self._materials(g, np.array([it._k], np.int64))[0]
+
+    @staticmethod
+    def _materials(g, k):
+        """The materials at points ``k`` of the geometry ``g``, a list of len(k).
+
+        Each distinct FEdge's material is looked up once: a stroke runs over few of them.
+        """
+        fe1, _ = g.fedges_at(k)
+        distinct, inverse = np.unique(fe1, return_inverse=True)
+        table = [Material() if f < 0 else _material_of_fedge(g.vm, f, "left")
+                 for f in distinct.tolist()]  # fmt: skip
+        return [table[i] for i in inverse.ravel().tolist()]
 
 
 class CurveMaterialF0D(UnaryFunction0DMaterial):

@@ -215,6 +215,16 @@ class pyParameterUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
             return False
         return bool(self._func(inter) > 0.1)
 
+    def _holds(self, g, k):
+        """The predicate at points ``k`` of the geometry ``g`` at once, bool (len(k),)."""
+        s = g.abscissa()
+        u = s[k] / s[-1] if len(s) and s[-1] != 0 else np.zeros(len(k))
+        inside = (self._m <= u) & (u <= self._M)
+        out = np.zeros(len(k), bool)
+        if inside.any():
+            out[inside] = np.asarray(self._func._values(g, k[inside]), float) > 0.1
+        return out
+
 
 # --- unary 1D predicates: logic ----------------------------------------------------------
 

@@ -1660,15 +1660,13 @@ class pyMaterialColorShader(StrokeShader):  # noqa: N801
 
     def __init__(self, threshold=50):
         self._threshold = _num(self.name, "threshold", threshold)
-        self._func = None
 
     def shade(self, stroke):
         if not len(stroke):
             return
-        if self._func is None:
-            self._func = MaterialF0D()
-        it = Interface0DIterator(stroke)
-        rgb = np.array([as_array(self._func(it).diffuse)[:3] for _ in it])
+        g = _functions._Geom(stroke._vertex_sequence())
+        materials = MaterialF0D._materials(g, np.arange(len(stroke)))
+        rgb = np.array([as_array(m.diffuse)[:3] for m in materials])
         stroke.color_array[:] = self._adjust(rgb)
 
     def _adjust(self, rgb):

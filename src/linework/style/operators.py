@@ -248,8 +248,6 @@ def recursive_split(func, *args):
     ``pred_1d`` holds for it; the split point is an interior point where ``func`` is minimal
     (and, with ``pred_0d``, where ``pred_0d`` holds).
     """
-    from linework.style.iterators import Interface0DIterator
-
     ctx = current_context()
     numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
     preds = [a for a in args if not isinstance(a, (int, float))]
@@ -265,14 +263,7 @@ def recursive_split(func, *args):
                 return
             seq = _points_of(ch, sampling)
             n = len(seq)
-            best, best_k = None, None
-            for k in range(1, n - 1):
-                it = Interface0DIterator(seq, position=k)
-                if pred0 is not None and not _call_predicate(pred0, it):
-                    continue
-                value = float(func(Interface0DIterator(seq, position=k)))
-                if best is None or value < best:
-                    best, best_k = value, k
+            best_k = _arg_min_inside(func, pred0, seq)
             if best_k is None:
                 out.append(ch)
                 return
@@ -283,6 +274,37 @@ def recursive_split(func, *args):
             split(ch, 0)
         ctx.active = out
         ctx.chains = out
+
+
+def _arg_min_inside(func, pred0, seq):
+    """The interior point of ``seq`` where ``func`` is smallest (the first of equals), among
+    those where ``pred0`` holds (all when None); None when there is none.
+
+    Built-in functions and predicates are evaluated over all points at once.
+    """
+    from linework.freestyle.functions import _Geom, _is_vectorised
+    from linework.style.iterators import Interface0DIterator
+
+    k = np.arange(1, len(seq) - 1, dtype=np.int64)
+    if len(k) == 0:
+        return None
+    holds = getattr(pred0, "_holds", None)
+    if _is_vectorised(func) and (pred0 is None or holds is not None):
+        g = _Geom(seq)
+        keep = np.ones(len(k), bool) if pred0 is None else np.asarray(holds(g, k), bool)
+        if not keep.any():
+            return None
+        values = np.asarray(func._values(g, k[keep]), float)
+        return int(k[keep][np.argmin(values)])
+    best, best_k = None, None
+    for point in k.tolist():
+        at = Interface0DIterator(seq, position=point)
+        if pred0 is not None and not _call_predicate(pred0, at):
+            continue
+        value = float(func(Interface0DIterator(seq, position=point)))
+        if best is None or value < best:
+            best, best_k = value, point
+    return best_k
 
 
 def _sorts_by_value(pred):
