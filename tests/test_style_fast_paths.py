@@ -130,3 +130,77 @@ def test_material_and_hlr_shaders_equal_their_vertex_by_vertex_versions(torus_vm
                .replace("@HLR@", "UserHLR()"), tmp_path, "slow")  # fmt: skip
     assert any(not s.visible_array.all() for s in fast)  # hidden parts were found
     same_strokes(fast, slow)
+
+
+@pytest.mark.parametrize("integration", ["MEAN", "MIN", "MAX", "FIRST", "LAST", "VARIANCE"])
+def test_view_map_density_over_many_viewedges_equals_one_at_a_time(torus_vm, integration):
+    from linework.freestyle.functions import (
+        GetCompleteViewMapDensityF1D,
+        GetDirectionalViewMapDensityF1D,
+    )
+    from linework.freestyle.types import IntegrationType
+    from linework.style.elements import ViewEdge
+
+    kind = getattr(IntegrationType, integration)
+    idx = np.arange(torus_vm.n_viewedges)
+    funcs = (GetCompleteViewMapDensityF1D(1, kind), GetDirectionalViewMapDensityF1D(2, 0, kind))
+    for func in funcs:
+        many = func._viewedge_values(torus_vm, idx)
+        one = np.array([func(ViewEdge(torus_vm, int(i))) for i in idx])
+        assert np.allclose(many, one, rtol=1e-12, atol=1e-15)
+        assert many.std() > 0  # densities differ along the torus
+    assert len(GetCompleteViewMapDensityF1D(0)._viewedge_values(torus_vm, idx[:0])) == 0
+
+
+def test_density_predicates_select_the_same_viewedges_at_once(torus_vm, tmp_path):
+    module = HEAD + """
+from freestyle.predicates import pyHighViewMapDensityUP1D, pyLowDirectionalViewMapDensityUP1D
+from freestyle.types import UnaryPredicate1D
+
+class Slow(UnaryPredicate1D):
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+Operators.select(@A@)
+Operators.select(@B@)
+Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+Operators.create(TrueUP1D(), [])
+"""
+    # thresholds inside the spread of the torus's densities: some edges pass, some do not
+    a, b = "pyHighViewMapDensityUP1D(0.17, 2)", "pyLowDirectionalViewMapDensityUP1D(0.06, 1, 2)"
+    fast = run(torus_vm, module.replace("@A@", a).replace("@B@", b), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@A@", f"Slow({a})").replace("@B@", f"Slow({b})"),
+               tmp_path, "slow")  # fmt: skip
+    same_strokes(fast, slow)
+    everything = run(torus_vm, module.replace("@A@", "TrueUP1D()").replace("@B@", "TrueUP1D()"),
+                     tmp_path, "all")  # fmt: skip
+    drawn = sum(s.length_2d for s in fast)
+    assert 0 < drawn < 0.9 * sum(s.length_2d for s in everything)
+
+
+def test_predicate_chaining_with_an_array_predicate_equals_calling_it(torus_vm, tmp_path):
+    module = HEAD + """
+from freestyle.chainingiterators import ChainPredicateIterator
+from freestyle.predicates import AndUP1D, TrueBP1D, pyHighViewMapDensityUP1D
+from freestyle.types import UnaryPredicate1D
+
+class Slow(UnaryPredicate1D):
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+upred = @U@
+Operators.bidirectional_chain(ChainPredicateIterator(upred, TrueBP1D()),
+                              NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.create(TrueUP1D(), [])
+"""
+    u = "AndUP1D(QuantitativeInvisibilityUP1D(0), pyHighViewMapDensityUP1D(0.17, 2))"
+    fast = run(torus_vm, module.replace("@U@", u), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@U@", f"Slow({u})"), tmp_path, "slow")
+    same_strokes(fast, slow)

@@ -13,6 +13,8 @@ chaining that bridges short hidden gaps.
 
 from __future__ import annotations
 
+import numpy as np
+
 from linework.errors import StyleError
 from linework.freestyle.types import (
     AdjacencyIterator,
@@ -325,10 +327,30 @@ class ChainPredicateIterator(ChainingIterator):
 
     def traverse(self, it):
         current = self.current_edge
+        table = self._unary_table(getattr(it, "_vm", None))
         for ve, _ in _candidates(it):
-            if self._upred(ve) and self._bpred(current, ve):
+            holds = table[ve._i] if table is not None else self._upred(ve)
+            if holds and self._bpred(current, ve):
                 return ve
         return None
+
+    def _unary_table(self, vm):
+        """The unary predicate on every ViewEdge of ``vm``, when it has an array form (its
+        answer then depends on the ViewEdge alone); None otherwise. Computed once."""
+        if vm is None:
+            return None
+        cached = self.__dict__.get("_table")
+        if cached is not None and cached[0] is vm:
+            return cached[1]
+        from linework.freestyle.predicates import _array_form
+
+        fast = _array_form(self._upred)
+        ctx = _running_context(self)
+        table = None
+        if fast is not None and ctx is not None and ctx.viewmap is vm:
+            table = np.asarray(fast(ctx, np.arange(vm.n_viewedges)), bool).tolist()
+        self.__dict__["_table"] = (vm, table)
+        return table
 
 
 # --- natural chaining ------------------------------------------------------------------------

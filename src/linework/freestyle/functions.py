@@ -477,6 +477,69 @@ def integrate(func, it, it_end=None, integration_type=IntegrationType.MEAN):
     return float(out)
 
 
+def _reduce_runs(values, counts, kind):
+    """:func:`_reduce` over consecutive runs of scalar values at once.
+
+    Parameters
+    ----------
+    values : ndarray of shape (sum(counts),)
+    counts : ndarray of shape (m,)
+        Run lengths, each at least 1.
+    kind : int
+        An IntegrationType.
+
+    Returns
+    -------
+    ndarray of shape (m,)
+    """
+    starts = np.r_[0, np.cumsum(counts)[:-1]].astype(np.int64)
+    if kind == IntegrationType.FIRST:
+        return values[starts]
+    if kind == IntegrationType.LAST:
+        return values[starts + counts - 1]
+    if kind == IntegrationType.MIN:
+        return np.minimum.reduceat(values, starts)
+    if kind == IntegrationType.MAX:
+        return np.maximum.reduceat(values, starts)
+    mean = np.add.reduceat(values, starts) / counts
+    if kind == IntegrationType.VARIANCE:
+        return np.add.reduceat((values - np.repeat(mean, counts)) ** 2, starts) / counts
+    return mean
+
+
+def _integrate_viewedges(func0d, vm, idx, integration_type):
+    """A pointwise 0D function integrated over the SVertices of many ViewEdges at once.
+
+    A ViewEdge's points are its SVertices whatever the sampling (as for one ViewEdge, see
+    ``ViewEdge.points_begin``), so this equals :func:`integrate` on each, for functions whose
+    value at a point depends on that point alone.
+
+    Parameters
+    ----------
+    func0d : _ArrayF0D
+    vm : ViewMap
+    idx : ndarray of shape (m,)
+        ViewEdge indices.
+    integration_type : IntegrationType
+
+    Returns
+    -------
+    ndarray of shape (m,)
+    """
+    from linework.style.elements import _SVertexSequence
+
+    idx = np.asarray(idx, np.int64)
+    if len(idx) == 0:
+        return np.zeros(0)
+    off = vm.polyline_offsets
+    counts = off[idx + 1] - off[idx]
+    first = np.r_[0, np.cumsum(counts)[:-1]]
+    flat = np.repeat(off[idx] - first, counts) + np.arange(int(counts.sum()))
+    seq = _SVertexSequence(vm, vm.polyline_svertices[flat])
+    values = np.asarray(func0d._values(_Geom(seq), np.arange(len(flat))), float)
+    return _reduce_runs(values, counts, int(integration_type))
+
+
 def _vertices(inter, who):
     if not hasattr(inter, "vertices_begin"):
         raise StyleError(f"{who} expects an Interface1D, got {type(inter).__name__}")
@@ -1455,6 +1518,10 @@ class GetCompleteViewMapDensityF1D(UnaryFunction1DDouble):
     def __call__(self, inter):
         return _over_points(self._func, inter, self._sampling, self.integration_type, self.name)
 
+    def _viewedge_values(self, vm, idx):
+        """The function on ViewEdges ``idx`` at once, ndarray of shape (len(idx),)."""
+        return _integrate_viewedges(self._func, vm, idx, self.integration_type)
+
 
 class GetDirectionalViewMapDensityF1D(UnaryFunction1DDouble):
     """The density of one directional view map along a 1D element.
@@ -1475,6 +1542,10 @@ class GetDirectionalViewMapDensityF1D(UnaryFunction1DDouble):
 
     def __call__(self, inter):
         return _over_points(self._func, inter, self._sampling, self.integration_type, self.name)
+
+    def _viewedge_values(self, vm, idx):
+        """The function on ViewEdges ``idx`` at once, ndarray of shape (len(idx),)."""
+        return _integrate_viewedges(self._func, vm, idx, self.integration_type)
 
 
 class GetViewMapGradientNormF1D(UnaryFunction1DDouble):

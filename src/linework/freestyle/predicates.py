@@ -652,6 +652,9 @@ class pyLowDirectionalViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blen
     def __call__(self, inter):
         return bool(self._func(inter) < self._threshold)
 
+    def _evaluate_viewedges(self, ctx, idx):
+        return self._func._viewedge_values(ctx.viewmap, idx) < self._threshold
+
 
 class pyHighSteerableViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
     """The steerable view-map density along the element exceeds ``threshold``."""
@@ -676,6 +679,9 @@ class pyHighDirectionalViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Ble
     def __call__(self, inter):
         return bool(self._func(inter) > self._threshold)
 
+    def _evaluate_viewedges(self, ctx, idx):
+        return self._func._viewedge_values(ctx.viewmap, idx) > self._threshold
+
 
 class pyHighViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
     """The complete view-map density along the element exceeds ``threshold``."""
@@ -686,6 +692,9 @@ class pyHighViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
 
     def __call__(self, inter):
         return bool(self._func(inter) > self._threshold)
+
+    def _evaluate_viewedges(self, ctx, idx):
+        return self._func._viewedge_values(ctx.viewmap, idx) > self._threshold
 
 
 class pyDensityFunctorUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
