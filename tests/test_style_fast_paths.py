@@ -204,3 +204,32 @@ Operators.create(TrueUP1D(), [])
     fast = run(torus_vm, module.replace("@U@", u), tmp_path, "fast")
     slow = run(torus_vm, module.replace("@U@", f"Slow({u})"), tmp_path, "slow")
     same_strokes(fast, slow)
+
+
+@pytest.mark.parametrize("form", ["one", "two"])
+def test_sequential_split_with_nature_predicates_equals_calling_them(torus_vm, tmp_path, form):
+    module = HEAD + """
+from freestyle.predicates import pyVertexNatureUP0D
+from freestyle.types import Nature
+
+class Slow(UnaryPredicate0D):
+    def __init__(self, p):
+        UnaryPredicate0D.__init__(self)
+        self.p = p
+    def __call__(self, it):
+        return self.p(it)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.sequential_split(@SPLIT@)
+Operators.create(TrueUP1D(), [])
+"""
+    start = "pyVertexNatureUP0D(Nature.T_VERTEX)"
+    stop = "pyVertexNatureUP0D(Nature.VIEW_VERTEX)"
+    fast_args = start if form == "one" else f"{start}, {stop}, 2.0"
+    slow_args = f"Slow({start})" if form == "one" else f"Slow({start}), Slow({stop}), 2.0"
+    fast = run(torus_vm, module.replace("@SPLIT@", fast_args), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@SPLIT@", slow_args), tmp_path, "slow")
+    whole = run(torus_vm, module.replace("Operators.sequential_split(@SPLIT@)", ""), tmp_path, "w")
+    assert len(fast) > len(whole)  # the torus's T-vertices cut its lines
+    same_strokes(fast, slow)

@@ -55,6 +55,7 @@ from linework.style.elements import (
     ViewShape,
     _shape_id,
     _SVertexSequence,
+    graph,
 )
 from linework.style.vector import Vector
 from linework.viewmap import nature as N
@@ -280,6 +281,27 @@ class _Geom:
             out[ok] = vm.camera.to_camera(pa + s[:, None] * (pb - pa))
             return out
         return np.array([list(o.point_3d) for o in self._objects(k)], float).reshape(-1, 3)
+
+    def natures(self, k):
+        """Freestyle's vertex Nature of points ``k``, ndarray of int64 of shape (len(k),).
+
+        A point at an SVertex has S_VERTEX and the natures of the ViewVertex there, if any; a
+        point strictly inside an FEdge (or outside any view map) is a plain POINT.
+        """
+        k = np.asarray(k, np.int64)
+        if self.vm is None:
+            return np.zeros(len(k), np.int64)
+        if self.kind == "generic":
+            return np.array([int(self.seq.item(int(i)).nature) for i in k], np.int64)
+        if self.kind == "sv":
+            sv = self.seq.ids[k]
+        else:
+            a, b, t = self.abt(k)
+            sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+            sv = np.where(a >= 0, sv, -1)
+        vv = np.where(sv >= 0, graph(self.vm).vv_of_sv[np.maximum(sv, 0)], -1)
+        extra = np.where(vv >= 0, np.asarray(self.vm.vv_nature, np.int64)[np.maximum(vv, 0)], 0)
+        return np.where(sv >= 0, N.S_VERTEX, N.POINT) | extra
 
     def abscissa(self):
         """Curvilinear abscissa of every point, ndarray of shape (n,)."""
@@ -526,8 +548,6 @@ def _integrate_viewedges(func0d, vm, idx, integration_type):
     -------
     ndarray of shape (m,)
     """
-    from linework.style.elements import _SVertexSequence
-
     idx = np.asarray(idx, np.int64)
     if len(idx) == 0:
         return np.zeros(0)

@@ -178,6 +178,10 @@ class pyVertexNatureUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
     def __call__(self, inter):
         return bool(int(inter.object.nature) & self._nature)
 
+    def _holds(self, g, k):
+        """The predicate at points ``k`` of the geometry ``g`` at once, bool (len(k),)."""
+        return (g.natures(k) & self._nature) != 0
+
 
 class pyBackTVertexUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
     """The point is a TVertex and the line through it here is the hidden one (QI > 0)."""

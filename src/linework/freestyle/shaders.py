@@ -165,17 +165,9 @@ def _segment_fedges(stroke):
 
 
 def _view_vertex_mask(stroke):
-    """Which vertices of a stroke sit on a ViewVertex, shape (n,) bool (its Nature has
-    VIEW_VERTEX: a vertex at an SVertex that a ViewVertex holds)."""
-    from linework.style.elements import graph
-
-    vm = stroke._vm
-    a, b, t = (np.asarray(x) for x in (stroke._a, stroke._b, stroke._t))
-    sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
-    sv = np.where(a >= 0, sv, -1)
-    vv = np.where(sv >= 0, graph(vm).vv_of_sv[np.maximum(sv, 0)], -1)
-    nature = np.where(vv >= 0, np.asarray(vm.vv_nature, np.int64)[np.maximum(vv, 0)], 0)
-    return (nature & int(Nature.VIEW_VERTEX)) != 0
+    """Which vertices of a stroke sit on a ViewVertex, shape (n,) bool."""
+    g = _functions._Geom(stroke._vertex_sequence())
+    return (g.natures(np.arange(len(stroke))) & int(Nature.VIEW_VERTEX)) != 0
 
 
 def _nature_at(stroke, k):

@@ -6,6 +6,7 @@ on the context of the style module that runs (see :mod:`linework.style.context`)
 
 from __future__ import annotations
 
+import bisect
 import functools
 
 import numpy as np
@@ -194,7 +195,6 @@ def sequential_split(*args):
     where ``starting_pred`` holds and ends it where ``stopping_pred`` holds, both traversed in
     parallel so pieces may overlap.
     """
-    from linework.style.iterators import Interface0DIterator
 
     ctx = current_context()
     preds = [a for a in args if not isinstance(a, (int, float))]
@@ -209,22 +209,53 @@ def sequential_split(*args):
                 out.append(ch)
                 continue
 
-            def holds(pred, k, seq=seq):
-                return _call_predicate(pred, Interface0DIterator(seq, position=k))
-
             if len(preds) == 1:
-                cut = [0] + [k for k in range(1, n - 1) if holds(preds[0], k)] + [n - 1]
+                inner = _points_where(preds[0], seq, 1, n - 1)
+                cut = [0] + inner + [n - 1]
                 for lo, hi in zip(cut[:-1], cut[1:], strict=True):
                     out.append(_sub_chain(ch, seq, lo, hi))
             else:
                 start_pred, stop_pred = preds
                 # as Blender documents it: the chain's first point always starts a piece
-                starts = [0] + [k for k in range(1, n - 1) if holds(start_pred, k)]
-                for s in starts:
-                    e = next((k for k in range(s + 1, n) if holds(stop_pred, k)), n - 1)
+                starts = [0] + _points_where(start_pred, seq, 1, n - 1)
+                if hasattr(stop_pred, "_holds"):
+                    stops = _points_where(stop_pred, seq, 1, n)
+                    after = [bisect.bisect_right(stops, s) for s in starts]
+                    ends = [stops[j] if j < len(stops) else n - 1 for j in after]
+                else:  # asked point by point from each start, as Freestyle does
+                    ends = [_first_stop(stop_pred, seq, s) for s in starts]
+                for s, e in zip(starts, ends, strict=True):
                     out.append(_sub_chain(ch, seq, s, e))
         ctx.active = out
         ctx.chains = out
+
+
+def _first_stop(pred, seq, start):
+    """The first point after ``start`` where ``pred`` holds, else the last point."""
+    from linework.style.iterators import Interface0DIterator
+
+    for k in range(start + 1, len(seq)):
+        if _call_predicate(pred, Interface0DIterator(seq, position=k)):
+            return k
+    return len(seq) - 1
+
+
+def _points_where(pred, seq, lo, hi):
+    """The points ``lo <= k < hi`` of ``seq`` where the 0D predicate holds, in order.
+
+    Built-in predicates with an array form (``_holds``) answer for all points at once.
+    """
+    from linework.freestyle.functions import _Geom
+    from linework.style.iterators import Interface0DIterator
+
+    if hi <= lo:
+        return []
+    holds = getattr(pred, "_holds", None)
+    if holds is not None:
+        k = np.arange(lo, hi, dtype=np.int64)
+        return k[np.asarray(holds(_Geom(seq), k), bool)].tolist()
+    return [k for k in range(lo, hi)
+            if _call_predicate(pred, Interface0DIterator(seq, position=k))]  # fmt: skip
 
 
 def _active_chains(ctx):
