@@ -233,3 +233,36 @@ Operators.create(TrueUP1D(), [])
     whole = run(torus_vm, module.replace("Operators.sequential_split(@SPLIT@)", ""), tmp_path, "w")
     assert len(fast) > len(whole)  # the torus's T-vertices cut its lines
     same_strokes(fast, slow)
+
+
+def test_batched_diffusion_equals_the_vertex_by_vertex_shader(torus_vm, tmp_path):
+    module = HEAD + """
+import numpy as np
+from freestyle.functions import Normal2DF0D
+from freestyle.shaders import pyDiffusion2Shader
+from freestyle.types import Interface0DIterator, StrokeShader
+
+class Slow(StrokeShader):
+    def shade(self, stroke):
+        normal, angle = Normal2DF0D(), Curvature2DAngleF0D()
+        for _ in range(1, 6):
+            it = Interface0DIterator(stroke)
+            moves = [np.asarray(normal(it)) * 0.25 * angle(it) for _ in it]
+            for v, m in zip(stroke, moves):
+                v.point = np.asarray(v.point) + m
+            stroke.update_length()
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.create(TrueUP1D(), [SamplingShader(2), @D@])
+"""
+    fast = run(torus_vm, module.replace("@D@", "pyDiffusion2Shader(0.25, 6)"), tmp_path, "f")
+    slow = run(torus_vm, module.replace("@D@", "Slow()"), tmp_path, "s")
+    plain = run(torus_vm, module.replace(", @D@", ""), tmp_path, "p")
+    assert len(fast) == len(slow) > 0
+    moved = max(np.abs(a.points - b.points).max() for a, b in zip(fast, plain, strict=True))
+    assert moved > 0.01
+    for a, b in zip(fast, slow, strict=True):
+        # arccos is steep near straight runs (cos ~ 1): rounding the cosine differently moves
+        # the angle by ~1e-8
+        assert np.abs(a.points - b.points).max() < 1e-6

@@ -797,9 +797,12 @@ class Curvature2DAngleF0D(_ArrayF0D, UnaryFunction0DDouble):
         return np.where(ok, np.arccos(cos), 0.0)
 
 
-def _tangents(g, k):
+def _tangents(g, k, fedges=None):
     """Freestyle's per-point directions: (incoming, outgoing) segment vectors (unnormalised),
-    from the FEdges where there are some, from the points otherwise."""
+    from the FEdges where there are some, from the points otherwise.
+
+    ``fedges`` is ``g.fedges_at(k)`` when the caller has it already (it depends only on where
+    the points lie on the view map, not on where a shader has moved them)."""
     n = g.n
     k = np.asarray(k, np.int64)
     d1 = np.zeros((len(k), 2))
@@ -815,7 +818,7 @@ def _tangents(g, k):
     d2[interior] = (pn - pk)[interior]
     vm = g.vm
     if vm is not None and vm.n_fedges:
-        fe1, fe2 = g.fedges_at(k)
+        fe1, fe2 = g.fedges_at(k) if fedges is None else fedges
         p2 = vm.sv_point2d[:, :2]
         fv = vm.fe_vertices
 
@@ -839,8 +842,8 @@ class Normal2DF0D(_ArrayF0D, UnaryFunction0DVec2f):
 
     _box = staticmethod(_as_vector)
 
-    def _values(self, g, k):
-        d1, d2 = _tangents(g, k)
+    def _values(self, g, k, fedges=None):
+        d1, d2 = _tangents(g, k, fedges)
         n = np.stack([d1[:, 1], -d1[:, 0]], axis=1) + np.stack([d2[:, 1], -d2[:, 0]], axis=1)
         return _unit(n)
 

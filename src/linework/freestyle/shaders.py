@@ -1811,13 +1811,55 @@ class pyDiffusion2Shader(StrokeShader):  # noqa: N801
         self._iterations = _int(self.name, "nbIter", nbIter)
 
     def shade(self, stroke):
-        p = stroke.points
-        if len(p) < 3:
+        self.shade_many([stroke])
+
+    def shade_many(self, strokes):
+        """Diffuse many strokes at once (all vertices of all strokes move together).
+
+        The normal of a vertex that lies on an FEdge is that FEdge's (see
+        :class:`Normal2DF0D`), which moving the vertex does not change: it is computed once.
+        Strokes with vertices off the view map, whose normals follow the moved points, go
+        one by one.
+        """
+        normal = Normal2DF0D()
+        batch, normals = [], []
+        for st in strokes:
+            n = len(st)
+            if n < 3 or self._iterations <= 1:
+                continue
+            g = _functions._Geom(st._vertex_sequence())  # reads the moving points live
+            k = np.arange(n)
+            fedges = g.fedges_at(k)
+            if (fedges[0] >= 0).all():
+                batch.append(st)
+                normals.append(normal._values(g, k, fedges))
+            else:
+                self._one_by_one(st, g, k, fedges)
+        if not batch:
             return
+        lengths = np.array([len(st) for st in batch], np.int64)
+        starts = np.r_[0, np.cumsum(lengths)[:-1]]
+        local = np.arange(int(lengths.sum())) - np.repeat(starts, lengths)
+        # Curvature2DAngleF0D's neighbours: an end takes its neighbour's angle
+        centre = np.repeat(starts, lengths) + np.clip(local, 1, np.repeat(lengths - 2, lengths))
+        z = np.concatenate([st.points[:, 0] + 1j * st.points[:, 1] for st in batch])
+        n_all = np.concatenate(normals)
+        step = self._lambda * (n_all[:, 0] + 1j * n_all[:, 1])
+        for _ in range(1, self._iterations):
+            d1, d2 = z[centre] - z[centre - 1], z[centre + 1] - z[centre]
+            l1, l2 = np.abs(d1), np.abs(d2)
+            ok = (l1 > 0) & (l2 > 0)
+            cos = (d1 * d2.conjugate()).real / np.where(ok, l1 * l2, 1.0)
+            z = z + step * np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
+        for st, lo, n in zip(batch, starts.tolist(), lengths.tolist(), strict=True):
+            st.points[:] = np.stack([z[lo : lo + n].real, z[lo : lo + n].imag], axis=1)
+            st.update_length()
+
+    def _one_by_one(self, stroke, g, k, fedges):
         normal, curvature = Normal2DF0D(), Curvature2DAngleF0D()
         for _ in range(1, self._iterations):
             # all vertices at once (Blender moves them one after the other)
-            move = _along(normal, stroke) * (self._lambda * _along(curvature, stroke))[:, None]
+            move = normal._values(g, k, fedges) * (self._lambda * curvature._values(g, k))[:, None]
             stroke.points[:] = stroke.points + move
             stroke.update_length()
 
