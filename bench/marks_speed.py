@@ -6,10 +6,16 @@ plain skia baseline drawing the same polylines as constant-width stroked paths (
 stroker, no media, no per-vertex thickness). Targets (issue 4): draw < 1 s, PNG < 1.5 s, SVG
 < 1 s.
 
+The cost of stroke textures: ``--textured N`` strokes of the same kind (1,000 by default; 0
+skips it) drawn, written to SVG and to PDF, once plain and once with the pencil texture; the
+difference per stroke is what a texture costs (raster: a mesh per stroke; SVG and PDF: a mask
+image per stroke, PNG-compressed).
+
 Optionally (``--travel DRAWING.json``, a Drawing written by ``linework render -o x.json``) it
 reports the pen-up travel of ``--svg-centerlines`` before and after merging and ordering.
 
-    python bench/marks_speed.py [--runs 5] [--strokes 10000] [--travel drawing.json]
+    python bench/marks_speed.py [--runs 5] [--strokes 10000] [--textured 1000]
+                                [--travel drawing.json]
 """
 
 from __future__ import annotations
@@ -23,6 +29,7 @@ import numpy as np
 import skia
 
 from linework.marks.drawing import Drawing, DrawingLayer, DrawingStroke
+from linework.marks.pdf import render_pdf
 from linework.marks.raster import draw_drawing, render_png
 from linework.marks.svg import centerline_travel, drawing_to_svg
 
@@ -90,10 +97,36 @@ def median_time(fn, runs):
     return statistics.median(wall), statistics.median(cpu)
 
 
+def texture_costs(n, runs, texture="pencil"):
+    """Print the time and output size of ``n`` strokes, plain and textured, per format."""
+    plain = random_drawing(n, seed=1)
+    textured = random_drawing(n, seed=1)
+    for s in textured.layers[0].strokes:
+        s.texture = texture
+    steps = (
+        ("draw", lambda d: draw(d), None),
+        ("SVG", lambda d: drawing_to_svg(d), len),
+        ("PDF", lambda d: render_pdf(d), len),
+    )
+    print(f"\n{n} strokes x 50 vertices, plain and with the {texture} texture, medians of {runs}")
+    print(f"{'step':<6} {'plain s':>8} {'textured s':>11} {'ms / stroke':>12} {'plain MB':>9} "
+          f"{'textured MB':>12}")  # fmt: skip
+    for name, fn, size in steps:
+        cpu = {"plain": [], "textured": []}
+        for _ in range(runs):  # interleaved: both see the same load on the shared cores
+            for key, d in (("plain", plain), ("textured", textured)):
+                cpu[key].append(median_time(lambda d=d, fn=fn: fn(d), 1)[1])
+        cpu_p, cpu_t = statistics.median(cpu["plain"]), statistics.median(cpu["textured"])
+        mb = (f"{size(fn(plain)) / 1e6:>9.2f} {size(fn(textured)) / 1e6:>12.2f}" if size
+              else f"{'-':>9} {'-':>12}")  # fmt: skip
+        print(f"{name:<6} {cpu_p:>8.3f} {cpu_t:>11.3f} {(cpu_t - cpu_p) / n * 1e3:>12.2f} {mb}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--strokes", type=int, default=10_000)
+    ap.add_argument("--textured", type=int, default=1000, help="strokes for the texture costs")
     ap.add_argument("--travel", help="a Drawing .json: report the plotter pen travel")
     args = ap.parse_args(argv)
 
@@ -111,6 +144,9 @@ def main(argv=None):
         tgt = f"{target:.1f}" if target else "-"
         print(f"{name:<34} {wall:>7.3f} {cpu:>7.3f} {tgt:>9} {cpu / base_cpu:>15.2f}")
     del base_wall
+
+    if args.textured:
+        texture_costs(args.textured, args.runs)
 
     if args.travel:
         with open(args.travel, encoding="utf-8") as f:

@@ -1,7 +1,7 @@
 """Golden files for the mark back end (tests/golden/; rewritten only by --update-goldens).
 
-SVG text is compared canonicalised (numbers to 0.1 px, blank space normalised); PNGs within a
-tolerance (see conftest.Golden.check_png).
+SVG text is compared canonicalised (numbers to 0.1 px, blank space normalised, embedded images
+left out); PNGs within a tolerance (see conftest.Golden.check_png).
 """
 
 import re
@@ -15,6 +15,8 @@ from marks_util import drawing, stroke
 
 
 def canonical_svg(text):
+    # embedded images (texture masks) are compared by test_marks_textures.py, not byte for byte
+    text = re.sub(r"base64,[A-Za-z0-9+/=]+", "base64,...", text)
     text = re.sub(r"-?\d+\.\d+", lambda m: f"{float(m.group()):.1f}", text)
     text = text.replace("-0.0", "0.0")
     return "\n".join(line.strip() for line in text.strip().splitlines() if line.strip())

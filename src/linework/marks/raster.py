@@ -353,7 +353,7 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
             paint.setBlendMode(blend)
             canvas.drawPath(path, paint)
             continue
-        if not inverted:  # vector output: pieces of one colour, no texture (see pdf.py)
+        if not inverted:  # vector output: pieces of one colour, texture as a mask (pdf.py)
             _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance)
             continue
         factor = np.repeat(pieces.alpha_factor[a:b], np.diff(offs[a : b + 1]))
@@ -396,7 +396,8 @@ def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, wh
 
 
 def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
-    """A stroke of varying colour as vector pieces of one colour each, in one blended group."""
+    """A stroke of varying colour, or with a texture, as vector pieces of one colour each, in
+    one blended group; a texture multiplies the group as a soft mask."""
     from linework.marks.svg import colour_pieces
 
     skia = _skia()
@@ -414,6 +415,12 @@ def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
         piece.addPoly([skia.Point(x, height - y) for x, y in poly.tolist()], True)
         paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(alpha)))
         canvas.drawPath(piece, paint)
+    if stroke.texture:  # the texture as a soft mask over the pieces (texture_masks.py)
+        from linework.marks.texture_masks import draw_mask, texture_mask
+
+        mask = texture_mask(stroke, height, scale, tolerance=tolerance)
+        if mask is not None:
+            draw_mask(canvas, mask)
     canvas.restore()
 
 
@@ -425,42 +432,84 @@ def _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance
     bounds = path.getBounds().makeOutset(2, 2)
     canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
     image = _texture_image(stroke.texture) if stroke.texture else None
+    mesh_paint = _mesh_paint(image)
     offs = pieces.offsets
     for k in range(a, b):
         lo, hi = offs[k], offs[k + 1]
-        p, t = pieces.points[lo:hi], pieces.thickness[lo:hi]
-        pos, uv, src, tri = stroke_mesh(p, t, cap, tolerance, inflate=1.0)
-        if len(tri) == 0:
-            continue
-        c = pieces.color[lo:hi][src]
+        c = pieces.color[lo:hi]
         if inverted:
             c = 1.0 - c
-        al = alpha[lo - offs[a] : hi - offs[a]][src]
-        argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
-        colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
-        positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
-        texs = None
-        # white: with no shader, kModulate then keeps the vertex colours as they are
-        mesh_paint = skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
-        if image is not None:
-            th_img = image.height()
-            w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
-            tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
-            texs = [skia.Point(x, y) for x, y in tex.tolist()]
-            mesh_paint.setShader(
-                image.makeShader(
-                    skia.TileMode.kRepeat,
-                    skia.TileMode.kClamp,
-                    skia.SamplingOptions(skia.FilterMode.kLinear),
-                )  # fmt: skip
-            )
-        verts = skia.Vertices(
-            skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
-            tri.reshape(-1).tolist(),
-        )  # fmt: skip
-        canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
+        al = alpha[lo - offs[a] : hi - offs[a]]
+        verts = stroke_vertices(pieces.points[lo:hi], pieces.thickness[lo:hi], c, al, cap,
+                                image, height, tolerance)  # fmt: skip
+        if verts is not None:
+            canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
     canvas.drawPath(path, skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kDstIn))
     canvas.restore()
+
+
+def _mesh_paint(image):
+    """The paint of :func:`stroke_vertices` meshes: replaces, with the texture as shader.
+
+    White: with no shader, ``kModulate`` then keeps the vertex colours as they are.
+    """
+    skia = _skia()
+    if image is None:
+        return skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
+    shader = image.makeShader(skia.TileMode.kRepeat, skia.TileMode.kClamp,
+                              skia.SamplingOptions(skia.FilterMode.kLinear))  # fmt: skip
+    # the shader given to the constructor: Paint.setShader costs about 7 ms a call (skia-python
+    # 144, measured), 150 times more than this
+    return skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc, Shader=shader)
+
+
+def stroke_vertices(points, thickness, color, alpha, cap, image, height, tolerance):
+    """The skia mesh of one visible run: vertex colours and the texture laid along it.
+
+    The texture's rows run across the stroke (``v``), its columns along it (``u``, the arc
+    length), one texture height per mean width of the run, so that the texture keeps its
+    aspect ratio; it repeats along the stroke and is clamped across. Draw it with
+    :func:`_mesh_paint` and ``kModulate`` (the texture's alpha times the vertex alpha).
+
+    Parameters
+    ----------
+    points, thickness : ndarray of shape (N, 2)
+        Output pixels, y up.
+    color : ndarray of shape (N, 3)
+        As it is to be drawn (already inverted for the inverted picture).
+    alpha : ndarray of shape (N,)
+    cap : str
+    image : skia.Image or None
+        The texture (:func:`_texture_image`).
+    height : float
+        Output height: y is flipped to skia's y down.
+    tolerance : float
+
+    Returns
+    -------
+    skia.Vertices or None
+        None when the run covers nothing.
+    """
+    skia = _skia()
+    t = np.asarray(thickness, float)
+    pos, uv, src, tri = stroke_mesh(points, t, cap, tolerance, inflate=1.0)
+    if len(tri) == 0:
+        return None
+    c = np.asarray(color, float)[src]
+    al = np.asarray(alpha, float)[src]
+    argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
+    colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
+    positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
+    texs = None
+    if image is not None:
+        th_img = image.height()
+        w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
+        tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
+        texs = [skia.Point(x, y) for x, y in tex.tolist()]
+    return skia.Vertices(
+        skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
+        tri.reshape(-1).tolist(),
+    )  # fmt: skip
 
 
 def _paper_image(paper):

@@ -5,8 +5,11 @@ Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``).
 colour or alpha varies is a group of pieces, one per run of segments of one colour (8-bit
 colour, alpha to 1/1000), each piece ending in a round cap under the next one so that no seam
 shows. The media use CSS ``mix-blend-mode`` (HUMID multiply, DRY darken, OPAQUE normal) on the
-stroke, which also isolates a stroke's pieces from each other. Stroke textures are not drawn
-in SVG (the stroke keeps its colour and alpha).
+stroke, which also isolates a stroke's pieces from each other. A textured stroke is drawn the
+same way with a soft mask over it: a ``<mask>`` holding an ``<image>`` of the texture's alpha
+laid along the stroke (``texture_masks.py``: the raster renderer's own mesh, by default at one
+pixel per drawing pixel, PNG in a data URI); its outline stays a
+vector path in its colour(s), so that an illustrator can still edit or recolour it.
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
 ``stroke-width`` (the mean width) and the mean colour; within each layer, lines drawn with the
@@ -106,7 +109,7 @@ def _uniform(stroke):
     return np.ptp(c, axis=0).max() < 0.5 / 255 and np.ptp(a) < 0.5 / 1000
 
 
-def drawing_to_svg(drawing, centerlines=False, paper=None):
+def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.0):
     """The SVG text of a drawing.
 
     Parameters
@@ -118,6 +121,10 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     paper : str, ndarray of shape (H, W) or None
         A paper texture (built-in name or image file, or grey levels): a last layer, tiled,
         multiplied over the drawing.
+    texture_resolution : float
+        Pixels per drawing pixel of the texture masks: 1 shows the texture as the PNG at
+        ``--scale 1`` does; more keeps its detail when zoomed in, at about the square of it in
+        file size.
 
     Returns
     -------
@@ -179,6 +186,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     out = [_esc(line) for line in _header(drawing)]
     kept = np.zeros(len(items), bool)
     k = 0
+    n_masks = 0
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
         for si, s in enumerate(layer.strokes):
@@ -197,6 +205,11 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
                 continue
             grouped = subs[0][0][2]
             blend = _blend_attr(s.medium)
+            if s.texture:  # a soft mask over the stroke (texture_masks.py)
+                defs, mask_ref = _texture_mask_svg(s, h, n_masks, texture_resolution)
+                n_masks += 1
+                out.append(_esc(defs))
+                blend = mask_ref + blend
             if not grouped:
                 (_, _, _, colour, alpha, _), _ = subs[0]
                 d = "".join(p for _, p in subs)
@@ -241,6 +254,35 @@ def _skeletal_svg(stroke, height, where):
     if not paths:
         return []
     return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
+
+
+def _texture_mask_svg(stroke, height, index, resolution):
+    """A textured stroke's ``<mask>`` (in a ``<defs>``) and the attribute that applies it.
+
+    The mask is an image, white with the texture's alpha laid along the stroke
+    (:func:`~linework.marks.texture_masks.texture_mask`), PNG in a data URI.
+
+    Returns
+    -------
+    (str, str)
+        The ``<defs>`` line (empty when the stroke covers nothing) and `` mask="url(#...)"``.
+    """
+    import base64
+
+    from linework.marks.texture_masks import encode_alpha_png, texture_mask
+
+    mask = texture_mask(stroke, height, 1.0, resolution, TOLERANCE)
+    if mask is None:
+        return "", ""
+    ident = f"texture{index + 1}"
+    data = base64.b64encode(encode_alpha_png(mask.alpha)).decode()
+    box = f'x="{mask.x:.2f}" y="{mask.y:.2f}" width="{mask.width:.2f}" height="{mask.height:.2f}"'
+    defs = (
+        f'<defs><mask id="{ident}" maskUnits="userSpaceOnUse" {box}>'
+        f'<image {box} preserveAspectRatio="none" href="data:image/png;base64,{data}"/>'
+        "</mask></defs>"
+    )
+    return defs, f' mask="url(#{ident})"'
 
 
 def _paper_layer(drawing, paper):
