@@ -144,7 +144,7 @@ def test_page_writers():
     ctx.stroke()
     page = ctx.showpage()
     svg = page_to_svg(page, 120, 80)
-    assert svg.startswith("<svg") and 'fill="#202020"' in svg
+    assert "<svg" in svg[:200] and 'fill="#202020"' in svg
     png = page_to_png(page, 120, 80, scale=2)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     assert struct.unpack(">II", png[16:24]) == (240, 160)
@@ -207,7 +207,7 @@ def test_cli_renders_a_document(tmp_path, capsys, suffix):
     assert "3 strokes" in text
     data = out.read_bytes()
     if suffix == ".svg":
-        assert data.startswith(b"<svg") and data.count(b"<path") >= 4
+        assert b"<svg" in data[:200] and data.count(b"<path") >= 4
     elif suffix == ".png":
         assert data[:8] == b"\x89PNG\r\n\x1a\n"
         assert struct.unpack(">II", data[16:24]) == (300, 200)
@@ -258,9 +258,9 @@ def test_cli_bad_documents_give_one_line_and_no_file(tmp_path, capsys, doc, mess
 
 
 def test_bad_output_format_for_a_document(tmp_path, capsys):
-    out = tmp_path / "out.json"
+    out = tmp_path / "out.txt"
     code, _, err = _run(["render", str(_write(tmp_path, _doc())), "-o", str(out)], capsys)
-    assert code == 2 and "written as .svg, .png or .pdf" in err
+    assert code == 2 and "unknown output format (expected .svg" in err
     assert not out.exists()
 
 
@@ -286,7 +286,7 @@ def test_gallery_example_writes_both_figures(tmp_path):
     gallery.main([str(tmp_path)])
     for name in ("fig4_assortment", "fig5_joints"):
         assert (tmp_path / f"{name}.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-        assert (tmp_path / f"{name}.svg").read_text().startswith("<svg")
+        assert "<svg" in (tmp_path / f"{name}.svg").read_text()[:200]
 
 
 def test_a_stroke_path_with_several_sub_paths_strokes_each_and_fills_all(tmp_path):

@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import sys
 import time
 
@@ -175,6 +174,7 @@ def _print_report(report, timings, source):
 def _render(args):
     from linework.atomic import write_atomic
     from linework.marks.drawing import drawing_from_layers
+    from linework.marks.files import drawing_bytes
     from linework.style.runner import run_style_modules
 
     _check_output(args.output, (".svg", ".json", ".png", ".pdf"))
@@ -183,7 +183,18 @@ def _render(args):
     from linework.skeletal.document import is_document, render_document_file
 
     if is_document(args.scene):  # a skeletal-stroke document: its "definitions" key tells
-        print(render_document_file(args.scene, args.output, scale=args.scale))
+        print(render_document_file(args.scene, args.output, scale=args.scale, paper=args.paper,
+                                   centerlines=args.svg_centerlines))  # fmt: skip
+        return 0
+    from linework.marks.files import is_drawing_file, load_drawing
+
+    if is_drawing_file(args.scene):  # a Drawing's JSON (as -o x.json writes): drawn again
+        drawing = load_drawing(args.scene)
+        write_atomic(args.output, drawing_bytes(drawing, args.output, scale=args.scale,
+                                                paper=args.paper,
+                                                centerlines=args.svg_centerlines))  # fmt: skip
+        print(f"wrote {args.output} ({drawing.n_strokes} strokes, {drawing.n_shapes} shapes in "
+              f"{len(drawing.layers)} layers)")  # fmt: skip
         return 0
     if args.paper is not None:  # an unknown or unreadable paper fails before the work
         from linework.marks.textures import load_paper
@@ -194,23 +205,10 @@ def _render(args):
     layers, vm.timings["style"] = run_style_modules(vm, styles, seed=args.seed)
     drawing = drawing_from_layers(vm.width, vm.height, layers)
     out = args.output
-    suffix = os.path.splitext(out)[1].lower()
     t0 = time.perf_counter()
     # every renderer returns the whole file's bytes or text, then it is written at once
-    if suffix == ".json":
-        data = drawing.to_json()
-    elif suffix == ".svg":
-        from linework.marks.svg import drawing_to_svg
-
-        data = drawing_to_svg(drawing, centerlines=args.svg_centerlines, paper=args.paper)
-    elif suffix == ".pdf":
-        from linework.marks.pdf import render_pdf
-
-        data = render_pdf(drawing, scale=args.scale, paper=args.paper)
-    else:
-        from linework.marks.raster import render_png
-
-        data = render_png(drawing, scale=args.scale, paper=args.paper)
+    data = drawing_bytes(drawing, out, scale=args.scale, paper=args.paper,
+                         centerlines=args.svg_centerlines)  # fmt: skip
     vm.timings["render"] = time.perf_counter() - t0
     t0 = time.perf_counter()
     write_atomic(out, data)

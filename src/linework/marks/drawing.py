@@ -1,7 +1,11 @@
 """The Drawing: the one currency between stroke makers and the mark backend.
 
 Layers of strokes; each stroke is a backbone of N points with per-vertex thickness (right,
-left), colour, alpha and visibility, a medium, an optional texture and an optional mark.
+left), colour, alpha and visibility, a medium, an optional texture and an optional mark. A
+layer may also hold filled shapes (:class:`DrawingShape`: what skeletal-stroke documents and
+the PostScript-like context draw), painted before its strokes, and text labels
+(:class:`DrawingLabel`), painted after them. Coordinates are Freestyle's: pixels, origin bottom
+left, y up.
 """
 
 from __future__ import annotations
@@ -79,29 +83,149 @@ class DrawingStroke:
 
 
 @dataclass
+class DrawingShape:
+    """A filled shape, or a line of constant (cosmetic) width, drawn with a medium.
+
+    The attributes ``polygons``, ``rgb``, ``alpha`` and ``fill_rule`` are those of a skeletal
+    mark's :class:`~linework.marks.skeletal_marks.MarkFill`: the back ends draw both with the
+    same code (``raster.draw_fills``, ``svg._fills_svg``).
+
+    Attributes
+    ----------
+    polygons : list of ndarray of shape (K, 2)
+        Freestyle coordinates (pixels, y up). A fill closes each one (its first point not
+        repeated); all of them together make one shape (holes by the fill rule).
+    rgb : ndarray of shape (3,)
+        The colour, in [0, 1].
+    alpha : float
+        Opacity, in [0, 1].
+    fill_rule : str
+        ``"nonzero"`` or ``"evenodd"``.
+    line_width : float
+        0: a fill. Positive: a line of this width along each polyline instead (a cosmetic
+        stroke of a picture, whose width does not follow the deformation): butt ends, mitre
+        joins (limit 4), as SVG's and skia's defaults.
+    closed : list of bool or None
+        For a line, whether each polyline closes (None: all of them do).
+    medium : str
+        ``"opaque"``, ``"humid"`` or ``"dry"``, as for strokes.
+    """
+
+    polygons: list
+    rgb: np.ndarray
+    alpha: float = 1.0
+    fill_rule: str = "nonzero"
+    line_width: float = 0.0
+    closed: list | None = None
+    medium: str = "opaque"
+
+    def to_dict(self, digits=4):
+        out = {
+            "polygons": [np.round(np.asarray(p, float), digits).tolist() for p in self.polygons],
+            "color": np.round(np.asarray(self.rgb, float), digits).tolist(),
+            "alpha": round(float(self.alpha), digits),
+            "fill_rule": self.fill_rule,
+            "medium": self.medium,
+        }
+        if self.line_width > 0:
+            out["line_width"] = round(float(self.line_width), digits)
+            if self.closed is not None:
+                out["closed"] = [bool(c) for c in self.closed]
+        return out
+
+    @classmethod
+    def from_dict(cls, d):
+        """The inverse of :meth:`to_dict`."""
+        closed = d.get("closed")
+        return cls(
+            polygons=[np.asarray(p, float).reshape(-1, 2) for p in d["polygons"]],
+            rgb=np.asarray(d["color"], float).reshape(3),
+            alpha=float(d.get("alpha", 1.0)),
+            fill_rule=d.get("fill_rule", "nonzero"),
+            line_width=float(d.get("line_width", 0.0)),
+            closed=None if closed is None else [bool(c) for c in closed],
+            medium=d.get("medium", "opaque"),
+        )
+
+
+@dataclass
+class DrawingLabel:
+    """A line of text (sans-serif), its baseline starting at ``(x, y)`` (Freestyle, y up)."""
+
+    x: float
+    y: float
+    text: str
+    size: float = 12.0
+    rgb: np.ndarray = field(default_factory=lambda: np.full(3, 0.2))
+
+    def to_dict(self, digits=4):
+        return {"x": round(float(self.x), digits), "y": round(float(self.y), digits),
+                "text": str(self.text), "size": round(float(self.size), digits),
+                "color": np.round(np.asarray(self.rgb, float), digits).tolist()}  # fmt: skip
+
+    @classmethod
+    def from_dict(cls, d):
+        """The inverse of :meth:`to_dict`."""
+        return cls(float(d["x"]), float(d["y"]), str(d["text"]), float(d.get("size", 12.0)),
+                   np.asarray(d.get("color", [0.2, 0.2, 0.2]), float).reshape(3))  # fmt: skip
+
+
+@dataclass
 class DrawingLayer:
+    """A named layer (an Inkscape layer in SVG): its shapes, then its strokes, then labels."""
+
     name: str
     strokes: list = field(default_factory=list)
+    shapes: list = field(default_factory=list)
+    labels: list = field(default_factory=list)
+
+    def to_dict(self):
+        out = {"name": self.name, "strokes": [s.to_dict() for s in self.strokes]}
+        if self.shapes:
+            out["shapes"] = [s.to_dict() for s in self.shapes]
+        if self.labels:
+            out["labels"] = [t.to_dict() for t in self.labels]
+        return out
+
+    @classmethod
+    def from_dict(cls, d):
+        """The inverse of :meth:`to_dict`."""
+        return cls(
+            d.get("name", "layer"),
+            [DrawingStroke.from_dict(s) for s in d.get("strokes", [])],
+            [DrawingShape.from_dict(s) for s in d.get("shapes", [])],
+            [DrawingLabel.from_dict(t) for t in d.get("labels", [])],
+        )
+
+
+def _size(value):
+    """A page dimension: an int when it is whole (as drawings from scenes have), else a float."""
+    v = float(value)
+    return int(v) if v.is_integer() else v
 
 
 @dataclass
 class Drawing:
-    width: int
-    height: int
+    """Layers of marks on a page of ``width`` by ``height`` pixels (white, unless a layer
+    covers it)."""
+
+    width: float
+    height: float
     layers: list = field(default_factory=list)
 
     @property
     def n_strokes(self):
         return sum(len(layer.strokes) for layer in self.layers)
 
+    @property
+    def n_shapes(self):
+        return sum(len(layer.shapes) for layer in self.layers)
+
     def to_dict(self):
         return {
             "width": self.width,
             "height": self.height,
-            "layers": [
-                {"name": layer.name, "strokes": [s.to_dict() for s in layer.strokes]}
-                for layer in self.layers
-            ],
+            "layers": [layer.to_dict() for layer in self.layers],
         }
 
     def to_json(self):
@@ -110,10 +234,8 @@ class Drawing:
     @classmethod
     def from_dict(cls, d):
         """The inverse of :meth:`to_dict`."""
-        out = cls(int(d["width"]), int(d["height"]))
-        for layer in d.get("layers", []):
-            strokes = [DrawingStroke.from_dict(s) for s in layer.get("strokes", [])]
-            out.layers.append(DrawingLayer(layer.get("name", "layer"), strokes))
+        out = cls(_size(d["width"]), _size(d["height"]))
+        out.layers = [DrawingLayer.from_dict(layer) for layer in d.get("layers", [])]
         return out
 
     def _repr_svg_(self):

@@ -304,6 +304,8 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         An unknown medium, cap or texture, an unreadable texture file, a malformed stroke.
     """
     skia = _skia()
+    if any(getattr(la, "shapes", None) or getattr(la, "labels", None) for la in drawing.layers):
+        return _draw_layers(canvas, drawing, scale, inverted, tolerance)
     pieces = _Pieces(drawing, scale)
     if len(pieces.owner) == 0:
         return
@@ -361,22 +363,121 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
 
 
+FILL_RULES = ("nonzero", "evenodd")
+
+
+def check_shape(shape, where="shape"):
+    """Raise :class:`RenderError` for a :class:`~linework.marks.drawing.DrawingShape` the back
+    ends cannot draw (an unknown medium or fill rule, malformed or non-finite arrays).
+
+    Parameters
+    ----------
+    shape : DrawingShape
+    where : str
+        Names the shape in the message.
+    """
+    if shape.medium not in MEDIA:
+        raise RenderError(f"{where}: unknown medium {shape.medium!r} (expected {', '.join(MEDIA)})")
+    if shape.fill_rule not in FILL_RULES:
+        raise RenderError(f"{where}: unknown fill rule {shape.fill_rule!r} "
+                          f"(expected {', '.join(FILL_RULES)})")  # fmt: skip
+    rgb = np.asarray(shape.rgb, float)
+    if rgb.shape != (3,) or not np.all(np.isfinite(rgb)):
+        raise RenderError(f"{where}: color must be 3 finite numbers, got {shape.rgb!r}")
+    for name in ("alpha", "line_width"):
+        v = float(getattr(shape, name))
+        if not (np.isfinite(v) and v >= 0):
+            raise RenderError(f"{where}: {name} must be a finite number >= 0, got {v!r}")
+    for i, poly in enumerate(shape.polygons):
+        xy = np.asarray(poly, float)
+        if xy.ndim != 2 or xy.shape[1:] != (2,):
+            raise RenderError(f"{where}: polygon {i} has shape {xy.shape}, expected (K, 2)")
+        if not np.all(np.isfinite(xy)):
+            raise RenderError(f"{where}: polygon {i}: non-finite points (NaN or infinity)")
+    if shape.closed is not None and len(shape.closed) != len(shape.polygons):
+        raise RenderError(f"{where}: {len(shape.closed)} closed flags for "
+                          f"{len(shape.polygons)} polylines")  # fmt: skip
+
+
+def _draw_layers(canvas, drawing, scale, inverted, tolerance):
+    """A drawing whose layers hold shapes or labels: layer by layer, its shapes (each one mark
+    with its medium), its strokes (:func:`draw_drawing` of that layer alone), its labels."""
+    from linework.marks.drawing import Drawing, DrawingLayer
+
+    for layer in drawing.layers:  # fail before drawing anything
+        for i, shape in enumerate(getattr(layer, "shapes", ())):
+            check_shape(shape, f"layer {layer.name!r}, shape {i}")
+    height = drawing.height * scale
+    for layer in drawing.layers:
+        for shape in getattr(layer, "shapes", ()):
+            draw_fills(canvas, [shape], _blend(shape.medium, inverted), scale, height, inverted)
+        if layer.strokes:
+            alone = DrawingLayer(layer.name, layer.strokes)
+            draw_drawing(canvas, Drawing(drawing.width, drawing.height, [alone]), scale, inverted,
+                         tolerance)  # fmt: skip
+        _draw_labels(canvas, getattr(layer, "labels", ()), scale, height, inverted)
+
+
+def _draw_labels(canvas, labels, scale, height, inverted):
+    """Text labels (sans-serif), source-over."""
+    if not labels:
+        return
+    skia = _skia()
+    # a named family: skia's "default font" (Font(None)) is deprecated and warns
+    face = skia.Typeface.MakeFromName("sans-serif", skia.FontStyle())
+    paint = skia.Paint(AntiAlias=True)
+    for t in labels:
+        rgb = np.clip(np.asarray(t.rgb, float), 0, 1)
+        rgb = 1.0 - rgb if inverted else rgb
+        paint.setColor4f(skia.Color4f(*rgb.tolist(), 1.0))
+        canvas.drawString(str(t.text), float(t.x) * scale, height - float(t.y) * scale,
+                          skia.Font(face, float(t.size) * scale), paint)  # fmt: skip
+
+
 def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, where):
     """A stroke with a skeletal mark: its deformed picture's fills (``skeletal_marks.py``).
 
     A picture of several fills is drawn in one layer composited with the medium's blend, so
     that its parts cover each other as in the picture and the medium acts on the whole mark.
     """
-    skia = _skia()
     fills = mark_fills(stroke, tolerance / scale, where)
+    draw_fills(canvas, fills, blend, scale, height, inverted)
+
+
+def draw_fills(canvas, fills, blend, scale, height, inverted):
+    """Draw filled shapes (or constant-width lines) as one mark blended with ``blend``.
+
+    Several fills are drawn in one layer composited with ``blend``, so that they cover each
+    other as a picture's parts do and the medium acts on the whole mark.
+
+    Parameters
+    ----------
+    canvas : skia.Canvas
+    fills : sequence of MarkFill or DrawingShape
+        Anything with ``polygons`` (Freestyle coordinates, y up), ``rgb``, ``alpha`` and
+        ``fill_rule``; a ``line_width > 0`` (DrawingShape) draws lines of that width along the
+        polylines instead, closed where ``closed`` says (all of them when it is None).
+    blend : skia.BlendMode
+    scale : float
+        Output pixels per drawing pixel.
+    height : float
+        Output height: y is flipped to skia's y down.
+    inverted : bool
+        Whether the canvas holds the inverted picture (colours are drawn as ``1 - rgb``).
+    """
+    skia = _skia()
     if not fills:
         return
     paths = []
     for f in fills:
         path = skia.Path()
-        for poly in f.polygons:
+        line = getattr(f, "line_width", 0.0) > 0
+        closed = getattr(f, "closed", None)
+        for i, poly in enumerate(f.polygons):
             xy = np.asarray(poly, float) * scale
-            path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], True)
+            if len(xy):
+                shut = True if not line or closed is None else bool(closed[i])
+                path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], shut)
         if f.fill_rule == "evenodd":
             path.setFillType(skia.PathFillType.kEvenOdd)
         paths.append(path)
@@ -385,11 +486,16 @@ def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, wh
         bounds = paths[0].computeTightBounds()
         for p in paths[1:]:
             bounds.join(p.computeTightBounds())
-        canvas.saveLayer(bounds.makeOutset(2, 2), skia.Paint(BlendMode=blend))
+        width = max((getattr(f, "line_width", 0.0) for f in fills), default=0.0) * scale
+        canvas.saveLayer(bounds.makeOutset(2 + 2 * width, 2 + 2 * width),
+                         skia.Paint(BlendMode=blend))  # fmt: skip
     paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
     for f, path in zip(fills, paths, strict=True):
-        rgb = 1.0 - f.rgb if inverted else f.rgb
+        rgb = 1.0 - np.asarray(f.rgb, float) if inverted else f.rgb
         paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(f.alpha)))
+        width = getattr(f, "line_width", 0.0)
+        paint.setStyle(skia.Paint.kStroke_Style if width > 0 else skia.Paint.kFill_Style)
+        paint.setStrokeWidth(float(width) * scale)
         canvas.drawPath(path, paint)
     if grouped:
         canvas.restore()

@@ -1,6 +1,8 @@
 """SVG of a Drawing: Inkscape layers, filled outlines, media as CSS blend modes; plotter lines.
 
-Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``). A stroke is a
+Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``); its shapes
+(``DrawingShape``) come first, as filled paths (a cosmetic line as a stroked path), then its
+strokes, then its labels as ``<text>``. A stroke is a
 *filled* path, its outline (``outline.py``), so its varying thickness survives; a stroke whose
 colour or alpha varies is a group of pieces, one per run of segments of one colour (8-bit
 colour, alpha to 1/1000), each piece ending in a round cap under the next one so that no seam
@@ -136,6 +138,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
         A stroke with an unknown medium or cap, or malformed arrays.
     """
     paper_layer = _paper_layer(drawing, paper) if paper is not None else []
+    _check_shapes_of(drawing)
     if centerlines:
         text = _centerline_svg(drawing)[0]
         return text.replace("</svg>\n", "\n".join(paper_layer + ["</svg>\n"]))
@@ -189,6 +192,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
     n_masks = 0
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
+        out.extend(_esc(line) for line in _shapes_svg(layer, h))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
                 out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
@@ -221,6 +225,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
                 opacity = f' fill-opacity="{alpha:.3f}"' if alpha < 1 else ""
                 out.append(f'<path d="{d}" fill="{colour}"{opacity}/>')
             out.append("</g>")
+        out.extend(_esc(line) for line in _labels_svg(layer, h))
         out.append("</g>")
     out.extend(_esc(line) for line in paper_layer)
     out.append("</svg>")
@@ -232,28 +237,76 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
 
 
 def _skeletal_svg(stroke, height, where):
-    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths.
+    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths."""
+    return _fills_svg(mark_fills(stroke, TOLERANCE, where), height, stroke.medium)
+
+
+def _fills_svg(fills, height, medium):
+    """SVG lines of filled shapes (or constant-width lines) drawn as one mark with a medium.
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
-    so that the picture's parts cover each other and the medium acts on the whole mark.
+    so that the parts cover each other and the medium acts on the whole mark (as
+    ``raster.draw_fills``).
+
+    Parameters
+    ----------
+    fills : sequence of MarkFill or DrawingShape
+        See ``raster.draw_fills``.
+    height : float
+        The page height: y is flipped to SVG's y down.
+    medium : str
     """
-    fills = mark_fills(stroke, TOLERANCE, where)
     paths = []
     for f in fills:
+        line = getattr(f, "line_width", 0.0) > 0
+        closed = getattr(f, "closed", None)
         d = []
-        for poly in f.polygons:
+        for i, poly in enumerate(f.polygons):
             xy = np.asarray(poly, float).copy()
+            if not len(xy):
+                continue
             xy[:, 1] = height - xy[:, 1]
-            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + "Z")
+            shut = True if not line or closed is None else bool(closed[i])
+            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + ("Z" if shut else ""))
+        if not d:
+            continue
+        if line:
+            opacity = f' stroke-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
+            paint = f'fill="none" stroke="{_hex(f.rgb)}" stroke-width="{f.line_width:.4g}"'
+            paths.append(f'<path d="{"".join(d)}" {paint}{opacity}')
+            continue
         opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
         rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
         paths.append(f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}')
-    blend = _blend_attr(stroke.medium)
+    blend = _blend_attr(medium)
     if len(paths) == 1:
         return [paths[0] + f"{blend}/>"]
     if not paths:
         return []
     return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
+
+
+def _shapes_svg(layer, height):
+    """SVG lines of a layer's shapes, each one mark with its own medium."""
+    return [line for shape in getattr(layer, "shapes", ())
+            for line in _fills_svg([shape], height, shape.medium)]  # fmt: skip
+
+
+def _labels_svg(layer, height):
+    """SVG ``<text>`` lines of a layer's labels."""
+    from xml.sax.saxutils import escape
+
+    return [f'<text x="{t.x:.2f}" y="{height - t.y:.2f}" font-family="sans-serif" '
+            f'font-size="{t.size:.4g}" fill="{_hex(t.rgb)}">{escape(str(t.text))}</text>'
+            for t in getattr(layer, "labels", ())]  # fmt: skip
+
+
+def _check_shapes_of(drawing):
+    from linework.marks.raster import check_shape
+
+    for layer in drawing.layers:
+        for i, shape in enumerate(getattr(layer, "shapes", ())):
+            check_shape(shape, f"layer {layer.name!r}, shape {i}")
 
 
 def _texture_mask_svg(stroke, height, index, resolution):
@@ -439,6 +492,7 @@ def _centerline_svg(drawing):
     pos_before = pos_after = np.zeros(2)
     for li, layer in enumerate(drawing.layers):
         out.append(_layer_open(li, layer))
+        out.extend(_shapes_svg(layer, h))  # shapes stay filled: they have no centre line
         pens = {}
         for si, s in enumerate(layer.strokes):
             check_stroke(s, f"layer {layer.name!r}, stroke {si}")
@@ -472,6 +526,7 @@ def _centerline_svg(drawing):
                     d += " l0,0"
                 out.append(f'<path d="{d}"/>')
             out.append("</g>")
+        out.extend(_labels_svg(layer, h))
         out.append("</g>")
     out.append("</svg>")
     return "\n".join(out) + "\n", (before, after)

@@ -16,15 +16,16 @@ applies the current definition along it. ``gsave``/``grestore`` keep a path for 
 
 Coordinates are those of the page: SVG's, y down. A page is a list of
 :class:`~linework.skeletal.apply.DeformedItem` (filled polylines, and cosmetic centre lines
-with a constant width); :func:`page_to_svg`, :func:`page_to_png` and :func:`page_to_pdf`
-turn it into a file's text or bytes, and :func:`write_page` writes it whole or not at all.
+with a constant width). :func:`page_drawing` makes it a :class:`~linework.marks.drawing.Drawing`
+(filled shapes in a layer, y flipped up), which the marks back ends render: :func:`page_bytes`
+(and :func:`page_to_svg`, :func:`page_to_png`, :func:`page_to_pdf`) give a file's text or
+bytes, and :func:`write_page` writes it whole or not at all.
 """
 
 from __future__ import annotations
 
 import copy
 import math
-import os
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -320,140 +321,112 @@ def flatten_path(path, tolerance=0.1):
 # -- page output ------------------------------------------------------------------------------
 
 
-def _polys_d(item, digits=3):
-    out = []
-    for pl, closed in zip(item.polylines, item.closed, strict=True):
-        if len(pl) == 0:
-            continue
-        body = " ".join(f"{x:.{digits}f},{y:.{digits}f}" for x, y in pl)
-        out.append(f"M{body}" + (" Z" if closed else ""))
-    return " ".join(out)
+def _colour_rgb(colour):
+    """An SVG colour (``#rrggbb`` or any SVG colour name) as floats in [0, 1].
+
+    Raises
+    ------
+    RenderError
+        ``"none"`` (svgelements, which reads the others, takes what it cannot read for black).
+    """
+    text = str(colour)
+    if len(text) == 7 and text.startswith("#"):
+        try:
+            return np.array([int(text[i:i + 2], 16) for i in (1, 3, 5)], float) / 255.0
+        except ValueError:
+            pass
+    from svgelements import Color
+
+    c = Color(text)
+    if c.value is None:
+        raise RenderError(f"unreadable colour {colour!r}")
+    return np.array([c.red, c.green, c.blue], float) / 255.0
 
 
-def page_to_svg(shapes, width, height, background=None, labels=()):
-    """SVG text of a page (filled paths; cosmetic strokes as stroked centre lines).
+def page_drawing(shapes, width, height, background=None, labels=(), layer="page"):
+    """The :class:`~linework.marks.drawing.Drawing` of a page, for the marks back ends.
+
+    Each shape becomes a :class:`~linework.marks.drawing.DrawingShape` (opaque medium) in one
+    layer, in painting order, its y flipped from the page's y down to the Drawing's y up: a
+    filled item a fill, a cosmetic stroke a line of its width; an item with neither paints
+    nothing. A background is a first layer, ``"background"``, holding one rectangle over the
+    page.
 
     Parameters
     ----------
     shapes : list of DeformedItem
+        Page coordinates (SVG's: y down).
     width, height : float
     background : str, optional
-        A CSS colour painted under everything.
+        ``#rrggbb`` (or an SVG colour name).
     labels : iterable of (x, y, text, size)
-        Captions (the example figures use them).
+        Captions, their baseline at (x, y) in page coordinates, grey ``#333333``.
+    layer : str
+        The name of the layer holding the shapes.
+
+    Returns
+    -------
+    Drawing
     """
-    from xml.sax.saxutils import escape
+    from linework.marks.drawing import Drawing, DrawingLabel, DrawingLayer, DrawingShape, _size
 
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}" '
-           f'height="{_fmt(height)}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">']
-    if background:
-        out.append(f'<rect width="100%" height="100%" fill="{escape(background)}"/>')
+    def up(polyline):
+        xy = np.array(polyline, dtype=float).reshape(-1, 2)
+        xy[:, 1] = height - xy[:, 1]
+        return xy
+
+    out = Drawing(_size(width), _size(height))
+    if background is not None:
+        page = np.array([[0.0, 0.0], [width, 0.0], [width, height], [0.0, height]])
+        out.layers.append(DrawingLayer("background", shapes=[
+            DrawingShape([page], _colour_rgb(background))]))  # fmt: skip
+    items = []
     for it in shapes:
-        d = _polys_d(it)
-        if not d:
+        kept = [(up(pl), bool(c)) for pl, c in zip(it.polylines, it.closed, strict=True)
+                if len(pl)]  # fmt: skip
+        if not kept:
             continue
-        op = "" if it.opacity >= 1 else f' opacity="{it.opacity:.4g}"'
-        if it.fill:
-            out.append(f'<path d="{d}" fill="{it.fill}" fill-rule="{it.fill_rule}"{op}/>')
-        elif it.stroke:
-            out.append(f'<path d="{d}" fill="none" stroke="{it.stroke}" '
-                       f'stroke-width="{it.stroke_width:.4g}"{op}/>')
-    for x, y, text, size in labels:
-        out.append(f'<text x="{_fmt(x)}" y="{_fmt(y)}" font-family="sans-serif" '
-                   f'font-size="{_fmt(size)}" fill="#333333">{escape(str(text))}</text>')
-    out.append("</svg>\n")
-    return "\n".join(out)
+        polys = [xy for xy, _ in kept]
+        if it.fill and it.fill != "none":  # (filled and stroked: drawn filled, as before)
+            items.append(DrawingShape(polys, _colour_rgb(it.fill), float(it.opacity),
+                                      it.fill_rule))  # fmt: skip
+        elif it.stroke and it.stroke != "none" and it.stroke_width > 0:
+            items.append(DrawingShape(polys, _colour_rgb(it.stroke), float(it.opacity),
+                                      line_width=float(it.stroke_width),
+                                      closed=[c for _, c in kept]))  # fmt: skip
+    texts = [DrawingLabel(float(x), height - float(y), str(text), float(size), np.full(3, 0.2))
+             for x, y, text, size in labels]  # fmt: skip
+    out.layers.append(DrawingLayer(layer, shapes=items, labels=texts))
+    return out
 
 
-def _fmt(x):
-    return f"{float(x):.6g}"
+def page_to_svg(shapes, width, height, background=None, labels=()):
+    """SVG text of a page: :func:`page_drawing` through the marks' SVG writer."""
+    from linework.marks.svg import drawing_to_svg
 
-
-def _draw_page(canvas, shapes, labels=()):
-    """Paint a page on a skia canvas (shared by the PNG and PDF writers)."""
-    import skia
-
-    paint = skia.Paint(AntiAlias=True)
-    for it in shapes:
-        color = it.fill or it.stroke
-        if color is None:
-            continue
-        path = skia.Path()
-        for pl, closed in zip(it.polylines, it.closed, strict=True):
-            if len(pl):
-                path.addPoly([skia.Point(float(x), float(y)) for x, y in pl], bool(closed))
-        c = skia.Color4f(int(color[1:3], 16) / 255, int(color[3:5], 16) / 255,
-                         int(color[5:7], 16) / 255, float(it.opacity))
-        paint.setColor4f(c)
-        if it.fill:
-            paint.setStyle(skia.Paint.kFill_Style)
-            path.setFillType(skia.PathFillType.kEvenOdd if it.fill_rule == "evenodd"
-                             else skia.PathFillType.kWinding)
-        else:
-            paint.setStyle(skia.Paint.kStroke_Style)
-            paint.setStrokeWidth(float(it.stroke_width))
-        canvas.drawPath(path, paint)
-    if labels:
-        text_paint = skia.Paint(AntiAlias=True, Color=skia.Color(0x33, 0x33, 0x33))
-        # a named family: skia's "default font" (Font(None)) is deprecated and warns
-        face = skia.Typeface.MakeFromName("sans-serif", skia.FontStyle())
-        for x, y, text, size in labels:
-            canvas.drawString(str(text), float(x), float(y), skia.Font(face, float(size)),
-                              text_paint)
-
-
-def _background(background):
-    import skia
-
-    if background is None:
-        return skia.ColorWHITE
-    b = background.lstrip("#")
-    if len(b) != 6:
-        raise RenderError(f"background must be #rrggbb, got {background!r}")
-    return skia.Color(int(b[0:2], 16), int(b[2:4], 16), int(b[4:6], 16))
+    return drawing_to_svg(page_drawing(shapes, width, height, background, labels))
 
 
 def page_to_png(shapes, width, height, scale=1.0, background=None, labels=()):
-    """PNG bytes of a page (8-bit RGB on white, or on ``background``)."""
-    import skia
+    """PNG bytes of a page: :func:`page_drawing` through the marks' raster renderer."""
+    from linework.marks.raster import render_png
 
-    from linework.marks.raster import encode_png
-
-    w, h = max(1, round(width * scale)), max(1, round(height * scale))
-    surface = skia.Surface(w, h)
-    canvas = surface.getCanvas()
-    canvas.clear(_background(background))
-    canvas.scale(scale, scale)
-    _draw_page(canvas, shapes, labels)
-    rgba = surface.makeImageSnapshot().toarray(colorType=skia.ColorType.kRGBA_8888_ColorType)
-    return encode_png(np.ascontiguousarray(rgba[..., :3]))
+    return render_png(page_drawing(shapes, width, height, background, labels), scale)
 
 
-def page_to_pdf(shapes, width, height, scale=1.0, background=None):
-    """PDF bytes of a page (one page, vector), through skia's PDF back end."""
-    import skia
+def page_to_pdf(shapes, width, height, scale=1.0, background=None, labels=()):
+    """PDF bytes of a page: :func:`page_drawing` through the marks' PDF writer."""
+    from linework.marks.pdf import render_pdf
 
-    stream = skia.DynamicMemoryWStream()
-    doc = skia.PDF.MakeDocument(stream, Creator="linework")
-    canvas = doc.beginPage(width * scale, height * scale)
-    canvas.drawColor(_background(background))
-    canvas.scale(scale, scale)
-    _draw_page(canvas, shapes)
-    doc.endPage()
-    doc.close()
-    return stream.detachAsData().bytes()
+    return render_pdf(page_drawing(shapes, width, height, background, labels), scale)
 
 
 def page_bytes(shapes, filename, width, height, scale=1.0, background=None, labels=()):
-    """The text or bytes of ``filename``'s format (.svg, .png or .pdf) for a page."""
-    suffix = os.path.splitext(str(filename))[1].lower()
-    if suffix == ".svg":
-        return page_to_svg(shapes, width, height, background, labels)
-    if suffix == ".png":
-        return page_to_png(shapes, width, height, scale, background, labels)
-    if suffix == ".pdf":
-        return page_to_pdf(shapes, width, height, scale, background)
-    raise RenderError(f"{filename}: a skeletal page is written as .svg, .png or .pdf")
+    """The text or bytes of ``filename``'s format (.svg, .png, .pdf or the Drawing's .json)."""
+    from linework.marks.files import drawing_bytes
+
+    return drawing_bytes(page_drawing(shapes, width, height, background, labels), filename,
+                         scale)  # fmt: skip
 
 
 def write_page(shapes, filename, width, height, scale=1.0, background=None, labels=()):
@@ -464,5 +437,5 @@ def write_page(shapes, filename, width, height, scale=1.0, background=None, labe
                                            labels))
 
 
-__all__ = ["DrawingContext", "flatten_path", "page_bytes", "page_to_pdf", "page_to_png",
-           "page_to_svg", "write_page"]
+__all__ = ["DrawingContext", "flatten_path", "page_bytes", "page_drawing", "page_to_pdf",
+           "page_to_png", "page_to_svg", "write_page"]

@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path as FsPath
 
 from linework.errors import DocumentError
-from linework.skeletal.context import DrawingContext, _hex, page_bytes
+from linework.skeletal.context import DrawingContext, _hex, page_drawing
 from linework.skeletal.definition import FORMAT, StrokeDefinition
 from linework.skeletal.path import _path_from_segments, _svg_segments
 
@@ -331,13 +331,23 @@ def _draw(ctx, app):
     ctx.grestore()
 
 
-def render_document(doc, filename, scale=1.0, tolerance=0.1):
-    """The text (SVG) or bytes (PNG, PDF) of a document, in ``filename``'s format."""
+def document_drawing(doc, tolerance=0.1):
+    """The :class:`~linework.marks.drawing.Drawing` of a document: its background, then its
+    page of filled shapes in one layer ``"strokes"`` (see
+    :func:`~linework.skeletal.context.page_drawing`)."""
     shapes = document_shapes(doc, tolerance)
-    return page_bytes(shapes, filename, doc.width, doc.height, scale, doc.background)
+    return page_drawing(shapes, doc.width, doc.height, doc.background, layer="strokes")
 
 
-def render_document_file(source, output, scale=1.0):
+def render_document(doc, filename, scale=1.0, tolerance=0.1, paper=None, centerlines=False):
+    """The text (SVG, JSON) or bytes (PNG, PDF) of a document in ``filename``'s format, through
+    its Drawing and the marks back ends (``linework.marks.files.drawing_bytes``)."""
+    from linework.marks.files import drawing_bytes
+
+    return drawing_bytes(document_drawing(doc, tolerance), filename, scale, paper, centerlines)
+
+
+def render_document_file(source, output, scale=1.0, paper=None, centerlines=False):
     """Load ``source``, render it and write ``output`` whole (the CLI's document path).
 
     Returns
@@ -348,9 +358,11 @@ def render_document_file(source, output, scale=1.0):
     from linework.atomic import write_atomic
 
     doc = load_document(source)
-    write_atomic(output, render_document(doc, output, scale))
+    write_atomic(output, render_document(doc, output, scale, paper=paper,
+                                         centerlines=centerlines))  # fmt: skip
     return f"wrote {output} ({len(doc.strokes)} strokes, {len(doc.definitions)} definitions)"
 
 
-__all__ = ["SkeletalDocument", "StrokeApplication", "document_from_dict", "document_shapes",
-           "is_document", "load_document", "render_document", "render_document_file"]
+__all__ = ["SkeletalDocument", "StrokeApplication", "document_drawing", "document_from_dict",
+           "document_shapes", "is_document", "load_document", "render_document",
+           "render_document_file"]
