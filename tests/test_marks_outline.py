@@ -91,3 +91,24 @@ def test_mesh_covers_the_stroke_with_uv():
     assert tri.max() < len(pos) and len(src) == len(pos)
     assert uv[:, 0].min() >= -3.01 and uv[:, 0].max() <= 23.01  # arc length 20, caps +-3
     assert set(np.unique(src)) == {0, 1, 2}
+
+
+@pytest.mark.parametrize("turn", [10.0, 35.0, -60.0])
+def test_mesh_of_gentle_joints_tiles_the_stroke_without_overlap(turn):
+    # a polyline turning by `turn` degrees at each of its 5 joints, thick but with long
+    # segments: every joint is gentle, so the triangles tile the stroke, overlapping nowhere.
+    # Their areas then add up to the stroke's: the band 2 h L, plus at each joint the round
+    # join outside (theta h^2 / 2) less the overlap of the two bands inside (h^2 tan(theta / 2))
+    theta = np.radians(abs(turn))
+    heading = np.radians(turn) * np.arange(6)
+    steps = 40 * np.column_stack([np.cos(heading), np.sin(heading)])
+    pts = np.vstack([[0.0, 0.0], np.cumsum(steps, axis=0)])
+    h = 6.0
+    pos, uv, _, tri = stroke_mesh(pts, np.full((len(pts), 2), h), "butt", tolerance=1e-4)
+    t = pos[tri]
+    areas = 0.5 * np.abs((t[:, 1, 0] - t[:, 0, 0]) * (t[:, 2, 1] - t[:, 0, 1])
+                         - (t[:, 2, 0] - t[:, 0, 0]) * (t[:, 1, 1] - t[:, 0, 1]))
+    want = 2 * h * 40 * 6 + 5 * h**2 * (theta / 2 - np.tan(theta / 2))
+    assert areas.sum() == pytest.approx(want, rel=1e-5)
+    # v runs from 0 on the right rim to 1 on the left rim
+    assert uv[:, 1].min() == pytest.approx(0.0) and uv[:, 1].max() == pytest.approx(1.0)

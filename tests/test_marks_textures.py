@@ -215,3 +215,19 @@ def test_svg_rasterised_by_librsvg_matches_the_raster_picture(tmp_path):
     assert svg.shape == raster.shape
     assert (255 - svg).sum() == pytest.approx((255 - raster).sum(), rel=0.04)
     assert np.abs(svg - raster).mean() < 3.0
+
+
+def test_no_light_notch_inside_a_textured_joint():
+    # the ink texture is nearly solid inside: within 85 % of the half-width of the backbone,
+    # every pixel of a black stroke is dark, at the joint too (where overlapping pieces of
+    # the mesh once let the second segment's soft edge show through the first one's inside)
+    pts = np.array([[10.0, 30.0], [40.0, 40.0], [70.0, 30.0]])
+    px = grey(render_pixels(drawing([stroke(pts, 16, texture="ink", cap="round")]), 4.0))
+    yy, xx = np.mgrid[0 : px.shape[0], 0 : px.shape[1]]
+    q = np.column_stack([(xx.ravel() + 0.5) / 4, 60 - (yy.ravel() + 0.5) / 4])
+    a, b = pts[:-1], pts[1:]
+    t = np.clip(np.einsum("mij,ij->mi", q[:, None] - a, b - a) / ((b - a) ** 2).sum(1), 0, 1)
+    dist = np.linalg.norm(q[:, None] - (a + t[..., None] * (b - a)), axis=2).min(axis=1)
+    inside = dist.reshape(px.shape) < 0.85 * 8  # (the old mesh: ink 0 there; now 0.8)
+    assert inside.sum() > 1000
+    assert (255 - px[inside]).min() > 0.75 * 255

@@ -391,7 +391,8 @@ def stroke_mesh(points, thickness, cap="butt", tolerance=0.1, inflate=0.0):
 
     The triangles are the quads, joint wedges and caps of :func:`stroke_outline`, pushed out
     by ``inflate`` so that, clipped by the antialiased outline, they leave no unpainted edge
-    pixels. They overlap: draw them with a replacing blend mode.
+    pixels; on the inner side of gentle joints the two quads meet at the mitre point. At
+    sharp joints and caps they overlap: draw them with a replacing blend mode.
 
     Parameters
     ----------
@@ -470,28 +471,51 @@ def stroke_mesh(points, thickness, cap="butt", tolerance=0.1, inflate=0.0):
     v_r, v_l = -inflate / w, 1.0 + inflate / w  # v on the inflated right / left rim
     v_c = r / w  # v on the backbone
 
-    # quads: corners right-start, right-end, left-end, left-start
-    quad = np.stack(
-        [
-            pts[:-1] + ri[:-1, None] * nr,
-            pts[1:] + ri[1:, None] * nr,
-            pts[1:] - li[1:, None] * nr,
-            pts[:-1] - li[:-1, None] * nr,
-        ],
-        axis=1,
-    ).reshape(-1, 2)
+    # Each segment is two quads, right and left of the backbone, corners: start and end on
+    # the rim, end and start on the backbone. On the inner side of a gentle joint (a turn
+    # under 90° whose inner mitre point lies on both segments) the two segments' rims end at
+    # that mitre point, so that they meet there instead of overlapping: drawn with a replacing
+    # blend, the later segment's edge would cover the earlier one's inside (a light notch
+    # across a texture's soft edge). Outside, the rims end square and a round wedge about the
+    # backbone vertex fills the gap, so a texture's edge follows the round join. Sharper
+    # joints overlap inside, as the outline's pieces do.
+    r_start, r_end = ri[:-1, None] * nr, ri[1:, None] * nr
+    l_start, l_end = li[:-1, None] * nr, li[1:, None] * nr
+    if m >= 2:
+        dotp = np.einsum("ij,ij->i", d[:-1], d[1:])
+        cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
+        one_plus = np.maximum(1.0 + dotp, 1e-12)
+        inner = np.where(cross >= 0, li[1:-1], ri[1:-1])  # a left turn: the left side is inside
+        # how far along each segment the inner mitre point lies from the joint
+        reach = np.r_[0.0, inner * np.abs(cross) / one_plus, 0.0]
+        fits = reach[:-1] + reach[1:] <= length  # per segment: its two joints' reaches
+        gentle = (dotp > 0) & fits[:-1] & fits[1:]
+        mitre = (nr[:-1] + nr[1:]) / one_plus[:, None]
+        left = np.flatnonzero(gentle & (cross >= 0))  # joint k is vertex k + 1
+        l_end[left] = l_start[left + 1] = li[left + 1, None] * mitre[left]
+        right = np.flatnonzero(gentle & (cross < 0))
+        r_end[right] = r_start[right + 1] = ri[right + 1, None] * mitre[right]
+
+    # per segment: right rim start, right rim end, backbone end, left rim end, left rim start,
+    # backbone start
+    a, b = pts[:-1], pts[1:]
+    quad = np.stack([a + r_start, b + r_end, b, b - l_end, a - l_start, a], axis=1).reshape(-1, 2)
     quv = np.stack(
         [
             np.stack([u[:-1], v_r[:-1]], 1),
             np.stack([u[1:], v_r[1:]], 1),
+            np.stack([u[1:], v_c[1:]], 1),
             np.stack([u[1:], v_l[1:]], 1),
             np.stack([u[:-1], v_l[:-1]], 1),
+            np.stack([u[:-1], v_c[:-1]], 1),
         ],
         axis=1,
     ).reshape(-1, 2)
-    qsrc = np.stack([idx[:-1], idx[1:], idx[1:], idx[:-1]], axis=1).reshape(-1)
-    base = (np.arange(m) * 4)[:, None]
-    qtri = np.concatenate([base + [0, 1, 2], base + [0, 2, 3]])
+    i0, i1 = idx[:-1], idx[1:]
+    qsrc = np.stack([i0, i1, i1, i1, i0, i0], axis=1).reshape(-1)
+    base = (np.arange(m) * 6)[:, None]
+    qtri = np.concatenate([base + [0, 1, 2], base + [0, 2, 5], base + [5, 2, 3],
+                           base + [5, 3, 4]])  # fmt: skip
     add(quad, quv, qsrc, qtri)
 
     def wedges(centre, c_uv, c_src, a0, sweep, r0, r1, v0, v1, tangent, left=None):
@@ -513,8 +537,7 @@ def stroke_mesh(points, thickness, cap="butt", tolerance=0.1, inflate=0.0):
         fan(centre, c_uv, c_src, rim, np.stack([uu, vv], axis=-1))
 
     if m >= 2:
-        cross = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
-        theta = np.arctan2(cross, np.einsum("ij,ij->i", d[:-1], d[1:]))
+        theta = np.arctan2(cross, dotp)
         a_r = np.arctan2(nr[:-1, 1], nr[:-1, 0])
         out_r = theta >= 0
         rad = np.where(out_r, ri[1:-1], li[1:-1])

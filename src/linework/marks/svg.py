@@ -14,9 +14,10 @@ pixel per drawing pixel, PNG in a data URI); its outline stays a
 vector path in its colour(s), so that an illustrator can still edit or recolour it.
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
-``stroke-width`` (the mean width) and the mean colour; within each layer, lines drawn with the
-same pen (colour, alpha and width) are merged where their ends meet and ordered greedily, each
-next line being the one whose start or end (it may be reversed) is nearest the pen.
+``stroke-width`` (the mean width) and the mean colour, without its texture; within each
+layer, lines drawn with the same pen (colour, alpha and width) are merged where their ends
+meet and ordered greedily, each next line being the one whose start or end (it may be
+reversed) is nearest the pen.
 """
 
 from __future__ import annotations
