@@ -304,6 +304,8 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         An unknown medium, cap or texture, an unreadable texture file, a malformed stroke.
     """
     skia = _skia()
+    if any(getattr(la, "shapes", None) or getattr(la, "labels", None) for la in drawing.layers):
+        return _draw_layers(canvas, drawing, scale, inverted, tolerance)
     pieces = _Pieces(drawing, scale)
     if len(pieces.owner) == 0:
         return
@@ -353,12 +355,83 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
             paint.setBlendMode(blend)
             canvas.drawPath(path, paint)
             continue
-        if not inverted:  # vector output: pieces of one colour, no texture (see pdf.py)
+        if not inverted:  # vector output: pieces of one colour, texture as a mask (pdf.py)
             _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance)
             continue
         factor = np.repeat(pieces.alpha_factor[a:b], np.diff(offs[a : b + 1]))
         alpha = pieces.alpha[offs[a] : offs[b]] * factor
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
+
+
+FILL_RULES = ("nonzero", "evenodd")
+
+
+def check_shape(shape, where="shape"):
+    """Raise :class:`RenderError` for a :class:`~linework.marks.drawing.DrawingShape` the back
+    ends cannot draw (an unknown medium or fill rule, malformed or non-finite arrays).
+
+    Parameters
+    ----------
+    shape : DrawingShape
+    where : str
+        Names the shape in the message.
+    """
+    if shape.medium not in MEDIA:
+        raise RenderError(f"{where}: unknown medium {shape.medium!r} (expected {', '.join(MEDIA)})")
+    if shape.fill_rule not in FILL_RULES:
+        raise RenderError(f"{where}: unknown fill rule {shape.fill_rule!r} "
+                          f"(expected {', '.join(FILL_RULES)})")  # fmt: skip
+    rgb = np.asarray(shape.rgb, float)
+    if rgb.shape != (3,) or not np.all(np.isfinite(rgb)):
+        raise RenderError(f"{where}: color must be 3 finite numbers, got {shape.rgb!r}")
+    for name in ("alpha", "line_width"):
+        v = float(getattr(shape, name))
+        if not (np.isfinite(v) and v >= 0):
+            raise RenderError(f"{where}: {name} must be a finite number >= 0, got {v!r}")
+    for i, poly in enumerate(shape.polygons):
+        xy = np.asarray(poly, float)
+        if xy.ndim != 2 or xy.shape[1:] != (2,):
+            raise RenderError(f"{where}: polygon {i} has shape {xy.shape}, expected (K, 2)")
+        if not np.all(np.isfinite(xy)):
+            raise RenderError(f"{where}: polygon {i}: non-finite points (NaN or infinity)")
+    if shape.closed is not None and len(shape.closed) != len(shape.polygons):
+        raise RenderError(f"{where}: {len(shape.closed)} closed flags for "
+                          f"{len(shape.polygons)} polylines")  # fmt: skip
+
+
+def _draw_layers(canvas, drawing, scale, inverted, tolerance):
+    """A drawing whose layers hold shapes or labels: layer by layer, its shapes (each one mark
+    with its medium), its strokes (:func:`draw_drawing` of that layer alone), its labels."""
+    from linework.marks.drawing import Drawing, DrawingLayer
+
+    for layer in drawing.layers:  # fail before drawing anything
+        for i, shape in enumerate(getattr(layer, "shapes", ())):
+            check_shape(shape, f"layer {layer.name!r}, shape {i}")
+    height = drawing.height * scale
+    for layer in drawing.layers:
+        for shape in getattr(layer, "shapes", ()):
+            draw_fills(canvas, [shape], _blend(shape.medium, inverted), scale, height, inverted)
+        if layer.strokes:
+            alone = DrawingLayer(layer.name, layer.strokes)
+            draw_drawing(canvas, Drawing(drawing.width, drawing.height, [alone]), scale, inverted,
+                         tolerance)  # fmt: skip
+        _draw_labels(canvas, getattr(layer, "labels", ()), scale, height, inverted)
+
+
+def _draw_labels(canvas, labels, scale, height, inverted):
+    """Text labels (sans-serif), source-over."""
+    if not labels:
+        return
+    skia = _skia()
+    # a named family: skia's "default font" (Font(None)) is deprecated and warns
+    face = skia.Typeface.MakeFromName("sans-serif", skia.FontStyle())
+    paint = skia.Paint(AntiAlias=True)
+    for t in labels:
+        rgb = np.clip(np.asarray(t.rgb, float), 0, 1)
+        rgb = 1.0 - rgb if inverted else rgb
+        paint.setColor4f(skia.Color4f(*rgb.tolist(), 1.0))
+        canvas.drawString(str(t.text), float(t.x) * scale, height - float(t.y) * scale,
+                          skia.Font(face, float(t.size) * scale), paint)  # fmt: skip
 
 
 def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, where):
@@ -367,16 +440,44 @@ def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, wh
     A picture of several fills is drawn in one layer composited with the medium's blend, so
     that its parts cover each other as in the picture and the medium acts on the whole mark.
     """
-    skia = _skia()
     fills = mark_fills(stroke, tolerance / scale, where)
+    draw_fills(canvas, fills, blend, scale, height, inverted)
+
+
+def draw_fills(canvas, fills, blend, scale, height, inverted):
+    """Draw filled shapes (or constant-width lines) as one mark blended with ``blend``.
+
+    Several fills are drawn in one layer composited with ``blend``, so that they cover each
+    other as a picture's parts do and the medium acts on the whole mark.
+
+    Parameters
+    ----------
+    canvas : skia.Canvas
+    fills : sequence of MarkFill or DrawingShape
+        Anything with ``polygons`` (Freestyle coordinates, y up), ``rgb``, ``alpha`` and
+        ``fill_rule``; a ``line_width > 0`` (DrawingShape) draws lines of that width along the
+        polylines instead, closed where ``closed`` says (all of them when it is None).
+    blend : skia.BlendMode
+    scale : float
+        Output pixels per drawing pixel.
+    height : float
+        Output height: y is flipped to skia's y down.
+    inverted : bool
+        Whether the canvas holds the inverted picture (colours are drawn as ``1 - rgb``).
+    """
+    skia = _skia()
     if not fills:
         return
     paths = []
     for f in fills:
         path = skia.Path()
-        for poly in f.polygons:
+        line = getattr(f, "line_width", 0.0) > 0
+        closed = getattr(f, "closed", None)
+        for i, poly in enumerate(f.polygons):
             xy = np.asarray(poly, float) * scale
-            path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], True)
+            if len(xy):
+                shut = True if not line or closed is None else bool(closed[i])
+                path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], shut)
         if f.fill_rule == "evenodd":
             path.setFillType(skia.PathFillType.kEvenOdd)
         paths.append(path)
@@ -385,18 +486,24 @@ def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, wh
         bounds = paths[0].computeTightBounds()
         for p in paths[1:]:
             bounds.join(p.computeTightBounds())
-        canvas.saveLayer(bounds.makeOutset(2, 2), skia.Paint(BlendMode=blend))
+        width = max((getattr(f, "line_width", 0.0) for f in fills), default=0.0) * scale
+        canvas.saveLayer(bounds.makeOutset(2 + 2 * width, 2 + 2 * width),
+                         skia.Paint(BlendMode=blend))  # fmt: skip
     paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
     for f, path in zip(fills, paths, strict=True):
-        rgb = 1.0 - f.rgb if inverted else f.rgb
+        rgb = 1.0 - np.asarray(f.rgb, float) if inverted else f.rgb
         paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(f.alpha)))
+        width = getattr(f, "line_width", 0.0)
+        paint.setStyle(skia.Paint.kStroke_Style if width > 0 else skia.Paint.kFill_Style)
+        paint.setStrokeWidth(float(width) * scale)
         canvas.drawPath(path, paint)
     if grouped:
         canvas.restore()
 
 
 def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
-    """A stroke of varying colour as vector pieces of one colour each, in one blended group."""
+    """A stroke of varying colour, or with a texture, as vector pieces of one colour each, in
+    one blended group; a texture multiplies the group as a soft mask."""
     from linework.marks.svg import colour_pieces
 
     skia = _skia()
@@ -414,6 +521,12 @@ def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
         piece.addPoly([skia.Point(x, height - y) for x, y in poly.tolist()], True)
         paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(alpha)))
         canvas.drawPath(piece, paint)
+    if stroke.texture:  # the texture as a soft mask over the pieces (texture_masks.py)
+        from linework.marks.texture_masks import draw_mask, texture_mask
+
+        mask = texture_mask(stroke, height, scale, tolerance=tolerance)
+        if mask is not None:
+            draw_mask(canvas, mask)
     canvas.restore()
 
 
@@ -425,42 +538,84 @@ def _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance
     bounds = path.getBounds().makeOutset(2, 2)
     canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
     image = _texture_image(stroke.texture) if stroke.texture else None
+    mesh_paint = _mesh_paint(image)
     offs = pieces.offsets
     for k in range(a, b):
         lo, hi = offs[k], offs[k + 1]
-        p, t = pieces.points[lo:hi], pieces.thickness[lo:hi]
-        pos, uv, src, tri = stroke_mesh(p, t, cap, tolerance, inflate=1.0)
-        if len(tri) == 0:
-            continue
-        c = pieces.color[lo:hi][src]
+        c = pieces.color[lo:hi]
         if inverted:
             c = 1.0 - c
-        al = alpha[lo - offs[a] : hi - offs[a]][src]
-        argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
-        colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
-        positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
-        texs = None
-        # white: with no shader, kModulate then keeps the vertex colours as they are
-        mesh_paint = skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
-        if image is not None:
-            th_img = image.height()
-            w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
-            tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
-            texs = [skia.Point(x, y) for x, y in tex.tolist()]
-            mesh_paint.setShader(
-                image.makeShader(
-                    skia.TileMode.kRepeat,
-                    skia.TileMode.kClamp,
-                    skia.SamplingOptions(skia.FilterMode.kLinear),
-                )  # fmt: skip
-            )
-        verts = skia.Vertices(
-            skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
-            tri.reshape(-1).tolist(),
-        )  # fmt: skip
-        canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
+        al = alpha[lo - offs[a] : hi - offs[a]]
+        verts = stroke_vertices(pieces.points[lo:hi], pieces.thickness[lo:hi], c, al, cap,
+                                image, height, tolerance)  # fmt: skip
+        if verts is not None:
+            canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
     canvas.drawPath(path, skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kDstIn))
     canvas.restore()
+
+
+def _mesh_paint(image):
+    """The paint of :func:`stroke_vertices` meshes: replaces, with the texture as shader.
+
+    White: with no shader, ``kModulate`` then keeps the vertex colours as they are.
+    """
+    skia = _skia()
+    if image is None:
+        return skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
+    shader = image.makeShader(skia.TileMode.kRepeat, skia.TileMode.kClamp,
+                              skia.SamplingOptions(skia.FilterMode.kLinear))  # fmt: skip
+    # the shader given to the constructor: Paint.setShader costs about 7 ms a call (skia-python
+    # 144, measured), 150 times more than this
+    return skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc, Shader=shader)
+
+
+def stroke_vertices(points, thickness, color, alpha, cap, image, height, tolerance):
+    """The skia mesh of one visible run: vertex colours and the texture laid along it.
+
+    The texture's rows run across the stroke (``v``), its columns along it (``u``, the arc
+    length), one texture height per mean width of the run, so that the texture keeps its
+    aspect ratio; it repeats along the stroke and is clamped across. Draw it with
+    :func:`_mesh_paint` and ``kModulate`` (the texture's alpha times the vertex alpha).
+
+    Parameters
+    ----------
+    points, thickness : ndarray of shape (N, 2)
+        Output pixels, y up.
+    color : ndarray of shape (N, 3)
+        As it is to be drawn (already inverted for the inverted picture).
+    alpha : ndarray of shape (N,)
+    cap : str
+    image : skia.Image or None
+        The texture (:func:`_texture_image`).
+    height : float
+        Output height: y is flipped to skia's y down.
+    tolerance : float
+
+    Returns
+    -------
+    skia.Vertices or None
+        None when the run covers nothing.
+    """
+    skia = _skia()
+    t = np.asarray(thickness, float)
+    pos, uv, src, tri = stroke_mesh(points, t, cap, tolerance, inflate=1.0)
+    if len(tri) == 0:
+        return None
+    c = np.asarray(color, float)[src]
+    al = np.asarray(alpha, float)[src]
+    argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
+    colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
+    positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
+    texs = None
+    if image is not None:
+        th_img = image.height()
+        w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
+        tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
+        texs = [skia.Point(x, y) for x, y in tex.tolist()]
+    return skia.Vertices(
+        skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
+        tri.reshape(-1).tolist(),
+    )  # fmt: skip
 
 
 def _paper_image(paper):

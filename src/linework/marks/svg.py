@@ -1,17 +1,23 @@
 """SVG of a Drawing: Inkscape layers, filled outlines, media as CSS blend modes; plotter lines.
 
-Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``). A stroke is a
+Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``); its shapes
+(``DrawingShape``) come first, as filled paths (a cosmetic line as a stroked path), then its
+strokes, then its labels as ``<text>``. A stroke is a
 *filled* path, its outline (``outline.py``), so its varying thickness survives; a stroke whose
 colour or alpha varies is a group of pieces, one per run of segments of one colour (8-bit
 colour, alpha to 1/1000), each piece ending in a round cap under the next one so that no seam
 shows. The media use CSS ``mix-blend-mode`` (HUMID multiply, DRY darken, OPAQUE normal) on the
-stroke, which also isolates a stroke's pieces from each other. Stroke textures are not drawn
-in SVG (the stroke keeps its colour and alpha).
+stroke, which also isolates a stroke's pieces from each other. A textured stroke is drawn the
+same way with a soft mask over it: a ``<mask>`` holding an ``<image>`` of the texture's alpha
+laid along the stroke (``texture_masks.py``: the raster renderer's own mesh, by default at one
+pixel per drawing pixel, PNG in a data URI); its outline stays a
+vector path in its colour(s), so that an illustrator can still edit or recolour it.
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
-``stroke-width`` (the mean width) and the mean colour; within each layer, lines drawn with the
-same pen (colour, alpha and width) are merged where their ends meet and ordered greedily, each
-next line being the one whose start or end (it may be reversed) is nearest the pen.
+``stroke-width`` (the mean width) and the mean colour, without its texture; within each
+layer, lines drawn with the same pen (colour, alpha and width) are merged where their ends
+meet and ordered greedily, each next line being the one whose start or end (it may be
+reversed) is nearest the pen.
 """
 
 from __future__ import annotations
@@ -106,7 +112,7 @@ def _uniform(stroke):
     return np.ptp(c, axis=0).max() < 0.5 / 255 and np.ptp(a) < 0.5 / 1000
 
 
-def drawing_to_svg(drawing, centerlines=False, paper=None):
+def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.0):
     """The SVG text of a drawing.
 
     Parameters
@@ -118,6 +124,10 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     paper : str, ndarray of shape (H, W) or None
         A paper texture (built-in name or image file, or grey levels): a last layer, tiled,
         multiplied over the drawing.
+    texture_resolution : float
+        Pixels per drawing pixel of the texture masks: 1 shows the texture as the PNG at
+        ``--scale 1`` does; more keeps its detail when zoomed in, at about the square of it in
+        file size.
 
     Returns
     -------
@@ -129,6 +139,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
         A stroke with an unknown medium or cap, or malformed arrays.
     """
     paper_layer = _paper_layer(drawing, paper) if paper is not None else []
+    _check_shapes_of(drawing)
     if centerlines:
         text = _centerline_svg(drawing)[0]
         return text.replace("</svg>\n", "\n".join(paper_layer + ["</svg>\n"]))
@@ -179,8 +190,10 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     out = [_esc(line) for line in _header(drawing)]
     kept = np.zeros(len(items), bool)
     k = 0
+    n_masks = 0
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
+        out.extend(_esc(line) for line in _shapes_svg(layer, h))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
                 out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
@@ -197,6 +210,11 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
                 continue
             grouped = subs[0][0][2]
             blend = _blend_attr(s.medium)
+            if s.texture:  # a soft mask over the stroke (texture_masks.py)
+                defs, mask_ref = _texture_mask_svg(s, h, n_masks, texture_resolution)
+                n_masks += 1
+                out.append(_esc(defs))
+                blend = mask_ref + blend
             if not grouped:
                 (_, _, _, colour, alpha, _), _ = subs[0]
                 d = "".join(p for _, p in subs)
@@ -208,6 +226,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
                 opacity = f' fill-opacity="{alpha:.3f}"' if alpha < 1 else ""
                 out.append(f'<path d="{d}" fill="{colour}"{opacity}/>')
             out.append("</g>")
+        out.extend(_esc(line) for line in _labels_svg(layer, h))
         out.append("</g>")
     out.extend(_esc(line) for line in paper_layer)
     out.append("</svg>")
@@ -219,28 +238,105 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
 
 
 def _skeletal_svg(stroke, height, where):
-    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths.
+    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths."""
+    return _fills_svg(mark_fills(stroke, TOLERANCE, where), height, stroke.medium)
+
+
+def _fills_svg(fills, height, medium):
+    """SVG lines of filled shapes (or constant-width lines) drawn as one mark with a medium.
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
-    so that the picture's parts cover each other and the medium acts on the whole mark.
+    so that the parts cover each other and the medium acts on the whole mark (as
+    ``raster.draw_fills``).
+
+    Parameters
+    ----------
+    fills : sequence of MarkFill or DrawingShape
+        See ``raster.draw_fills``.
+    height : float
+        The page height: y is flipped to SVG's y down.
+    medium : str
     """
-    fills = mark_fills(stroke, TOLERANCE, where)
     paths = []
     for f in fills:
+        line = getattr(f, "line_width", 0.0) > 0
+        closed = getattr(f, "closed", None)
         d = []
-        for poly in f.polygons:
+        for i, poly in enumerate(f.polygons):
             xy = np.asarray(poly, float).copy()
+            if not len(xy):
+                continue
             xy[:, 1] = height - xy[:, 1]
-            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + "Z")
+            shut = True if not line or closed is None else bool(closed[i])
+            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + ("Z" if shut else ""))
+        if not d:
+            continue
+        if line:
+            opacity = f' stroke-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
+            paint = f'fill="none" stroke="{_hex(f.rgb)}" stroke-width="{f.line_width:.4g}"'
+            paths.append(f'<path d="{"".join(d)}" {paint}{opacity}')
+            continue
         opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
         rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
         paths.append(f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}')
-    blend = _blend_attr(stroke.medium)
+    blend = _blend_attr(medium)
     if len(paths) == 1:
         return [paths[0] + f"{blend}/>"]
     if not paths:
         return []
     return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
+
+
+def _shapes_svg(layer, height):
+    """SVG lines of a layer's shapes, each one mark with its own medium."""
+    return [line for shape in getattr(layer, "shapes", ())
+            for line in _fills_svg([shape], height, shape.medium)]  # fmt: skip
+
+
+def _labels_svg(layer, height):
+    """SVG ``<text>`` lines of a layer's labels."""
+    from xml.sax.saxutils import escape
+
+    return [f'<text x="{t.x:.2f}" y="{height - t.y:.2f}" font-family="sans-serif" '
+            f'font-size="{t.size:.4g}" fill="{_hex(t.rgb)}">{escape(str(t.text))}</text>'
+            for t in getattr(layer, "labels", ())]  # fmt: skip
+
+
+def _check_shapes_of(drawing):
+    from linework.marks.raster import check_shape
+
+    for layer in drawing.layers:
+        for i, shape in enumerate(getattr(layer, "shapes", ())):
+            check_shape(shape, f"layer {layer.name!r}, shape {i}")
+
+
+def _texture_mask_svg(stroke, height, index, resolution):
+    """A textured stroke's ``<mask>`` (in a ``<defs>``) and the attribute that applies it.
+
+    The mask is an image, white with the texture's alpha laid along the stroke
+    (:func:`~linework.marks.texture_masks.texture_mask`), PNG in a data URI.
+
+    Returns
+    -------
+    (str, str)
+        The ``<defs>`` line (empty when the stroke covers nothing) and `` mask="url(#...)"``.
+    """
+    import base64
+
+    from linework.marks.texture_masks import encode_alpha_png, texture_mask
+
+    mask = texture_mask(stroke, height, 1.0, resolution, TOLERANCE)
+    if mask is None:
+        return "", ""
+    ident = f"texture{index + 1}"
+    data = base64.b64encode(encode_alpha_png(mask.alpha)).decode()
+    box = f'x="{mask.x:.2f}" y="{mask.y:.2f}" width="{mask.width:.2f}" height="{mask.height:.2f}"'
+    defs = (
+        f'<defs><mask id="{ident}" maskUnits="userSpaceOnUse" {box}>'
+        f'<image {box} preserveAspectRatio="none" href="data:image/png;base64,{data}"/>'
+        "</mask></defs>"
+    )
+    return defs, f' mask="url(#{ident})"'
 
 
 def _paper_layer(drawing, paper):
@@ -397,6 +493,7 @@ def _centerline_svg(drawing):
     pos_before = pos_after = np.zeros(2)
     for li, layer in enumerate(drawing.layers):
         out.append(_layer_open(li, layer))
+        out.extend(_shapes_svg(layer, h))  # shapes stay filled: they have no centre line
         pens = {}
         for si, s in enumerate(layer.strokes):
             check_stroke(s, f"layer {layer.name!r}, stroke {si}")
@@ -430,6 +527,7 @@ def _centerline_svg(drawing):
                     d += " l0,0"
                 out.append(f'<path d="{d}"/>')
             out.append("</g>")
+        out.extend(_labels_svg(layer, h))
         out.append("</g>")
     out.append("</svg>")
     return "\n".join(out) + "\n", (before, after)
