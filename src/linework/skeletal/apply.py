@@ -48,7 +48,7 @@ class DeformedItem:
 
 def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=False,
                  joint="mitre", miter_limit=4.0, tolerance=0.1, fill=None, stroke=None,
-                 fold_step=0.0):
+                 fold_step=0.0, library=None):
     """Redraw ``definition``'s picture along ``path`` (§4.1).
 
     Parameters
@@ -70,27 +70,67 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
     fold_step : float
         Smallest spacing of the ribs that fold avoidance tests densely (see
         :class:`SkeletalMap`).
+    library : dict, optional
+        Name → definition, where the sub-strokes of a higher-order definition are looked up
+        (then the built-in library) each time the stroke is drawn.
 
     Returns
     -------
     list of DeformedItem
+        The picture items, then the sub-strokes' items, in painting order.
+
+    Notes
+    -----
+    A definition with anchoring or sub-strokes is laid out for the application's aspect
+    factor first, and its sub-strokes are drawn as :mod:`linework.skeletal.compose`
+    describes; a plain definition is mapped directly.
     """
     if isinstance(path, str):
         path = parse_path(path)
     if not tolerance > 0:
         raise DocumentError(f"tolerance must be positive, got {tolerance!r}")
+    if not definition.is_plain:
+        from linework.skeletal.compose import apply_composite
+
+        return apply_composite(definition, path, width=width, shear=shear, twist=twist,
+                               reverse=reverse, joint=joint, miter_limit=miter_limit,
+                               tolerance=tolerance, fill=fill, stroke=stroke,
+                               fold_step=fold_step, library=library)
     smap = SkeletalMap(path, width=definition.thickness if width is None else width,
                        shear=shear, twist=twist, reverse=reverse, joint=joint,
                        miter_limit=miter_limit, extent=definition.extent(),
                        fold_step=fold_step)
     scale = np.array([definition.length, definition.thickness])
+    subpaths = [[(sp.ctrl / scale, sp.is_line, sp.closed) for sp in item.subpaths]
+                for item in definition.items]
+    return deform_items(smap, definition.items, subpaths, tolerance, fill, stroke)
+
+
+def deform_items(smap, items, subpaths, tolerance, fill=None, stroke=None):
+    """Deform picture items given in parametric coordinates.
+
+    Parameters
+    ----------
+    smap : SkeletalMap
+    items : list of PictureItem
+        Their colours, fill rules and cosmetic widths.
+    subpaths : list of list of (ndarray of shape (K, 4, 2), ndarray of shape (K,), bool)
+        Per item, per sub-path: control points in ``(u, v)``, line flags, closed flag.
+    tolerance : float
+    fill, stroke : str, optional
+        Colour overrides.
+
+    Returns
+    -------
+    list of DeformedItem
+    """
     # all sub-paths of all items in one batch: one vectorised subdivision
     ctrls, lines, owners = [], [], []
-    for item in definition.items:
-        for sp in item.subpaths:
-            owners.append(np.full(len(sp.ctrl), len(ctrls)))
-            ctrls.append(sp.ctrl / scale)
-            lines.append(sp.is_line)
+    for item_subs in subpaths:
+        for ctrl_uv, is_line, _closed in item_subs:
+            owners.append(np.full(len(ctrl_uv), len(ctrls)))
+            ctrls.append(ctrl_uv)
+            lines.append(is_line)
     if not ctrls:
         return []
     ctrl = np.concatenate(ctrls)
@@ -100,15 +140,15 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
     sub = owner[seg]
     cuts = np.searchsorted(sub, np.arange(len(ctrls) + 1))
     out, k = [], 0
-    for item in definition.items:
+    for item, item_subs in zip(items, subpaths, strict=True):
         polys, closed = [], []
-        for sp in item.subpaths:
+        for _ctrl, _line, is_closed in item_subs:
             pl = pts[cuts[k]:cuts[k + 1]]
-            if not sp.closed:
+            if not is_closed:
                 last = _end[np.flatnonzero(owner == k)[-1]]
                 pl = np.vstack([pl, last])
             polys.append(pl)
-            closed.append(sp.closed)
+            closed.append(is_closed)
             k += 1
         out.append(DeformedItem(polys, closed,
                                 fill=fill if (fill is not None and item.fill) else item.fill,
@@ -120,4 +160,4 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
     return out
 
 
-__all__ = ["DeformedItem", "Path", "SkeletalMap", "apply_stroke"]
+__all__ = ["DeformedItem", "Path", "SkeletalMap", "apply_stroke", "deform_items"]

@@ -28,9 +28,19 @@ from pathlib import Path as FsPath
 import numpy as np
 
 from linework.errors import DocumentError
+from linework.skeletal.anchoring import (
+    Anchoring,
+    SubStrokeShape,
+    anchoring_from_json,
+    anchoring_to_json,
+    layout,
+)
 from linework.skeletal.path import parse_subpaths
+from linework.skeletal.substroke import SELF, Recursion, SubStroke
 
 FORMAT = "linework.skeletal-definition"
+VERSION = 2  # 2: item ids, sub-strokes, mode, anchoring, recursion; 1 still loads
+MODES = ("deferred", "flattened")
 
 
 @dataclass
@@ -79,6 +89,7 @@ class PictureItem:
     stroke_width: float = 0.0
     cosmetic: bool = False
     opacity: float = 1.0
+    id: str | None = None  # a name that anchoring parts can select the item by
 
     def d(self):
         return " ".join(sp.d() for sp in self.subpaths)
@@ -97,6 +108,18 @@ class StrokeDefinition:
     thickness : float
         Reference thickness T.
     name : str
+    meta : dict
+        Free annotations (not saved).
+    substrokes : list of SubStroke
+        Applications of other definitions (by name; ``"self"`` for a recursive stroke),
+        painted over the picture items in order: a higher-order stroke (§5.3).
+    anchoring : Anchoring, optional
+        Parts that keep their aspect ratio, and example instances (§4.1, §5.4).
+    mode : {"deferred", "flattened"}
+        How sub-strokes are drawn: along the main stroke's deformed sub-paths (the default)
+        or applied first in definition coordinates (see :mod:`compose`).
+    recursion : Recursion, optional
+        Depth cap, minimum size, terminal stroke and rendering of a recursive stroke.
     """
 
     items: list
@@ -104,12 +127,67 @@ class StrokeDefinition:
     thickness: float
     name: str = "stroke"
     meta: dict = field(default_factory=dict)
+    substrokes: list = field(default_factory=list)
+    anchoring: Anchoring | None = None
+    mode: str = "deferred"
+    recursion: Recursion | None = None
 
     def __post_init__(self):
         if not (self.length > 0 and math.isfinite(self.length)):
             raise DocumentError(f"definition {self.name!r}: backbone length must be positive")
         if not (self.thickness > 0 and math.isfinite(self.thickness)):
             raise DocumentError(f"definition {self.name!r}: thickness must be positive")
+        if self.mode not in MODES:
+            raise DocumentError(f"definition {self.name!r}: mode must be deferred or "
+                                f"flattened, got {self.mode!r}")
+
+    def check_recursion(self):
+        """Raise unless a recursive definition has a depth cap or a minimum size (checked on
+        loading JSON and each time the stroke is drawn).
+
+        Raises
+        ------
+        DocumentError
+        """
+        if not self.is_recursive:
+            return
+        if self.recursion is None or not self.recursion.capped:
+            raise DocumentError(
+                f"definition {self.name!r}: a recursive stroke needs a depth cap or a "
+                "minimum size (recursion max_depth or min_size)")
+        if self.mode == "flattened":
+            raise DocumentError(f"definition {self.name!r}: a recursive stroke cannot be "
+                                "flattened (its own picture is not known before it is "
+                                "applied); use mode deferred")
+
+    @property
+    def is_recursive(self):
+        """Whether a sub-stroke applies ``self``."""
+        return any(s.definition == SELF for s in self.substrokes)
+
+    @property
+    def is_plain(self):
+        """A picture and nothing more: no sub-strokes and no anchoring."""
+        return not self.substrokes and not self.anchoring
+
+    def item_ids(self):
+        return [it.id for it in self.items]
+
+    def substroke_ids(self):
+        return [s.id for s in self.substrokes]
+
+    def layout(self, aspect):
+        """The picture and sub-strokes laid out at aspect factor ``aspect`` (anchoring).
+
+        Returns
+        -------
+        linework.skeletal.anchoring.Layout
+        """
+        shapes = [SubStrokeShape(s.ctrl, s.is_line, s.closed, s.width, s.shear)
+                  for s in self.substrokes]
+        return layout(self.anchoring, [it.subpaths for it in self.items], shapes, aspect,
+                      self.item_ids(), self.substroke_ids(),
+                      where=f"definition {self.name!r}: anchoring")
 
     # -- parametric coordinates -----------------------------------------------------------
 
@@ -121,6 +199,10 @@ class StrokeDefinition:
     def extent(self):
         """How far the picture reaches left and right of the backbone, in thicknesses."""
         ys = [sp.ctrl[..., 1].ravel() for it in self.items for sp in it.subpaths]
+        # a sub-stroke reaches about half its width either side of its path
+        for s in self.substrokes:
+            y = s.ctrl[..., 1].ravel()
+            ys += [y + 0.5 * s.width, y - 0.5 * s.width]
         if not ys:
             return 0.5, 0.5
         y = np.concatenate(ys) / self.thickness
@@ -130,7 +212,7 @@ class StrokeDefinition:
 
     @classmethod
     def from_svg(cls, source, name=None, backbone="backbone", box=None, length=None,
-                 thickness=None, outline_strokes=True):
+                 thickness=None, outline_strokes=True, instances=(), interpolation=None):
         """Read a definition from SVG text or a file.
 
         Parameters
@@ -144,6 +226,13 @@ class StrokeDefinition:
             homogeneous, perspective allowed). Needs ``length`` and ``thickness``.
         length, thickness : float, optional
             Override the backbone length and reference thickness.
+        instances : sequence of str or os.PathLike
+            Example instances for anchoring in SVG files (or text) of their own, each with a
+            backbone and thickness (see :mod:`linework.skeletal.svg_parts`); instances may
+            also be groups with ``data-aspect`` in this file.
+        interpolation : {"polynomial", "catmull_rom"}, optional
+            How instances are interpolated (default: ``data-interpolation`` on the backbone,
+            else polynomial).
 
         Raises
         ------
@@ -209,36 +298,81 @@ class StrokeDefinition:
                     f"{label}: stroke definition has no reference thickness "
                     "(data-thickness on the backbone or an element with id 'thickness')"
                 )
-        items = []
-        for e in shapes:
-            if e is bb or e is th_el:
-                continue
-            items.extend(_items_from_shape(e, hinv, scale, outline_strokes, label))
-        return cls(items, ref_len, ref_th, name=name)
+        from linework.skeletal.anchoring import Anchoring, Instance, SubStrokeShape
+        from linework.skeletal.svg_parts import instance_from_definition, read_picture
+
+        picture = [e for e in shapes if e is not bb and e is not th_el]
+        items, substrokes, parts, groups = read_picture(picture, hinv, scale, outline_strokes,
+                                                        label)
+        found = []
+        for aspect, (inst_items, inst_subs) in sorted(groups.items()):
+            found.append(Instance(aspect, [it.subpaths for it in inst_items],
+                                  [SubStrokeShape(s.ctrl, s.is_line, s.closed, s.width,
+                                                  s.shear) for s in inst_subs]))
+        for src in instances:
+            inst = cls.from_svg(src, backbone=backbone, outline_strokes=outline_strokes)
+            found.append(instance_from_definition(inst, ref_len, ref_th,
+                                                  inst.meta.get("aspect")))
+        if interpolation is None and bb is not None:
+            interpolation = bb.values.get("data-interpolation")
+        anchoring = None
+        if parts or found:
+            try:
+                anchoring = Anchoring(parts, found, (interpolation or "polynomial")
+                                      .replace("-", "_"))
+            except DocumentError as exc:
+                raise DocumentError(f"{label}: {exc}") from None
+        out = cls(items, ref_len, ref_th, name=name, substrokes=substrokes,
+                  anchoring=anchoring)
+        if bb is not None and bb.values.get("data-aspect") is not None:
+            try:
+                out.meta["aspect"] = float(bb.values["data-aspect"])
+            except ValueError:
+                raise DocumentError(f"{label}: the backbone's data-aspect is not a "
+                                    "number") from None
+        return out
 
     # -- JSON ------------------------------------------------------------------------------------
 
     def to_json(self):
-        """A JSON-ready dict; the picture is stored inline as path data."""
-        return {
+        """A JSON-ready dict; the picture is stored inline as path data.
+
+        A plain definition is written as version 1 (what older linework reads); sub-strokes,
+        anchoring, item ids, a flattened mode or recursion make it version 2.
+        """
+        items = []
+        for it in self.items:
+            entry = {
+                "d": it.d(),
+                "fill": it.fill,
+                "fill_rule": it.fill_rule,
+                "stroke": it.stroke,
+                "stroke_width": it.stroke_width,
+                "cosmetic": it.cosmetic,
+                "opacity": it.opacity,
+            }
+            if it.id is not None:
+                entry["id"] = it.id
+            items.append(entry)
+        out = {
             "format": FORMAT,
             "version": 1,
             "name": self.name,
             "length": self.length,
             "thickness": self.thickness,
-            "items": [
-                {
-                    "d": it.d(),
-                    "fill": it.fill,
-                    "fill_rule": it.fill_rule,
-                    "stroke": it.stroke,
-                    "stroke_width": it.stroke_width,
-                    "cosmetic": it.cosmetic,
-                    "opacity": it.opacity,
-                }
-                for it in self.items
-            ],
+            "items": items,
         }
+        if self.substrokes:
+            out["substrokes"] = [s.to_json() for s in self.substrokes]
+        if self.mode != "deferred":
+            out["mode"] = self.mode
+        if self.anchoring:
+            out["anchoring"] = anchoring_to_json(self.anchoring)
+        if self.recursion is not None:
+            out["recursion"] = self.recursion.to_json()
+        if len(out) > 6 or any(it.id is not None for it in self.items):
+            out["version"] = VERSION
+        return out
 
     def save(self, filename):
         """Write the definition as JSON."""
@@ -251,6 +385,10 @@ class StrokeDefinition:
         """Inverse of :meth:`to_json`."""
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise DocumentError(f"not a skeletal stroke definition (format must be {FORMAT!r})")
+        version = data.get("version", 1)
+        if isinstance(version, bool) or version not in range(1, VERSION + 1):
+            raise DocumentError(f"definition format version {version!r} is not one this "
+                                f"linework reads (1 to {VERSION})")
         for key in ("length", "thickness", "items"):
             if key not in data:
                 raise DocumentError(f"definition has no {key!r}")
@@ -266,9 +404,23 @@ class StrokeDefinition:
                 stroke_width=float(it.get("stroke_width", 0.0)),
                 cosmetic=bool(it.get("cosmetic", False)),
                 opacity=float(it.get("opacity", 1.0)),
+                id=None if it.get("id") is None else str(it["id"]),
             ))
-        return cls(items, float(data["length"]), float(data["thickness"]),
-                   name=str(data.get("name", "stroke")))
+        subs = data.get("substrokes", [])
+        if not isinstance(subs, list):
+            raise DocumentError("definition 'substrokes' must be a list")
+        substrokes = [SubStroke.from_json(sd, f"substrokes[{k}]") for k, sd in enumerate(subs)]
+        anchoring = None
+        if data.get("anchoring") is not None:
+            anchoring = anchoring_from_json(data["anchoring"])
+        recursion = None
+        if data.get("recursion") is not None:
+            recursion = Recursion.from_json(data["recursion"])
+        out = cls(items, float(data["length"]), float(data["thickness"]),
+                  name=str(data.get("name", "stroke")), substrokes=substrokes,
+                  anchoring=anchoring, mode=data.get("mode", "deferred"), recursion=recursion)
+        out.check_recursion()  # bad input is caught on loading, not at the first render
+        return out
 
     @classmethod
     def load(cls, filename):

@@ -510,7 +510,12 @@ def parse_subpaths(d):
             cur.append(("cubic", _xy(seg.start), _xy(seg.control1), _xy(seg.control2),
                         _xy(seg.end)))
         elif isinstance(seg, se.Arc):
-            for cub in seg.as_cubic_curves(arc_required=None):
+            # one cubic per 30° of sweep, counted so that a half turn is always 6 (its sweep
+            # comes out a little above or below π when its end points are rounded): anchoring
+            # instances need the same structure
+            # for circles of any size
+            parts = max(1, math.ceil(abs(seg.sweep) / (math.tau / 12) - 0.05))
+            for cub in seg.as_cubic_curves(arc_required=parts):
                 cur.append(("cubic", _xy(cub.start), _xy(cub.control1), _xy(cub.control2),
                             _xy(cub.end)))
     if cur:

@@ -7,8 +7,8 @@ does. Pictures meant to be read upright (the fish, the head) put their top on th
 in a document's y-down coordinates that side is visually above a path drawn left to right.
 
 ``starter_definition(name)`` builds a fresh :class:`StrokeDefinition`; ``STARTER_NAMES`` lists
-the names. The head is a plain picture for now (its eyes stretch with the flesh): second-order
-anchoring (Fig 7) is a later increment. The plant records, in ``meta["branches"]``, where
+the names. The head turns with second-order anchoring (Fig 7) instead of stretching. The plant
+records, in ``meta["branches"]``, where
 copies of itself would grow, for the recursive strokes of a later increment.
 """
 
@@ -17,6 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from linework.errors import DocumentError
+from linework.skeletal.anchoring import Anchoring, Instance
 from linework.skeletal.definition import PictureItem, StrokeDefinition, _subpaths_from_d
 
 _N = 48  # outline samples along a profile: smooth at tolerance 0.1 on strokes a few 100 px long
@@ -238,24 +239,62 @@ def _leaf():
     return StrokeDefinition(items, L, T, name="leaf")
 
 
-def _head():
-    # a pseudo-3D head turned towards the stroke's direction (+x): the features sit off
-    # centre, the far cheek is shaded. Top of the head is −y. (Its eyes stretch with the
-    # flesh for now; second-order anchoring, Fig 7, will keep them round.)
-    L, T = 60.0, 60.0
-    cx, cy = 30.0, 0.0
-    items = [
-        _item(_ellipse_d(cx, cy, 26, 28), "#f1c9a5"),
-        _item(_lens_d((10, 6), (30, 27.5), 5.0, n=20), "#d9a27c"),  # shaded far cheek
-        # hair: a cap over the top (−y), its lower edge a shallow curve
-        _item("M4.5,-6 C6,-24 18,-29.5 30,-29.5 C44,-29.5 55,-22 55.5,-8 "
-              "C48,-16 36,-19 24,-18 C14,-17 8,-12 4.5,-6 Z", "#4a2e1a"),
-        _item(_ellipse_d(30, -2, 3.6, 2.6) + " " + _ellipse_d(45, -2, 3.2, 2.6), "#ffffff"),
-        _item(_ellipse_d(31.4, -2, 1.5) + " " + _ellipse_d(46.2, -2, 1.4), "#1a1a1a"),
-        _item("M40,2 L47,11 L40,12 Z", "#c98c66"),  # nose, pointing the way it looks
-        _item("M31,17 C35,20.5 40,20.5 44,17.5 C40,19 35,19 31,17 Z", "#a0463c"),  # mouth
+def _head_picture(box, yaw, rx):
+    """The head's items in a box ``box`` long, turned by ``yaw`` radians towards +x.
+
+    A feature at longitude φ on the head (0: the nose) sits at ``cx + rx sin(φ + yaw)`` and is
+    foreshortened by ``cos(φ + yaw)``: the pseudo-3D model behind the three instances.
+    """
+    cx, ry = box / 2, 28.0
+    s = min(np.sin(yaw) / np.sin(0.35), 1.5)  # how far the nose points the way it looks
+    eyes, pupils = [], []
+    for phi in (-0.35, 0.35):
+        a = phi + yaw
+        xe = cx + 0.9 * rx * np.sin(a)
+        re = 3.6 * max(np.cos(a), 0.05) ** 0.7
+        eyes.append(_ellipse_d(xe, -2, re, 2.6))
+        pupils.append(_ellipse_d(xe + 1.2 * s * re / 3.6, -2, 1.5 * (re / 3.6) ** 0.5))
+    xb = cx + 1.05 * rx * np.sin(yaw)
+    nose = _poly_d([(xb, 2), (xb + 7 * s + 2.5 * (1 - s), 11), (xb - 2.5 * (1 - s), 12)])
+    w = 13.0 * np.cos(yaw) ** 0.3
+    xm = cx + 0.85 * rx * np.sin(yaw) - w / 2
+
+    def hx(x):  # the hair cap, drawn for cx = 30 and rx = 26, follows the outline
+        return _num(cx + (x - 30.0) * rx / 26.0)
+
+    hair = (f"M{hx(4.5)},-6 C{hx(6)},-24 {hx(18)},-29.5 {hx(30)},-29.5 C{hx(44)},-29.5 "
+            f"{hx(55)},-22 {hx(55.5)},-8 C{hx(48)},-16 {hx(36)},-19 {hx(24)},-18 "
+            f"C{hx(14)},-17 {hx(8)},-12 {hx(4.5)},-6 Z")
+    mouth = (f"M{_num(xm)},17 C{_num(xm + 4 * w / 13)},20.5 {_num(xm + 9 * w / 13)},20.5 "
+             f"{_num(xm + w)},17.5 C{_num(xm + 9 * w / 13)},19 {_num(xm + 4 * w / 13)},19 "
+             f"{_num(xm)},17 Z")
+    shade = 0.05 + 4.95 * min(yaw / 0.35, 1.6)  # the far cheek's shading grows with the turn
+    return [
+        _item(_ellipse_d(cx, 0, rx, ry), "#f1c9a5"),
+        _item(_lens_d((cx - 0.77 * rx, 6), (cx, 27.5), shade, n=20), "#d9a27c"),
+        _item(hair, "#4a2e1a"),
+        _item(" ".join(eyes), "#ffffff"),
+        _item(" ".join(pupils), "#1a1a1a"),
+        _item(nose, "#c98c66"),
+        _item(mouth, "#a0463c"),
     ]
-    return StrokeDefinition(items, L, T, name="head")
+
+
+# the head's instances: (aspect factor, yaw, outline half-length): frontal when short, nearly
+# in profile when long (a head is deeper than it is wide)
+HEAD_VIEWS = ((1.0, 0.35, 26.0), (0.8, 0.0, 22.0), (1.3, 0.8, 35.0))
+
+
+def _head():
+    # a pseudo-3D head (Fig 7), top of the head −y: seen in three-quarter view at its
+    # reference aspect; second-order anchoring from a frontal instance (aspect 0.8) and a
+    # near-profile one (1.3) turns it as the stroke gets longer instead of stretching it
+    L, T = 60.0, 60.0
+    (_, yaw, rx), *others = HEAD_VIEWS
+    items = _head_picture(L, yaw, rx)
+    instances = [Instance(r, [it.subpaths for it in _head_picture(r * L, y, x)])
+                 for r, y, x in others]
+    return StrokeDefinition(items, L, T, name="head", anchoring=Anchoring([], instances))
 
 
 def _plant():
