@@ -121,11 +121,15 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
                               fill=fill, library=walk.library)
     main = definition
     covered = None
+    item_tol = tolerance
     if definition.mode == "flattened" and definition.substrokes:
-        w_mean = mean_width(width, definition.thickness)
-        # flattened at a tolerance the main stroke's scale W/T turns back into ``tolerance``
-        main, covered = flatten(definition, walk.library,
-                                0.5 * tolerance * definition.thickness / max(w_mean, 1e-300))
+        # the flattened picture within a quarter of the tolerance once the main map has
+        # scaled it (by W/T across, ℓ/L along, up to twice that on the outside of a bend),
+        # the main map within the rest: together within the tolerance of the composition
+        grow = 2.0 * max(mean_width(width, definition.thickness) / definition.thickness,
+                         path.length / definition.length)
+        main, covered = flatten(definition, walk.library, 0.25 * tolerance / grow)
+        item_tol = 0.75 * tolerance
     wdef = main.thickness if width is None else width
     r = aspect_factor(main.length, main.thickness, path.length,
                       mean_width(width, main.thickness))
@@ -139,7 +143,7 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
                        joint=joint, miter_limit=miter_limit,
                        extent=_extent(subpaths, lay.substrokes, main.thickness),
                        fold_step=fold_step)
-    out = deform_items(smap, main.items, subpaths, tolerance, fill, stroke)
+    out = deform_items(smap, main.items, subpaths, item_tol, fill, stroke)
     for j, (sub, shape) in enumerate(zip(main.substrokes, lay.substrokes, strict=True)):
         where = f"definition {main.name!r}: substrokes[{j}] ({sub.definition!r})"
         mapped = _mapped_path(smap, shape, scale, tolerance)

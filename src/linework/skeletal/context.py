@@ -70,13 +70,14 @@ class DrawingContext:
         Page size in pixels.
     definitions : dict, optional
         Name → :class:`StrokeDefinition` looked up by :meth:`setstroke` before the starter
-        library.
+        library, and by the sub-strokes of higher-order definitions (kept, not copied: a
+        definition replaced in it changes the next strokes that use it).
     """
 
     def __init__(self, width=400, height=300, definitions=None):
         self.width = float(width)
         self.height = float(height)
-        self.definitions = dict(definitions or {})
+        self.definitions = definitions if definitions is not None else {}
         self._g = _State()
         self._stack = []
         self._page = []
@@ -251,6 +252,8 @@ class DrawingContext:
 
         The deformed picture's filled shapes are added to the page; the current colour, if
         one was set, overrides the picture's colours (the definition is left untouched).
+        Sub-strokes of a higher-order definition are looked up by name in
+        ``self.definitions`` (then the built-in library) at each stroke.
         """
         g = self._g
         if g.definition is None:
@@ -260,7 +263,8 @@ class DrawingContext:
             self._page.extend(apply_stroke(
                 g.definition, path, width=g.width, shear=g.shear, twist=g.twist,
                 reverse=g.reverse, joint=g.joint, miter_limit=g.miter_limit,
-                tolerance=g.tolerance, fill=color, stroke=color))
+                tolerance=g.tolerance, fill=color, stroke=color,
+                library=self.definitions))
 
     def fill(self, rule="nonzero"):
         """Fill the area the current path encloses, in the current colour (black by default).

@@ -398,7 +398,7 @@ class StrokeDefinition:
                 raise DocumentError(f"definition item {i} has no path data 'd'")
             items.append(PictureItem(
                 subpaths=_subpaths_from_d(it["d"]),
-                fill=it.get("fill"),
+                fill=it.get("fill", "#000000"),  # absent: black, as an SVG shape; null: none
                 fill_rule=it.get("fill_rule", "nonzero"),
                 stroke=it.get("stroke"),
                 stroke_width=float(it.get("stroke_width", 0.0)),

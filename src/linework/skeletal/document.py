@@ -30,7 +30,8 @@ from linework.skeletal.path import _path_from_segments, _svg_segments
 TOP_KEYS = {"width", "height", "background", "definitions", "strokes"}
 STROKE_KEYS = {"definition", "path", "width", "shear", "twist", "color", "fill", "fill_rule",
                "joint", "miter_limit", "reverse"}
-DEFINITION_KEYS = {"format", "version", "name", "length", "thickness", "items"}
+DEFINITION_KEYS = {"format", "version", "name", "length", "thickness", "items", "substrokes",
+                   "mode", "anchoring", "recursion"}
 
 
 @dataclass
@@ -121,6 +122,7 @@ def document_from_dict(data, label="<document>", folder="."):
         raise DocumentError(f"{label}: 'definitions' must be an object of name: definition")
     definitions = {str(name): _definition(entry, label, f"definitions.{name}", FsPath(folder))
                    for name, entry in defs.items()}
+    _check_references(definitions, label)
     strokes = data["strokes"]
     if not isinstance(strokes, list):
         raise DocumentError(f"{label}: 'strokes' must be a list")
@@ -222,6 +224,53 @@ def _definition(entry, label, where, folder):
         raise _within(label, where, exc) from None
     except (TypeError, ValueError, AttributeError) as exc:  # a wrongly typed field inside
         raise DocumentError(f"{label}: {where}: not a valid definition ({exc})") from None
+
+
+def _check_references(definitions, label):
+    """Every sub-stroke (and terminal) names a definition the document holds or the built-in
+    library has, and no definitions apply each other in a loop (recursion applies 'self')."""
+    from linework.skeletal.compose import resolve_name
+    from linework.skeletal.substroke import SELF
+
+    def refs(defn):
+        out = [(f"substrokes[{j}].definition", s.definition)
+               for j, s in enumerate(defn.substrokes) if s.definition != SELF]
+        term = defn.recursion.terminal if defn.recursion is not None else None
+        if isinstance(term, str):
+            out.append(("recursion.terminal", term))
+        return out
+
+    for name, defn in definitions.items():
+        for key, ref in refs(defn):
+            if ref in definitions:
+                continue
+            try:
+                resolve_name(ref, None, "")
+            except DocumentError:
+                held = ", ".join(sorted(definitions)) or "none"
+                raise DocumentError(f"{label}: definitions.{name}.{key}: the document holds "
+                                    f"no definition {ref!r} (it holds {held}) and none is "
+                                    "built in") from None
+    # a loop through names: depth-first, colouring the names on the current walk
+    state = {}
+
+    def visit(name, trail):
+        state[name] = 1
+        for _key, ref in refs(definitions[name]):
+            if ref not in definitions:
+                continue
+            if state.get(ref) == 1:
+                chain = " -> ".join([*trail, ref])
+                raise DocumentError(f"{label}: definitions.{ref}: definitions apply "
+                                    f"each other in a loop ({chain}); a recursive stroke "
+                                    "applies 'self'")
+            if ref not in state:
+                visit(ref, [*trail, ref])
+        state[name] = 2
+
+    for name in definitions:
+        if name not in state:
+            visit(name, [name])
 
 
 def _stroke(s, label, where, definitions):
