@@ -266,3 +266,32 @@ Operators.create(TrueUP1D(), [SamplingShader(2), @D@])
         # arccos is steep near straight runs (cos ~ 1): rounding the cosine differently moves
         # the angle by ~1e-8
         assert np.abs(a.points - b.points).max() < 1e-6
+
+
+def test_every_array_form_0d_predicate_equals_its_call(torus_vm):
+    """``_holds`` (all points at once) against ``__call__`` (one point) on sampled chains."""
+    from linework.freestyle import predicates as P
+    from linework.freestyle.functions import _Geom
+    from linework.freestyle.types import Nature
+    from linework.style.curve import Chain
+    from linework.style.iterators import Interface0DIterator
+    from linework.style.operators import _points_of
+
+    preds = [P.TrueUP0D(), P.FalseUP0D(), P.pyHigherCurvature2DAngleUP0D(0.05),
+             P.pyUEqualsUP0D(0.5, 0.3), P.pyVertexNatureUP0D(Nature.T_VERTEX),
+             P.pyVertexNatureUP0D(Nature.VIEW_VERTEX | Nature.CUSP), P.pyBackTVertexUP0D(),
+             P.pyParameterUP0DGoodOne(0.2, 0.7), P.pyParameterUP0D(0.1, 0.9)]  # fmt: skip
+    assert all(hasattr(p, "_holds") for p in preds)
+    seen = {type(p).__name__: 0 for p in preds}
+    for e in range(torus_vm.n_viewedges):
+        chain = Chain._from_edges(torus_vm, [(e, True)])
+        for sampling in (0.0, 3.0):
+            seq = _points_of(chain, sampling)
+            k = np.arange(len(seq))
+            for p in preds:
+                fast = p._holds(_Geom(seq), k)
+                slow = [bool(p(Interface0DIterator(seq, position=int(i)))) for i in k]
+                assert fast.tolist() == slow, type(p).__name__
+                seen[type(p).__name__] += int(fast.sum())
+    # each predicate held somewhere and (but for TrueUP0D) failed somewhere
+    assert all(seen[n] > 0 for n in seen if n != "FalseUP0D"), seen

@@ -130,11 +130,22 @@ def _viewedge_reduce(vm, idx, per_svertex, kind):
 # --- unary 0D predicates -----------------------------------------------------------------
 
 
+def _parameter(g, k):
+    """The normalised curvilinear abscissa u of points ``k`` (``Interface0DIterator.u``)."""
+    s = g.abscissa()
+    if not len(s) or s[-1] == 0:
+        return np.zeros(len(k))
+    return s[k] / s[-1]
+
+
 class TrueUP0D(UnaryPredicate0D):
     """Always true."""
 
     def __call__(self, it):
         return True
+
+    def _holds(self, g, k):
+        return np.ones(len(k), bool)
 
 
 class FalseUP0D(UnaryPredicate0D):
@@ -142,6 +153,9 @@ class FalseUP0D(UnaryPredicate0D):
 
     def __call__(self, it):
         return False
+
+    def _holds(self, g, k):
+        return np.zeros(len(k), bool)
 
 
 class pyHigherCurvature2DAngleUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -153,6 +167,9 @@ class pyHigherCurvature2DAngleUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's 
 
     def __call__(self, inter):
         return bool(self.func(inter) > self._a)
+
+    def _holds(self, g, k):
+        return np.asarray(self.func._values(g, k), float) > self._a
 
 
 class pyUEqualsUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -167,6 +184,10 @@ class pyUEqualsUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
     def __call__(self, inter):
         u = self._func(inter)
         return bool(self._u - self._w < u < self._u + self._w)
+
+    def _holds(self, g, k):
+        u = np.asarray(self._func._values(g, k), float)
+        return (self._u - self._w < u) & (u < self._u + self._w)
 
 
 class pyVertexNatureUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -194,6 +215,12 @@ class pyBackTVertexUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
             return False
         return bool(self._getQI(iter) != 0)
 
+    def _holds(self, g, k):
+        out = (g.natures(k) & N.T_VERTEX) != 0
+        if out.any():
+            out[out] = np.asarray(self._getQI._values(g, k[out])) != 0
+        return out
+
 
 class pyParameterUP0DGoodOne(UnaryPredicate0D):  # noqa: N801 - Blender's name
     """The point's parameter u lies in [pmin, pmax]."""
@@ -204,6 +231,10 @@ class pyParameterUP0DGoodOne(UnaryPredicate0D):  # noqa: N801 - Blender's name
 
     def __call__(self, inter):
         return bool(self._m <= inter.u <= self._M)
+
+    def _holds(self, g, k):
+        u = _parameter(g, k)
+        return (self._m <= u) & (u <= self._M)
 
 
 class pyParameterUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -221,8 +252,7 @@ class pyParameterUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
 
     def _holds(self, g, k):
         """The predicate at points ``k`` of the geometry ``g`` at once, bool (len(k),)."""
-        s = g.abscissa()
-        u = s[k] / s[-1] if len(s) and s[-1] != 0 else np.zeros(len(k))
+        u = _parameter(g, k)
         inside = (self._m <= u) & (u <= self._M)
         out = np.zeros(len(k), bool)
         if inside.any():

@@ -993,6 +993,32 @@ class SpatialNoiseShader(StrokeShader):
         stroke.points[:] = p + (self._amount * bruit)[:, None] * normal
         stroke.update_length()
 
+    def shade_many(self, strokes):
+        """:meth:`shade` on many strokes at once: one turbulence over all their vertices.
+
+        The random offsets are drawn in the strokes' order, as one by one.
+        """
+        batch = [st for st in strokes if len(st) >= 2]
+        if not batch:
+            return
+        size = _ValueNoise.SIZE
+        lengths = np.array([len(st) for st in batch], np.int64)
+        starts = np.r_[0, np.cumsum(lengths)[:-1]]
+        offset = np.array([(st.length_2d * size) % size for st in batch])
+        if self._pure_random:
+            offset = offset + _rng().uniform(0.0, size, len(batch))
+        s = np.concatenate([st._abscissa() for st in batch])
+        x = (s / self._scale if self._scale != 0 else np.zeros(len(s))) + np.repeat(offset, lengths)
+        bruit = self._noise.turbulence(x, self._octaves, self._smooth)
+        p = np.concatenate([st.points for st in batch])
+        d = np.empty_like(p)
+        d[1:] = p[1:] - p[:-1]
+        d[starts] = p[starts + 1] - p[starts]  # a stroke's first vertex uses its next edge
+        moved = p + (self._amount * bruit)[:, None] * _perp(_unit(d))
+        for st, lo, n in zip(batch, starts.tolist(), lengths.tolist(), strict=True):
+            st.points[:] = moved[lo : lo + n]
+            st.update_length()
+
 
 # --- Freestyle's C++ shaders: thickness -------------------------------------------------------
 
