@@ -74,6 +74,9 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
     Returns
     -------
     list of DeformedItem
+        One per picture item; an image or a gradient fill gives a
+        :class:`~linework.skeletal.picture_mesh.DeformedImage` or
+        :class:`~linework.skeletal.picture_mesh.DeformedShading` (its outline and a mesh).
     """
     if isinstance(path, str):
         path = parse_path(path)
@@ -110,13 +113,16 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
             polys.append(pl)
             closed.append(sp.closed)
             k += 1
-        out.append(DeformedItem(polys, closed,
-                                fill=fill if (fill is not None and item.fill) else item.fill,
-                                stroke=stroke if (stroke is not None and item.stroke)
-                                else item.stroke,
-                                fill_rule=item.fill_rule,
-                                stroke_width=item.stroke_width if item.cosmetic else 0.0,
-                                opacity=item.opacity))
+        done = DeformedItem(polys, closed,
+                            fill=fill if (fill is not None and item.fill) else item.fill,
+                            stroke=stroke if (stroke is not None and item.stroke)
+                            else item.stroke,
+                            fill_rule=item.fill_rule,
+                            stroke_width=item.stroke_width if item.cosmetic else 0.0,
+                            opacity=item.opacity)
+        # images and gradient fills (picture_items.py) add a mesh inside the deformed outline
+        more = getattr(item, "deform_picture", None)
+        out.append(done if more is None else more(smap, done, scale, tolerance, fill))
     return out
 
 

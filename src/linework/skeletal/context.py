@@ -16,8 +16,11 @@ applies the current definition along it. ``gsave``/``grestore`` keep a path for 
 
 Coordinates are those of the page: SVG's, y down. A page is a list of
 :class:`~linework.skeletal.apply.DeformedItem` (filled polylines, and cosmetic centre lines
-with a constant width); :func:`page_to_svg`, :func:`page_to_png` and :func:`page_to_pdf`
+with a constant width; images and gradient fills are its subclasses with a triangle mesh,
+``picture_mesh.py``); :func:`page_to_svg`, :func:`page_to_png` and :func:`page_to_pdf`
 turn it into a file's text or bytes, and :func:`write_page` writes it whole or not at all.
+Meshes are drawn by ``picture_render.py``: with skia's ``drawVertices`` in PNG, as a raster
+tile inside the vector outline in SVG and PDF.
 """
 
 from __future__ import annotations
@@ -116,8 +119,15 @@ class DrawingContext:
             self._g.shear = np.column_stack([k[:, 0], np.radians(k[:, 1])]).tolist()
 
     def settwist(self, degrees):
-        """Twist angle in degrees (the ribbon turns over: width times its cosine)."""
-        self._g.twist = math.radians(float(degrees))
+        """Twist angle in degrees (the ribbon turns over: width times its cosine); a number
+        or ``(u, degrees)`` knots along the stroke (Fig 8c: the flesh turning over)."""
+        if np.isscalar(degrees):
+            self._g.twist = math.radians(float(degrees))
+            return
+        k = np.asarray(degrees, dtype=np.float64)
+        if k.ndim != 2 or k.shape[1] != 2 or not np.all(np.isfinite(k)):
+            raise DocumentError("twist knots must be (u, degrees) pairs")
+        self._g.twist = np.column_stack([k[:, 0], np.radians(k[:, 1])]).tolist()
 
     def setrgbcolor(self, r, g, b):
         """Colour of fills, and of strokes (overriding the picture's colours)."""
@@ -344,16 +354,22 @@ def page_to_svg(shapes, width, height, background=None, labels=()):
     """
     from xml.sax.saxutils import escape
 
-    out = [f'<svg xmlns="http://www.w3.org/2000/svg" width="{_fmt(width)}" '
+    from linework.skeletal.picture_render import is_mesh_item, svg_elements
+
+    meshes = any(is_mesh_item(it) for it in shapes)
+    xlink = ' xmlns:xlink="http://www.w3.org/1999/xlink"' if meshes else ""
+    out = [f'<svg xmlns="http://www.w3.org/2000/svg"{xlink} width="{_fmt(width)}" '
            f'height="{_fmt(height)}" viewBox="0 0 {_fmt(width)} {_fmt(height)}">']
     if background:
         out.append(f'<rect width="100%" height="100%" fill="{escape(background)}"/>')
-    for it in shapes:
+    for k, it in enumerate(shapes):
         d = _polys_d(it)
         if not d:
             continue
         op = "" if it.opacity >= 1 else f' opacity="{it.opacity:.4g}"'
-        if it.fill:
+        if is_mesh_item(it):  # an image or a gradient: a raster tile in its vector outline
+            out.extend(svg_elements(it, f"lw-mesh-{k}", d))
+        elif it.fill:
             out.append(f'<path d="{d}" fill="{it.fill}" fill-rule="{it.fill_rule}"{op}/>')
         elif it.stroke:
             out.append(f'<path d="{d}" fill="none" stroke="{it.stroke}" '
@@ -369,12 +385,24 @@ def _fmt(x):
     return f"{float(x):.6g}"
 
 
-def _draw_page(canvas, shapes, labels=()):
-    """Paint a page on a skia canvas (shared by the PNG and PDF writers)."""
+def _draw_page(canvas, shapes, labels=(), raster=True, image_sampling=None):
+    """Paint a page on a skia canvas (shared by the PNG and PDF writers).
+
+    ``raster``: the canvas is a raster surface, where meshes are drawn directly; on others
+    (PDF) they are drawn as raster tiles. ``image_sampling`` overrides every image's own.
+    """
     import skia
+
+    from linework.skeletal.picture_render import draw_mesh_item, draw_tile, is_mesh_item
 
     paint = skia.Paint(AntiAlias=True)
     for it in shapes:
+        if is_mesh_item(it):
+            if raster:
+                draw_mesh_item(canvas, it, sampling=image_sampling)
+            else:
+                draw_tile(canvas, it)
+            continue
         color = it.fill or it.stroke
         if color is None:
             continue
@@ -413,8 +441,12 @@ def _background(background):
     return skia.Color(int(b[0:2], 16), int(b[2:4], 16), int(b[4:6], 16))
 
 
-def page_to_png(shapes, width, height, scale=1.0, background=None, labels=()):
-    """PNG bytes of a page (8-bit RGB on white, or on ``background``)."""
+def page_to_png(shapes, width, height, scale=1.0, background=None, labels=(),
+                image_sampling=None):
+    """PNG bytes of a page (8-bit RGB on white, or on ``background``).
+
+    ``image_sampling`` (``"mipmap"``, ``"linear"``, ``"nearest"``) overrides the images' own.
+    """
     import skia
 
     from linework.marks.raster import encode_png
@@ -424,7 +456,7 @@ def page_to_png(shapes, width, height, scale=1.0, background=None, labels=()):
     canvas = surface.getCanvas()
     canvas.clear(_background(background))
     canvas.scale(scale, scale)
-    _draw_page(canvas, shapes, labels)
+    _draw_page(canvas, shapes, labels, image_sampling=image_sampling)
     rgba = surface.makeImageSnapshot().toarray(colorType=skia.ColorType.kRGBA_8888_ColorType)
     return encode_png(np.ascontiguousarray(rgba[..., :3]))
 
@@ -438,7 +470,7 @@ def page_to_pdf(shapes, width, height, scale=1.0, background=None):
     canvas = doc.beginPage(width * scale, height * scale)
     canvas.drawColor(_background(background))
     canvas.scale(scale, scale)
-    _draw_page(canvas, shapes)
+    _draw_page(canvas, shapes, raster=False)
     doc.endPage()
     doc.close()
     return stream.detachAsData().bytes()

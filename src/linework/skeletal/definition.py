@@ -31,6 +31,7 @@ from linework.errors import DocumentError
 from linework.skeletal.path import parse_subpaths
 
 FORMAT = "linework.skeletal-definition"
+SUPPORTED_VERSIONS = (1, 2)  # 2: items may be images or gradient fills (picture_items.py)
 
 
 @dataclass
@@ -159,7 +160,8 @@ class StrokeDefinition:
             first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             raise DocumentError(f"{label}: malformed SVG: {first}") from None
         name = name or (FsPath(label).stem if label != "<svg text>" else "stroke")
-        shapes = [e for e in doc.elements() if isinstance(e, se.Shape)]
+        elements = list(doc.elements())
+        shapes = [e for e in elements if isinstance(e, se.Shape)]
         bb = None if box is not None else next((e for e in shapes if e.id == backbone), None)
         th_el = next((e for e in shapes if e.id == "thickness"), None)
         if box is None and bb is None:
@@ -209,20 +211,62 @@ class StrokeDefinition:
                     f"{label}: stroke definition has no reference thickness "
                     "(data-thickness on the backbone or an element with id 'thickness')"
                 )
+        from linework.skeletal.picture_items import SvgPictures
+
+        pictures = SvgPictures(text, label, hinv)  # images and gradients (picture_items.py)
         items = []
-        for e in shapes:
-            if e is bb or e is th_el:
-                continue
-            items.extend(_items_from_shape(e, hinv, scale, outline_strokes, label))
+        for index, e in enumerate(elements):
+            if isinstance(e, se.SVGImage):
+                items.extend(pictures.image_item(e, index))
+            elif isinstance(e, se.Shape) and e is not bb and e is not th_el:
+                items.extend(_items_from_shape(e, hinv, scale, outline_strokes, label,
+                                               pictures, index))
         return cls(items, ref_len, ref_th, name=name)
+
+    @classmethod
+    def from_image(cls, source, name=None, backbone=None, thickness=None, length=None,
+                   sampling="mipmap"):
+        """A definition whose picture is one raster image (PNG, JPEG, ...).
+
+        Parameters
+        ----------
+        source : str, os.PathLike or ndarray of shape (H, W[, C])
+            An image file, or pixels (uint8, or floats in [0, 1]).
+        backbone : ((x0, y0), (x1, y1)), optional
+            The reference backbone in pixels (x right, y down); by default the image's
+            horizontal centre line, from its left edge to its right edge.
+        thickness : float, optional
+            The reference thickness in pixels; by default the image's height, so that the
+            image fills the reference band.
+        length : float, optional
+            Overrides the backbone's length.
+        sampling : {"mipmap", "linear", "nearest"}
+
+        Raises
+        ------
+        DocumentError
+            An unreadable image file, a backbone of no length.
+        """
+        from linework.skeletal.picture_items import definition_from_image
+
+        return definition_from_image(cls, source, name=name, backbone=backbone,
+                                     thickness=thickness, length=length, sampling=sampling)
 
     # -- JSON ------------------------------------------------------------------------------------
 
-    def to_json(self):
-        """A JSON-ready dict; the picture is stored inline as path data."""
+    def to_json(self, folder=None, images="inline"):
+        """A JSON-ready dict; the picture is stored inline as path data.
+
+        Images (``picture_items.ImageItem``) are stored inline as base64 PNG, or with
+        ``images="reference"`` by their file's name relative to ``folder`` (where the JSON
+        goes). Version 2 marks definitions with images or gradients; flat ones stay version 1.
+        """
+        from linework.skeletal.picture_items import item_json_extra
+
+        extras = [item_json_extra(it, folder, images) for it in self.items]
         return {
             "format": FORMAT,
-            "version": 1,
+            "version": 2 if any(extras) else 1,
             "name": self.name,
             "length": self.length,
             "thickness": self.thickness,
@@ -235,22 +279,28 @@ class StrokeDefinition:
                     "stroke_width": it.stroke_width,
                     "cosmetic": it.cosmetic,
                     "opacity": it.opacity,
-                }
-                for it in self.items
+                } | extra
+                for it, extra in zip(self.items, extras, strict=True)
             ],
         }
 
-    def save(self, filename):
-        """Write the definition as JSON."""
+    def save(self, filename, images="inline"):
+        """Write the definition as JSON (images inline, or by reference: see :meth:`to_json`)."""
         from linework.atomic import write_atomic
 
-        write_atomic(str(filename), json.dumps(self.to_json(), indent=1))
+        folder = FsPath(filename).resolve().parent
+        write_atomic(str(filename), json.dumps(self.to_json(folder, images), indent=1))
 
     @classmethod
-    def from_json(cls, data):
-        """Inverse of :meth:`to_json`."""
+    def from_json(cls, data, folder=None):
+        """Inverse of :meth:`to_json`; image files named by reference resolve in ``folder``."""
+        from linework.skeletal.picture_items import item_from_json
+
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise DocumentError(f"not a skeletal stroke definition (format must be {FORMAT!r})")
+        if data.get("version", 1) not in SUPPORTED_VERSIONS:
+            raise DocumentError(f"definition format version {data.get('version')!r} is not "
+                                f"supported (this linework reads versions 1 and 2)")
         for key in ("length", "thickness", "items"):
             if key not in data:
                 raise DocumentError(f"definition has no {key!r}")
@@ -258,7 +308,7 @@ class StrokeDefinition:
         for i, it in enumerate(data["items"]):
             if "d" not in it:
                 raise DocumentError(f"definition item {i} has no path data 'd'")
-            items.append(PictureItem(
+            items.append(item_from_json(it, PictureItem(
                 subpaths=_subpaths_from_d(it["d"]),
                 fill=it.get("fill"),
                 fill_rule=it.get("fill_rule", "nonzero"),
@@ -266,7 +316,7 @@ class StrokeDefinition:
                 stroke_width=float(it.get("stroke_width", 0.0)),
                 cosmetic=bool(it.get("cosmetic", False)),
                 opacity=float(it.get("opacity", 1.0)),
-            ))
+            ), folder, f"definition item {i}"))
         return cls(items, float(data["length"]), float(data["thickness"]),
                    name=str(data.get("name", "stroke")))
 
@@ -279,7 +329,7 @@ class StrokeDefinition:
             raise DocumentError(f"{filename}: cannot read: {exc.strerror}") from None
         except json.JSONDecodeError as exc:
             raise DocumentError(f"{filename}: not JSON: {exc.msg} at line {exc.lineno}") from None
-        return cls.from_json(data)
+        return cls.from_json(data, FsPath(filename).resolve().parent)
 
 
 def _read_source(source):
@@ -348,8 +398,10 @@ def _color(c):
     return c.hex[:7] if len(c.hex) > 7 else c.hex
 
 
-def _items_from_shape(e, hinv, scale, outline_strokes, label):
+def _items_from_shape(e, hinv, scale, outline_strokes, label, pictures=None, index=None):
     import svgelements as se
+
+    from linework.skeletal.gradient import url_reference
 
     try:
         d = se.Path(e).d()
@@ -362,24 +414,40 @@ def _items_from_shape(e, hinv, scale, outline_strokes, label):
         sp.ctrl = _apply_h(hinv, sp.ctrl)
     fill = _color(e.fill)
     stroke = _color(e.stroke)
+    # a paint url(#id) is a gradient (svgelements reads it as black): picture_items.py
+    fill_ref = pictures is not None and url_reference(e.values.get("fill")) is not None
+    stroke_ref = pictures is not None and url_reference(e.values.get("stroke")) is not None
+    stroke = stroke or ("#000000" if stroke_ref else None)
     sw = float(e.stroke_width or 0.0) if stroke else 0.0
     opacity = float(e.values.get("opacity", 1.0) or 1.0)
     cosmetic = (e.values.get("vector-effect") == "non-scaling-stroke"
                 or str(e.values.get("data-cosmetic", "")).lower() == "true")
     rule = e.values.get("fill-rule", "nonzero") or "nonzero"
     out = []
-    if fill is not None:
+    if fill_ref:
+        out.extend(pictures.gradient_item(e, index, e.values["fill"], subs, rule, opacity))
+    elif fill is not None:
         out.append(PictureItem(subs, fill=fill, fill_rule=rule, opacity=opacity))
     if stroke is not None and sw > 0:
         if cosmetic or not outline_strokes:
-            out.append(PictureItem(subs, fill=None, stroke=stroke, stroke_width=sw,
-                                   cosmetic=True, opacity=opacity))
+            if stroke_ref:  # a constant-width line has no gradient: its mean colour
+                flat = pictures.gradient_item(e, index, e.values["stroke"], subs, "nonzero",
+                                              opacity, which="stroke")
+                stroke = flat[0].fill if flat else None
+            if stroke is not None:
+                out.append(PictureItem(subs, fill=None, stroke=stroke, stroke_width=sw,
+                                       cosmetic=True, opacity=opacity))
         else:
             join = e.values.get("stroke-linejoin", "miter")
             cap = e.values.get("stroke-linecap", "butt")
             limit = float(e.values.get("stroke-miterlimit", 4.0) or 4.0)
             outline = outline_stroke(subs, sw / scale, join, cap, limit)
-            out.append(PictureItem(outline, fill=stroke, fill_rule="nonzero", opacity=opacity))
+            if stroke_ref:
+                out.extend(pictures.gradient_item(e, index, e.values["stroke"], outline,
+                                                  "nonzero", opacity, which="stroke"))
+            else:
+                out.append(PictureItem(outline, fill=stroke, fill_rule="nonzero",
+                                       opacity=opacity))
     return out
 
 

@@ -41,7 +41,7 @@ class StrokeApplication:
     path: list  # of linework.skeletal.Path, one per sub-path
     width: object = None
     shear: object = 0.0
-    twist: float = 0.0
+    twist: object = 0.0  # degrees, or [[u, degrees], ...]
     color: tuple | None = None
     fill: bool = False
     fill_rule: str = "nonzero"
@@ -217,7 +217,8 @@ def _definition(entry, label, where, folder):
             raise _within(label, where, exc) from None
     _unknown(entry, DEFINITION_KEYS, label, where)
     try:
-        return StrokeDefinition.from_json({"format": FORMAT, **entry})
+        # an image stored by reference is named relative to the document
+        return StrokeDefinition.from_json({"format": FORMAT, **entry}, folder)
     except DocumentError as exc:
         raise _within(label, where, exc) from None
     except (TypeError, ValueError, AttributeError) as exc:  # a wrongly typed field inside
@@ -250,7 +251,7 @@ def _stroke(s, label, where, definitions):
     if s.get("width") is not None:
         app.width = _knots(s["width"], label, f"{where}.width", _positive)
     app.shear = _knots(s.get("shear", 0.0), label, f"{where}.shear", _angle)
-    app.twist = _number(s.get("twist", 0.0), label, f"{where}.twist")
+    app.twist = _knots(s.get("twist", 0.0), label, f"{where}.twist", _number)
     if s.get("color") is not None:
         _color_hex(s["color"], label, f"{where}.color")  # checks it
         app.color = tuple(float(c) for c in s["color"])

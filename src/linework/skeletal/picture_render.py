@@ -1,0 +1,332 @@
+"""Drawing deformed images and gradients (``picture_mesh.py``) with skia.
+
+**Raster (PNG).** The mesh is drawn with ``Canvas.drawVertices``, clipped by the deformed
+outline with an anti-aliased clip (skia does not anti-alias the triangles themselves; the mesh
+reaches a little past the outline for that clip to have something under its edge pixels).
+
+* An image is a texture: each vertex has its texel coordinates, and an image shader samples
+  the texture (``SamplingOptions``, bilinear). skia's raster ``drawVertices`` chooses no
+  mipmap level (measured: ``MipmapMode.kLinear`` and ``kNone`` give the same, aliased, result
+  on a 14× shrink; ``drawImageRect`` does choose one), so the mipmapping is done here: a
+  pyramid of 2×2 box-filtered levels (premultiplied), and per triangle the level of detail
+  ``λ = log2 ρ`` with ``ρ`` the larger of the texel footprints of a device pixel step in x and
+  in y (the triangle's affine texel-from-device map). Each triangle is drawn from levels
+  ``⌊λ⌋`` and ``⌊λ⌋ + 1`` with weights ``1 − f`` and ``f`` (``f = λ − ⌊λ⌋``: trilinear) added
+  in a layer (``BlendMode.kPlus``; the weights ride on vertex colours, modulating the shader),
+  and the layer is composited with the item's opacity. Sampling ``"linear"`` and
+  ``"nearest"`` use the full-size image alone.
+* A gradient has per-vertex colours, interpolated across each triangle.
+
+**SVG and PDF.** Neither can take skia's vertices (skia's PDF back end draws nothing for
+``drawVertices``, measured), so the mesh is rendered into a raster tile over the outline's
+bounding box, at a density that keeps the image's detail (its texels per page unit at the
+90th percentile of the triangles, clamped to 2–8 pixels per page unit; 3 for gradients), and
+the tile is drawn clipped by the *vector* outline: in SVG an ``<image>`` with a data: URI
+(PNG) and a ``clipPath``, in PDF an image under a clip path. The outline stays sharp at any
+zoom; the inside is a raster of that density.
+"""
+
+from __future__ import annotations
+
+import base64
+import math
+
+import numpy as np
+
+from linework.skeletal.picture_mesh import DeformedImage, DeformedShading
+
+_MAX_TILE_PIXELS = 4_000_000
+
+
+def is_mesh_item(item):
+    """Whether a page item is drawn as a mesh (an image or a gradient fill)."""
+    return isinstance(item, DeformedImage | DeformedShading) and item.mesh is not None
+
+
+def mip_pyramid(pixels):
+    """Mipmap levels of straight RGBA uint8 pixels: premultiplied, 2×2 box filtered.
+
+    Parameters
+    ----------
+    pixels : ndarray of shape (H, W, 4), uint8
+
+    Returns
+    -------
+    list of ndarray of shape (H_k, W_k, 4), uint8
+        Level k is ``ceil(H / 2^k) × ceil(W / 2^k)`` (an odd edge is repeated before
+        halving), down to 1×1; premultiplied alpha.
+    """
+    a = pixels.astype(np.float32)
+    a[..., :3] *= a[..., 3:4] / 255.0
+    levels = [np.clip(np.rint(a), 0, 255).astype(np.uint8)]
+    while a.shape[0] > 1 or a.shape[1] > 1:
+        if a.shape[0] % 2:
+            a = np.concatenate([a, a[-1:]], axis=0)
+        if a.shape[1] % 2:
+            a = np.concatenate([a, a[:, -1:]], axis=1)
+        h, w = a.shape[0] // 2, a.shape[1] // 2
+        a = a.reshape(h, 2, w, 2, 4).mean(axis=(1, 3))
+        levels.append(np.clip(np.rint(a), 0, 255).astype(np.uint8))
+    return levels
+
+
+def _skia_images(image_item):
+    """skia images of an ImageItem's pyramid levels (premultiplied), cached on the item."""
+    import skia
+
+    cache = getattr(image_item, "_skia_levels", None)
+    if cache is None:
+        cache = [skia.Image.fromarray(np.ascontiguousarray(lv),
+                                      colorType=skia.ColorType.kRGBA_8888_ColorType,
+                                      alphaType=skia.AlphaType.kPremul_AlphaType)
+                 for lv in image_item.levels()]
+        image_item._skia_levels = cache
+    return cache
+
+
+def _points(a):
+    import skia
+
+    return [skia.Point(x, y) for x, y in np.asarray(a, float).tolist()]
+
+
+def _outline_path(item):
+    import skia
+
+    path = skia.Path()
+    for pl, closed in zip(item.polylines, item.closed, strict=True):
+        if len(pl):
+            path.addPoly(_points(pl), bool(closed))
+    path.setFillType(skia.PathFillType.kEvenOdd if item.fill_rule == "evenodd"
+                     else skia.PathFillType.kWinding)
+    return path
+
+
+def _device(canvas, xy):
+    """Page points in the canvas's device pixels (its matrix is affine here)."""
+    m = canvas.getTotalMatrix()
+    a = np.array([[m.getScaleX(), m.getSkewX(), m.getTranslateX()],
+                  [m.getSkewY(), m.getScaleY(), m.getTranslateY()]])
+    return xy @ a[:, :2].T + a[:, 2]
+
+
+def level_of_detail(device_xy, tex, triangles):
+    """λ = log2 of the texels a device pixel spans, per triangle (0 where undefined).
+
+    Parameters
+    ----------
+    device_xy, tex : ndarray of shape (N, 2)
+    triangles : ndarray of shape (T, 3)
+
+    Returns
+    -------
+    ndarray of shape (T,)
+    """
+    p = device_xy[triangles]
+    t = tex[triangles]
+    e1, e2 = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0]
+    f1, f2 = t[:, 1] - t[:, 0], t[:, 2] - t[:, 0]
+    det = e1[:, 0] * e2[:, 1] - e1[:, 1] * e2[:, 0]
+    ok = np.abs(det) > 1e-12
+    safe = np.where(ok, det, 1.0)
+    # the texel-from-device Jacobian's columns: d tex / d x and d tex / d y
+    dx = (f1 * e2[:, 1:2] - f2 * e1[:, 1:2]) / safe[:, None]
+    dy = (f2 * e1[:, 0:1] - f1 * e2[:, 0:1]) / safe[:, None]
+    rho = np.maximum(np.linalg.norm(dx, axis=1), np.linalg.norm(dy, axis=1))
+    with np.errstate(divide="ignore"):
+        lam = np.log2(np.where(ok & (rho > 0), rho, 1.0))
+    return np.where(ok, lam, 0.0)
+
+
+def _bounds(xy):
+    import skia
+
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    return skia.Rect.MakeLTRB(float(lo[0]) - 1, float(lo[1]) - 1, float(hi[0]) + 1,
+                              float(hi[1]) + 1)
+
+
+def _draw_image_mesh(canvas, item, sampling):
+    import skia
+
+    mesh, img = item.mesh, item.image
+    levels = _skia_images(img)
+    tri = mesh.triangles
+    if len(tri) == 0:
+        return
+    mode = sampling or img.sampling
+    if mode == "mipmap":
+        lam = np.clip(level_of_detail(_device(canvas, mesh.positions), mesh.tex, tri), 0.0,
+                      len(levels) - 1.0)
+        lo = np.floor(lam).astype(int)
+        hi_w = np.rint(255.0 * (lam - lo)).astype(int)  # weights in 8 bits, summing to 255
+        passes = [(lo, 255 - hi_w), (lo + 1, hi_w)]
+        filt = skia.FilterMode.kLinear
+    else:
+        passes = [(np.zeros(len(tri), int), np.full(len(tri), 255))]
+        filt = skia.FilterMode.kNearest if mode == "nearest" else skia.FilterMode.kLinear
+    options = skia.SamplingOptions(filt, skia.MipmapMode.kNone)
+    paint_layer = skia.Paint(Alphaf=float(item.opacity))
+    canvas.saveLayer(_bounds(mesh.positions), paint_layer)
+    for level, weight in passes:
+        for k in np.unique(level[weight > 0]):
+            sel = np.flatnonzero((level == k) & (weight > 0))
+            corners = tri[sel].ravel()
+            # white at the weight's alpha: premultiplied it scales the texel by the weight
+            colors = ((np.repeat(weight[sel], 3) << 24) | 0xFFFFFF).tolist()
+            verts = skia.Vertices.MakeCopy(
+                skia.Vertices.kTriangles_VertexMode, _points(mesh.positions[corners]),
+                _points(mesh.tex[corners] / 2.0 ** int(k)), colors)
+            shader = levels[int(k)].makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp,
+                                               options)
+            paint = skia.Paint(Shader=shader, BlendMode=skia.BlendMode.kPlus)
+            canvas.drawVertices(verts, paint, skia.BlendMode.kModulate)
+    canvas.restore()
+
+
+def _argb(rgba):
+    c = np.clip(np.rint(np.asarray(rgba) * 255.0), 0, 255).astype(np.int64)
+    return ((c[:, 3] << 24) | (c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2]).tolist()
+
+
+def _draw_colour_mesh(canvas, item):
+    import skia
+
+    mesh = item.mesh
+    if len(mesh.triangles) == 0:
+        return
+    verts = skia.Vertices.MakeCopy(skia.Vertices.kTriangles_VertexMode,
+                                   _points(mesh.positions), None, _argb(mesh.colors),
+                                   mesh.triangles.ravel().tolist())
+    layer = item.opacity < 1
+    if layer:
+        canvas.saveLayer(_bounds(mesh.positions), skia.Paint(Alphaf=float(item.opacity)))
+    # kDst: the vertex colours alone (the paint's colour would be the other operand)
+    canvas.drawVertices(verts, skia.Paint(), skia.BlendMode.kDst)
+    if layer:
+        canvas.restore()
+
+
+def draw_mesh_item(canvas, item, clip=True, sampling=None):
+    """Draw a deformed image or gradient on a raster canvas.
+
+    Parameters
+    ----------
+    canvas : skia.Canvas
+        A raster canvas (its matrix may scale and translate).
+    item : DeformedImage or DeformedShading
+    clip : bool
+        Clip by the deformed outline (anti-aliased); off when the caller clips (tiles).
+    sampling : {"mipmap", "linear", "nearest"}, optional
+        Overrides an image's own sampling (for comparisons).
+    """
+    canvas.save()
+    if clip:
+        import skia
+
+        canvas.clipPath(_outline_path(item), skia.ClipOp.kIntersect, True)
+    if isinstance(item, DeformedImage):
+        _draw_image_mesh(canvas, item, sampling)
+    else:
+        _draw_colour_mesh(canvas, item)
+    canvas.restore()
+
+
+def tile_density(item):
+    """Pixels per page unit for a raster tile of a mesh item (see the module notes)."""
+    if not isinstance(item, DeformedImage):
+        return 3.0
+    mesh = item.mesh
+    if len(mesh.triangles) == 0:
+        return 2.0
+    lam = level_of_detail(mesh.positions, mesh.tex, mesh.triangles)
+    return float(np.clip(2.0 ** np.percentile(lam, 90), 2.0, 8.0))
+
+
+def raster_tile(item, density=None):
+    """The mesh rendered into a tile over the outline's bounding box.
+
+    Returns
+    -------
+    (skia.Image, (x0, y0, x1, y1)) or None
+        The tile (premultiplied RGBA, transparent outside the mesh) and the page rectangle it
+        covers; None for an empty outline.
+    """
+    import skia
+
+    pts = [pl for pl in item.polylines if len(pl)]
+    if not pts:
+        return None
+    xy = np.vstack(pts)
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    density = tile_density(item) if density is None else float(density)
+    size = (hi - lo) * density + 2.0
+    if size[0] * size[1] > _MAX_TILE_PIXELS:
+        density *= math.sqrt(_MAX_TILE_PIXELS / (size[0] * size[1]))
+    # whole pixels, one beyond the outline on every side
+    x0, y0 = (np.floor(lo * density) - 1) / density
+    w = int(np.ceil(hi[0] * density) + 1 - np.floor(lo[0] * density) + 1)
+    h = int(np.ceil(hi[1] * density) + 1 - np.floor(lo[1] * density) + 1)
+    w, h = max(w, 1), max(h, 1)
+    surface = skia.Surface.MakeRaster(skia.ImageInfo.MakeN32Premul(w, h))
+    canvas = surface.getCanvas()
+    canvas.clear(skia.ColorTRANSPARENT)
+    canvas.scale(density, density)
+    canvas.translate(-float(x0), -float(y0))
+    opacity, item.opacity = item.opacity, 1.0  # the tile's user applies it
+    try:
+        draw_mesh_item(canvas, item, clip=False)
+    finally:
+        item.opacity = opacity
+    return surface.makeImageSnapshot(), (float(x0), float(y0), float(x0) + w / density,
+                                         float(y0) + h / density)
+
+
+def draw_tile(canvas, item):
+    """Draw a mesh item on a vector canvas (PDF): a raster tile under the vector outline."""
+    import skia
+
+    got = raster_tile(item)
+    if got is None:
+        return
+    tile, (x0, y0, x1, y1) = got
+    canvas.save()
+    canvas.clipPath(_outline_path(item), skia.ClipOp.kIntersect, True)
+    canvas.drawImageRect(tile, skia.Rect.MakeLTRB(x0, y0, x1, y1),
+                         skia.SamplingOptions(skia.FilterMode.kLinear, skia.MipmapMode.kNone),
+                         skia.Paint(Alphaf=float(item.opacity)))
+    canvas.restore()
+
+
+def svg_elements(item, ident, path_d):
+    """SVG markup for a mesh item: a clip path of its outline and the tile inside it.
+
+    Parameters
+    ----------
+    ident : str
+        Unique within the document (the clip path's id).
+    path_d : str
+        The outline's path data.
+
+    Returns
+    -------
+    list of str
+    """
+    import skia
+
+    got = raster_tile(item)
+    if got is None:
+        return []
+    tile, (x0, y0, x1, y1) = got
+    png = bytes(tile.encodeToData(skia.EncodedImageFormat.kPNG, 100))
+    op = "" if item.opacity >= 1 else f' opacity="{item.opacity:.4g}"'
+    return [
+        f'<clipPath id="{ident}"><path d="{path_d}" clip-rule="{item.fill_rule}"/></clipPath>',
+        f'<image x="{x0:.6g}" y="{y0:.6g}" width="{x1 - x0:.6g}" height="{y1 - y0:.6g}" '
+        f'preserveAspectRatio="none" clip-path="url(#{ident})"{op} '
+        f'xlink:href="data:image/png;base64,{base64.b64encode(png).decode("ascii")}"/>',
+    ]
+
+
+__all__ = ["draw_mesh_item", "draw_tile", "is_mesh_item", "level_of_detail", "mip_pyramid",
+           "raster_tile", "svg_elements", "tile_density"]
