@@ -271,21 +271,40 @@ def _stops(chain, where):
         for s in stops:
             a = _style(s)
             offsets.append(_number(a.get("offset", "0"), where, "stop offset"))
-            colour = a.get("stop-color", "black")
-            c = se.Color("black" if colour == "currentColor" else colour)
-            if c.value is None:
-                if colour.strip() in ("none", "transparent"):
-                    rgba = [0.0, 0.0, 0.0, 0.0]
-                else:
-                    raise DocumentError(f"{where}: gradient stop colour {colour!r} is not a "
-                                        "colour")
-            else:
-                rgba = [c.red / 255, c.green / 255, c.blue / 255, c.alpha / 255]
+            colour = a.get("stop-color", "black").strip()
+            rgba = _colour(colour)
+            if rgba is None:
+                raise DocumentError(f"{where}: gradient stop colour {colour!r} is not a colour")
             rgba[3] *= float(np.clip(_number(a.get("stop-opacity", "1"), where,
                                              "stop-opacity"), 0, 1))
             colors.append(rgba)
         return np.array(offsets), np.array(colors)
     return np.zeros(0), np.zeros((0, 4))
+
+
+def _colour(text):
+    """Straight RGBA of a CSS colour, or None for something that is not one.
+
+    svgelements reads any unknown word as black; a word it reads as opaque black is taken
+    only when it is black (or a hex, rgb() or hsl() form of it).
+    """
+    import svgelements as se
+
+    t = text.strip()
+    if t in ("none", "transparent"):
+        return [0.0, 0.0, 0.0, 0.0]
+    if t == "currentColor":
+        t = "black"
+    hexa = se.REGEX_COLOR_HEX.match(t)
+    if hexa and len(hexa.group(1)) not in (3, 4, 6, 8):
+        return None
+    c = se.Color(t)
+    if c.value is None:
+        return None
+    if c.value == 0xFF and not (hexa or t.replace(" ", "").lower() == "black"
+                                or t.lower().startswith(("rgb", "hsl"))):
+        return None
+    return [c.red / 255, c.green / 255, c.blue / 255, c.alpha / 255]
 
 
 def _matrix(m):

@@ -107,6 +107,64 @@ def uv_box(smap, ctrl_uv, margin=1.0):
             float(p[:, 1].min()) - mv, float(p[:, 1].max()) + mv)
 
 
+def _direct(smap):
+    """``grid(us, vs)``: the map on a tensor grid, point by point, shape (nu, nv, 2)."""
+
+    def grid(ua, va):
+        uu, vv = np.meshgrid(ua, va, indexing="ij")
+        return smap.map_uv(uu.ravel(), vv.ravel()).reshape(len(ua), len(va), 2)
+
+    return grid
+
+
+def _separable(smap):
+    """``grid(us, vs)`` from three evaluations per ``u``, or None where that does not hold.
+
+    Without shear a point's arc length depends on ``u`` alone, and the map is
+    ``P(s) + d · m_side(s) · r(s)`` with ``d = v · W(u) cos ψ(u)``: linear in ``v`` on each side
+    of the backbone. So ``X(u, v) = P + v⁺ (X(u, 1) − P) + v⁻ (X(u, −1) − P)`` with
+    ``P = X(u, 0)``, and the costly part of the map (locating arc lengths on curved pieces)
+    runs once per column instead of once per grid point. Checked against the map itself on a
+    few points before it is trusted.
+    """
+    if getattr(smap._shear, "constant", None) != 0.0:
+        return None
+
+    # columns already mapped (refinement revisits them every round): sorted u, and for
+    # each the backbone point and the offsets to v = +1 and v = -1
+    cache = {"u": np.zeros(0), "val": np.zeros((0, 3, 2))}
+
+    def columns(ua):
+        uq = np.unique(ua)
+        known = cache["u"]
+        at = np.clip(np.searchsorted(known, uq), 0, max(len(known) - 1, 0))
+        new = uq if len(known) == 0 else uq[known[at] != uq]
+        if len(new):
+            n = len(new)
+            x = smap.map_uv(np.tile(new, 3), np.repeat([0.0, 1.0, -1.0], n)).reshape(3, n, 2)
+            val = np.stack([x[0], x[1] - x[0], x[2] - x[0]], axis=1)
+            u_all = np.concatenate([known, new])
+            order = np.argsort(u_all, kind="stable")
+            cache["u"] = u_all[order]
+            cache["val"] = np.concatenate([cache["val"], val])[order]
+        return cache["val"][np.searchsorted(cache["u"], ua)]
+
+    def grid(ua, va):
+        col = columns(np.asarray(ua, float))
+        p, left, right = col[:, 0], col[:, 1], col[:, 2]
+        vp = np.maximum(va, 0.0)[None, :, None]
+        vn = np.maximum(-np.asarray(va, float), 0.0)[None, :, None]
+        return p[:, None] + vp * left[:, None] + vn * right[:, None]
+
+    rng = np.random.default_rng(0)
+    u = np.sort(rng.uniform(-0.05, 1.05, 7))
+    v = np.array([-0.9, -0.3, 0.0, 0.2, 0.7])
+    got = grid(u, v)
+    want = _direct(smap)(u, v)
+    scale = max(1.0, float(np.abs(want).max()))
+    return grid if np.abs(got - want).max() <= 1e-9 * scale else None
+
+
 def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 255,
                   max_vertices=1_000_000):
     """A triangle mesh over a ``(u, v)`` rectangle, mapped, within ``tolerance`` of the map.
@@ -149,9 +207,7 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 
     vs = np.unique(np.array([v0, v1] + ([0.0] if v0 < 0.0 < v1 else [])))
     tol = tolerance / 3.0
 
-    def grid(ua, va):
-        uu, vv = np.meshgrid(ua, va, indexing="ij")
-        return smap.map_uv(uu.ravel(), vv.ravel()).reshape(len(ua), len(va), 2)
+    grid = _separable(smap) or _direct(smap)
 
     def colours(ua, va):
         uu, vv = np.meshgrid(ua, va, indexing="ij")
@@ -161,26 +217,28 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 
     for _round in range(_MAX_ROUNDS):
         x = grid(us, vs)
         du, dv = np.diff(us), np.diff(vs)
-        col_bad = np.zeros(len(du), bool)
-        row_bad = np.zeros(len(dv), bool)
         c = colours(us, vs) if colour is not None else None
-        # along u on every row: the quarter points catch a kink the midpoint straddles
+        # badness of the cell edges, in tolerances (> 1 fails): geometry, then colour
+        # along u on every row (the quarter points catch a kink the midpoint straddles)
+        score_u = np.zeros((len(du), len(vs)))
         for frac in (0.25, 0.5, 0.75):
             ut = us[:-1] + frac * du
             lin = (1.0 - frac) * x[:-1] + frac * x[1:]
-            err = np.linalg.norm(grid(ut, vs) - lin, axis=2)
-            col_bad |= np.any(err > tol, axis=1)
+            score_u = np.maximum(score_u, np.linalg.norm(grid(ut, vs) - lin, axis=2) / tol)
             if c is not None and frac == 0.5:
                 cl = 0.5 * (c[:-1] + c[1:])
-                col_bad |= np.any(np.abs(colours(ut, vs) - cl) > colour_tolerance, axis=(1, 2))
+                score_u = np.maximum(score_u, np.abs(colours(ut, vs) - cl).max(axis=2)
+                                     / colour_tolerance)
         # along v on every column
         vm = vs[:-1] + 0.5 * dv
-        err = np.linalg.norm(grid(us, vm) - 0.5 * (x[:, :-1] + x[:, 1:]), axis=2)
-        row_bad |= np.any(err > tol, axis=0)
+        score_v = np.linalg.norm(grid(us, vm) - 0.5 * (x[:, :-1] + x[:, 1:]), axis=2) / tol
         if c is not None:
             cl = 0.5 * (c[:, :-1] + c[:, 1:])
-            row_bad |= np.any(np.abs(colours(us, vm) - cl) > colour_tolerance, axis=(0, 2))
-        # cell centres against the diagonal both triangles share: split the cell's longer side
+            score_v = np.maximum(score_v, np.abs(colours(us, vm) - cl).max(axis=2)
+                                 / colour_tolerance)
+        col_bad = np.any(score_u > 1.0, axis=1)
+        row_bad = np.any(score_v > 1.0, axis=0)
+        # cell centres against the diagonal both triangles share
         um = us[:-1] + 0.5 * du
         diag = 0.5 * (x[:-1, :-1] + x[1:, 1:])
         bad = np.linalg.norm(grid(um, vm) - diag, axis=2) > tol
@@ -189,7 +247,12 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 
             bad |= np.any(np.abs(colours(um, vm) - cd) > colour_tolerance, axis=2)
         len_u = np.linalg.norm(x[1:] - x[:-1], axis=2)  # (nu-1, nv)
         len_v = np.linalg.norm(x[:, 1:] - x[:, :-1], axis=2)  # (nu, nv-1)
-        along_u = 0.5 * (len_u[:, :-1] + len_u[:, 1:]) >= 0.5 * (len_v[:-1] + len_v[1:])
+        # a failing centre splits the direction whose edges are worse (a colour kink across
+        # the cell); where both are fine (the quad is twisted: ribs turning) the longer side
+        cell_u = np.maximum(score_u[:, :-1], score_u[:, 1:])
+        cell_v = np.maximum(score_v[:-1], score_v[1:])
+        longer_u = 0.5 * (len_u[:, :-1] + len_u[:, 1:]) >= 0.5 * (len_v[:-1] + len_v[1:])
+        along_u = np.where(np.maximum(cell_u, cell_v) > 1.0, cell_u >= cell_v, longer_u)
         col_bad |= np.any(bad & along_u, axis=1)
         row_bad |= np.any(bad & ~along_u, axis=0)
         # an interval already shorter on the page than half the tolerance is not split
