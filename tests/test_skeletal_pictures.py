@@ -16,7 +16,7 @@ from linework.skeletal.context import DrawingContext, page_to_pdf, page_to_png, 
 from linework.skeletal.gradient import Gradient
 from linework.skeletal.picture_items import GradientItem, ImageItem, transformed
 from linework.skeletal.picture_mesh import DeformedImage, DeformedShading, adaptive_grid
-from linework.skeletal.picture_render import level_of_detail, mip_pyramid
+from linework.skeletal.picture_render import level_of_detail, mip_pyramid, vertex_levels
 
 CURVE = "M20,150 C80,20 220,260 300,110"
 
@@ -114,8 +114,8 @@ def test_curved_path_keeps_image_colours_at_mapped_points(reverse):
     xy = smap.map_uv(uv[:, 0], uv[:, 1])
     expected = _bilinear(img[..., :3].astype(float), d.items[0].texel(pts))
     got = _bilinear(page, xy)
-    assert np.abs(got - expected).max() <= 8.0
-    assert np.sqrt(np.mean((got - expected) ** 2)) <= 2.0
+    assert np.abs(got - expected).max() <= 3.0  # measured 0.8-0.9 of 255
+    assert np.sqrt(np.mean((got - expected) ** 2)) <= 0.6  # measured 0.21
 
 
 def test_mipmapping_reduces_aliasing_when_the_stroke_is_much_smaller():
@@ -152,6 +152,14 @@ def test_level_of_detail_and_pyramid_are_analytic():
     assert level_of_detail(xy, 4 * xy, tri)[0] == pytest.approx(2.0, abs=1e-12)
     assert level_of_detail(xy, xy @ [[0.5, 0], [0, 3.0]], tri)[0] == pytest.approx(
         math.log2(3.0), abs=1e-12)  # the larger footprint counts
+    # per-vertex weights of the levels around each vertex's lambda sum to 255 (one)
+    rng = np.random.default_rng(9)
+    xy = rng.uniform(0, 50, (40, 2))
+    tri = np.array([rng.choice(40, 3, replace=False) for _ in range(60)])
+    levels, weights = vertex_levels(xy, xy * rng.uniform(0.5, 20, (40, 1)), tri, 5)
+    assert np.all(np.sum(weights, axis=0) == 255) and set(levels) <= set(range(5))
+    tri = np.array([[0, 1, 2]])
+    xy = np.array([[0.0, 0.0], [10.0, 0.0], [0.0, 10.0]])
     flat = np.zeros((1, 3, 2))  # a degenerate triangle: level 0
     assert level_of_detail(flat.reshape(3, 2), flat.reshape(3, 2), tri)[0] == 0.0
     px = np.zeros((5, 6, 4), np.uint8)
@@ -165,9 +173,13 @@ def test_level_of_detail_and_pyramid_are_analytic():
     assert mip_pyramid(half)[0][0, 0, 0] == round(200 * 128 / 255)  # premultiplied
 
 
-def test_mesh_stays_within_tolerance_of_the_map_inside_cells():
+@pytest.mark.parametrize("path,kw", [
+    (CURVE, {}), ("M20,100 L120,40 L220,120 L300,60", {"joint": "round"}),
+    (CURVE, {"shear": 0.3}),  # with shear every grid point is mapped (not separable)
+], ids=["curve", "polyline", "shear"])
+def test_mesh_stays_within_tolerance_of_the_map_inside_cells(path, kw):
     d = StrokeDefinition.from_image(_smooth_image())
-    smap = SkeletalMap(parse_path(CURVE), width=60.0, extent=d.extent())
+    smap = SkeletalMap(parse_path(path), width=60.0, extent=d.extent(), **kw)
     tol = 0.1
     uv, xy, tri = adaptive_grid(smap, (0.0, 1.0, -0.5, 0.5), tol)
     # random barycentric points of every triangle: the mesh's point against the exact map's
@@ -176,8 +188,8 @@ def test_mesh_stays_within_tolerance_of_the_map_inside_cells():
     mesh_xy = np.einsum("tk,tkd->td", w, xy[tri])
     mesh_uv = np.einsum("tk,tkd->td", w, uv[tri])
     exact = smap.map_uv(mesh_uv[:, 0], mesh_uv[:, 1])
-    assert np.linalg.norm(mesh_xy - exact, axis=1).max() <= tol
-    # without shear the ribs are straight: few rows, many columns
+    assert np.linalg.norm(mesh_xy - exact, axis=1).max() <= tol  # measured 0.02-0.04
+    # the ribs turn along u: more columns than rows
     assert len(np.unique(uv[:, 0])) > len(np.unique(uv[:, 1]))
 
 
@@ -308,8 +320,8 @@ def test_gradation_lines_bend_with_the_flesh(path):
     xy = smap.map_uv(uv[:, 0], uv[:, 1])
     got = _bilinear(page, 2.0 * xy)
     err = np.abs(got - expected)
-    assert err.max() <= 10.0  # sampled between pixels where the stripes turn sharply
-    assert np.median(err) <= 2.0
+    assert err.max() <= 6.0  # measured 3.5 of 255, where the reflected stripes turn
+    assert np.median(err) <= 0.5  # measured 0.11
 
 
 def test_colour_override_paints_a_gradient_flat_and_leaves_images_alone():

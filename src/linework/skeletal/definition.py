@@ -14,7 +14,9 @@ scale); an explicit ``box`` matrix (3×3, perspective allowed) may be given inst
 inverse is applied to every vertex and control point before the parametric coordinates are
 recorded, as the paper does. The picture's own strokes are outlined into filled paths (their
 width then deforms with the flesh) unless the shape is marked cosmetic
-(``vector-effect="non-scaling-stroke"`` or ``data-cosmetic="true"``).
+(``vector-effect="non-scaling-stroke"`` or ``data-cosmetic="true"``). Raster images
+(``<image>``, :meth:`StrokeDefinition.from_image`) and gradient fills (``url(#id)``) become the
+item kinds of ``picture_items.py``.
 """
 
 from __future__ import annotations

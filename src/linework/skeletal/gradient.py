@@ -261,8 +261,6 @@ def _number(text, where, what, percent_scale=None):
 
 
 def _stops(chain, where):
-    import svgelements as se
-
     for el in chain:
         stops = [s for s in el if s.tag in (_SVG + "stop", "stop")]
         if not stops:

@@ -134,7 +134,7 @@ class GradientItem(PictureItem):
             self.fill = self.gradient.mean_hex()
 
     def deform_picture(self, smap, base, scale, tolerance, fill_override=None,
-                       colour_tolerance=1.5 / 255):
+                       colour_tolerance=2.0 / 255):
         """The shape along ``smap`` with its colour field as a mesh of vertex colours.
 
         A colour override (``fill_override``) paints the shape flat in that colour instead.

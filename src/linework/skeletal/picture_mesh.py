@@ -165,8 +165,8 @@ def _separable(smap):
     return grid if np.abs(got - want).max() <= 1e-9 * scale else None
 
 
-def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 255,
-                  max_vertices=1_000_000):
+def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 255,
+                  colour_floor=0.5, max_vertices=1_000_000):
     """A triangle mesh over a ``(u, v)`` rectangle, mapped, within ``tolerance`` of the map.
 
     Parameters
@@ -180,6 +180,8 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 
         vertex colours stays within ``colour_tolerance`` of the field.
     colour_tolerance : float
         Per channel, in [0, 1] units.
+    colour_floor : float
+        Cell edges shorter than this on the page (page units) are not split for colour.
     max_vertices : int
         Refinement stops before the grid would exceed this (a safeguard for extreme input).
 
@@ -193,9 +195,10 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 
 
     Notes
     -----
-    An interval is not split further once its image is shorter than half the tolerance: a
-    discontinuous colour field (hard stops, a repeating gradient) then ends in a ramp that
-    narrow instead of an endless refinement.
+    An interval is not split for the geometry once its image is shorter than half the
+    tolerance, nor for the colours once it is shorter than ``colour_floor``: a discontinuous
+    colour field (hard stops, a repeating gradient) then ends in a ramp about that narrow, and a
+    kink of the field (a stop) is smoothed over no more than that.
     """
     u0, u1, v0, v1 = (float(b) for b in box)
     _, reach = _reach(smap)
@@ -217,36 +220,35 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=1.5 / 
     for _round in range(_MAX_ROUNDS):
         x = grid(us, vs)
         du, dv = np.diff(us), np.diff(vs)
-        c = colours(us, vs) if colour is not None else None
-        # badness of the cell edges, in tolerances (> 1 fails): geometry, then colour
-        # along u on every row (the quarter points catch a kink the midpoint straddles)
-        score_u = np.zeros((len(du), len(vs)))
-        for frac in (0.25, 0.5, 0.75):
-            ut = us[:-1] + frac * du
-            lin = (1.0 - frac) * x[:-1] + frac * x[1:]
-            score_u = np.maximum(score_u, np.linalg.norm(grid(ut, vs) - lin, axis=2) / tol)
-            if c is not None and frac == 0.5:
-                cl = 0.5 * (c[:-1] + c[1:])
-                score_u = np.maximum(score_u, np.abs(colours(ut, vs) - cl).max(axis=2)
-                                     / colour_tolerance)
-        # along v on every column
-        vm = vs[:-1] + 0.5 * dv
-        score_v = np.linalg.norm(grid(us, vm) - 0.5 * (x[:, :-1] + x[:, 1:]), axis=2) / tol
-        if c is not None:
-            cl = 0.5 * (c[:, :-1] + c[:, 1:])
-            score_v = np.maximum(score_v, np.abs(colours(us, vm) - cl).max(axis=2)
-                                 / colour_tolerance)
-        col_bad = np.any(score_u > 1.0, axis=1)
-        row_bad = np.any(score_v > 1.0, axis=0)
-        # cell centres against the diagonal both triangles share
-        um = us[:-1] + 0.5 * du
-        diag = 0.5 * (x[:-1, :-1] + x[1:, 1:])
-        bad = np.linalg.norm(grid(um, vm) - diag, axis=2) > tol
-        if c is not None:
-            cd = 0.5 * (c[:-1, :-1] + c[1:, 1:])
-            bad |= np.any(np.abs(colours(um, vm) - cd) > colour_tolerance, axis=2)
+        um, vm = us[:-1] + 0.5 * du, vs[:-1] + 0.5 * dv
         len_u = np.linalg.norm(x[1:] - x[:-1], axis=2)  # (nu-1, nv)
         len_v = np.linalg.norm(x[:, 1:] - x[:, :-1], axis=2)  # (nu, nv-1)
+        # badness of the cell edges, in tolerances (> 1 fails); along u on every row, where
+        # the quarter points catch a kink the midpoint straddles
+        score_u = np.zeros((len(du), len(vs)))
+        for frac in (0.25, 0.5, 0.75):
+            lin = (1.0 - frac) * x[:-1] + frac * x[1:]
+            score_u = np.maximum(score_u, np.linalg.norm(grid(us[:-1] + frac * du, vs) - lin,
+                                                         axis=2) / tol)
+        score_v = np.linalg.norm(grid(us, vm) - 0.5 * (x[:, :-1] + x[:, 1:]), axis=2) / tol
+        # cell centres against the diagonal both triangles share
+        bad = np.linalg.norm(grid(um, vm) - 0.5 * (x[:-1, :-1] + x[1:, 1:]), axis=2) > tol
+        if colour is not None:
+            # colour errors count only on edges longer than the colour floor: a stop's kink
+            # or a jump then ends in a ramp that narrow instead of an endless refinement
+            c = colours(us, vs)
+            cu = np.abs(colours(um, vs) - 0.5 * (c[:-1] + c[1:])).max(axis=2)
+            cv = np.abs(colours(us, vm) - 0.5 * (c[:, :-1] + c[:, 1:])).max(axis=2)
+            score_u = np.maximum(score_u, np.where(len_u > colour_floor, cu, 0.0)
+                                 / colour_tolerance)
+            score_v = np.maximum(score_v, np.where(len_v > colour_floor, cv, 0.0)
+                                 / colour_tolerance)
+            cc = np.abs(colours(um, vm) - 0.5 * (c[:-1, :-1] + c[1:, 1:])).max(axis=2)
+            big = (np.maximum(len_u[:, :-1], len_u[:, 1:]) > colour_floor) | (
+                np.maximum(len_v[:-1], len_v[1:]) > colour_floor)
+            bad |= big & (cc > colour_tolerance)
+        col_bad = np.any(score_u > 1.0, axis=1)
+        row_bad = np.any(score_v > 1.0, axis=0)
         # a failing centre splits the direction whose edges are worse (a colour kink across
         # the cell); where both are fine (the quad is twisted: ribs turning) the longer side
         cell_u = np.maximum(score_u[:, :-1], score_u[:, 1:])

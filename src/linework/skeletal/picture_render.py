@@ -10,11 +10,12 @@ reaches a little past the outline for that clip to have something under its edge
   on a 14× shrink; ``drawImageRect`` does choose one), so the mipmapping is done here: a
   pyramid of 2×2 box-filtered levels (premultiplied), and per triangle the level of detail
   ``λ = log2 ρ`` with ``ρ`` the larger of the texel footprints of a device pixel step in x and
-  in y (the triangle's affine texel-from-device map). Each triangle is drawn from levels
-  ``⌊λ⌋`` and ``⌊λ⌋ + 1`` with weights ``1 − f`` and ``f`` (``f = λ − ⌊λ⌋``: trilinear) added
-  in a layer (``BlendMode.kPlus``; the weights ride on vertex colours, modulating the shader),
-  and the layer is composited with the item's opacity. Sampling ``"linear"`` and
-  ``"nearest"`` use the full-size image alone.
+  in y (the triangle's affine texel-from-device map), averaged at each vertex. Each vertex
+  gives levels ``⌊λ⌋`` and ``⌊λ⌋ + 1`` the weights ``1 − f`` and ``f`` (``f = λ − ⌊λ⌋``); the
+  mesh is drawn once per level, the weights riding on vertex colours that modulate the level's
+  shader, added up in a layer (``BlendMode.kPlus``) that is composited with the item's
+  opacity. The weights sum to one at every vertex, hence at every pixel: trilinear filtering.
+  Sampling ``"linear"`` and ``"nearest"`` use the full-size image alone.
 * A gradient has per-vertex colours, interpolated across each triangle.
 
 **SVG and PDF.** Neither can take skia's vertices (skia's PDF back end draws nothing for
@@ -146,6 +147,53 @@ def _bounds(xy):
                               float(hi[1]) + 1)
 
 
+def _chunks(triangles):
+    """The mesh in pieces skia can index (its indices are 16 bits).
+
+    Yields
+    ------
+    (ndarray of shape (K,), ndarray of shape (T_c, 3))
+        The piece's vertex ids (K <= 65535) and its triangles in them.
+    """
+    step = 65535 // 3  # even if no two triangles of a piece shared a vertex
+    for start in range(0, len(triangles), step):
+        ids, local = np.unique(triangles[start:start + step].ravel(), return_inverse=True)
+        yield ids, local.reshape(-1, 3)
+
+
+def _vertices(positions, triangles, tex=None, colors=None):
+    """skia.Vertices for the mesh, one per piece of :func:`_chunks`."""
+    import skia
+
+    for ids, local in _chunks(triangles):
+        yield skia.Vertices.MakeCopy(
+            skia.Vertices.kTriangles_VertexMode, _points(positions[ids]),
+            None if tex is None else _points(tex[ids]),
+            None if colors is None else colors[ids].tolist(), local.ravel().tolist())
+
+
+def vertex_levels(device_xy, tex, triangles, n_levels):
+    """Per-vertex mipmap weights: ``(levels, weights)`` where ``weights[k]`` (8 bits) is level
+    ``levels[k]``'s share at every vertex, the shares of a vertex summing to 255.
+
+    The level of detail of a vertex is the mean of its triangles' (:func:`level_of_detail`);
+    its weights are the tent functions ``1 − |λ − k|`` of the two levels around it. Weights
+    interpolated linearly across a triangle still sum to one at every pixel: trilinear
+    filtering that varies smoothly over the mesh.
+    """
+    n = len(device_xy)
+    lam_t = np.clip(level_of_detail(device_xy, tex, triangles), 0.0, n_levels - 1.0)
+    count = np.bincount(triangles.ravel(), minlength=n)
+    total = np.bincount(triangles.ravel(), weights=np.repeat(lam_t, 3), minlength=n)
+    lam = np.divide(total, count, out=np.zeros(n), where=count > 0)
+    lo = np.floor(lam).astype(int)
+    q = np.rint(255.0 * (lam - lo)).astype(np.int64)
+    levels = np.unique(np.concatenate([lo, np.minimum(lo + 1, n_levels - 1)]))
+    weights = [np.where(lo == k, 255 - q, 0) + np.where((lo + 1 == k) & (k < n_levels), q, 0)
+               for k in levels]
+    return levels, weights
+
+
 def _draw_image_mesh(canvas, item, sampling):
     import skia
 
@@ -156,37 +204,31 @@ def _draw_image_mesh(canvas, item, sampling):
         return
     mode = sampling or img.sampling
     if mode == "mipmap":
-        lam = np.clip(level_of_detail(_device(canvas, mesh.positions), mesh.tex, tri), 0.0,
-                      len(levels) - 1.0)
-        lo = np.floor(lam).astype(int)
-        hi_w = np.rint(255.0 * (lam - lo)).astype(int)  # weights in 8 bits, summing to 255
-        passes = [(lo, 255 - hi_w), (lo + 1, hi_w)]
+        passes = zip(*vertex_levels(_device(canvas, mesh.positions), mesh.tex, tri,
+                                    len(levels)), strict=True)
         filt = skia.FilterMode.kLinear
     else:
-        passes = [(np.zeros(len(tri), int), np.full(len(tri), 255))]
+        passes = [(0, np.full(len(mesh.positions), 255, np.int64))]
         filt = skia.FilterMode.kNearest if mode == "nearest" else skia.FilterMode.kLinear
     options = skia.SamplingOptions(filt, skia.MipmapMode.kNone)
-    paint_layer = skia.Paint(Alphaf=float(item.opacity))
-    canvas.saveLayer(_bounds(mesh.positions), paint_layer)
-    for level, weight in passes:
-        for k in np.unique(level[weight > 0]):
-            sel = np.flatnonzero((level == k) & (weight > 0))
-            corners = tri[sel].ravel()
-            # white at the weight's alpha: premultiplied it scales the texel by the weight
-            colors = ((np.repeat(weight[sel], 3) << 24) | 0xFFFFFF).tolist()
-            verts = skia.Vertices.MakeCopy(
-                skia.Vertices.kTriangles_VertexMode, _points(mesh.positions[corners]),
-                _points(mesh.tex[corners] / 2.0 ** int(k)), colors)
-            shader = levels[int(k)].makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp,
-                                               options)
-            paint = skia.Paint(Shader=shader, BlendMode=skia.BlendMode.kPlus)
+    canvas.saveLayer(_bounds(mesh.positions), skia.Paint(Alphaf=float(item.opacity)))
+    for k, weight in passes:
+        k = int(k)
+        used = np.any(weight[tri] > 0, axis=1)
+        if not np.any(used):
+            continue
+        # white at the weight's alpha: premultiplied it scales the texel by the weight
+        colors = (weight << 24) | 0xFFFFFF
+        shader = levels[k].makeShader(skia.TileMode.kClamp, skia.TileMode.kClamp, options)
+        paint = skia.Paint(Shader=shader, BlendMode=skia.BlendMode.kPlus)
+        for verts in _vertices(mesh.positions, tri[used], mesh.tex / 2.0**k, colors):
             canvas.drawVertices(verts, paint, skia.BlendMode.kModulate)
     canvas.restore()
 
 
 def _argb(rgba):
     c = np.clip(np.rint(np.asarray(rgba) * 255.0), 0, 255).astype(np.int64)
-    return ((c[:, 3] << 24) | (c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2]).tolist()
+    return (c[:, 3] << 24) | (c[:, 0] << 16) | (c[:, 1] << 8) | c[:, 2]
 
 
 def _draw_colour_mesh(canvas, item):
@@ -195,14 +237,12 @@ def _draw_colour_mesh(canvas, item):
     mesh = item.mesh
     if len(mesh.triangles) == 0:
         return
-    verts = skia.Vertices.MakeCopy(skia.Vertices.kTriangles_VertexMode,
-                                   _points(mesh.positions), None, _argb(mesh.colors),
-                                   mesh.triangles.ravel().tolist())
     layer = item.opacity < 1
     if layer:
         canvas.saveLayer(_bounds(mesh.positions), skia.Paint(Alphaf=float(item.opacity)))
-    # kDst: the vertex colours alone (the paint's colour would be the other operand)
-    canvas.drawVertices(verts, skia.Paint(), skia.BlendMode.kDst)
+    for verts in _vertices(mesh.positions, mesh.triangles, colors=_argb(mesh.colors)):
+        # kDst: the vertex colours alone (the paint's colour would be the other operand)
+        canvas.drawVertices(verts, skia.Paint(), skia.BlendMode.kDst)
     if layer:
         canvas.restore()
 
@@ -329,4 +369,4 @@ def svg_elements(item, ident, path_d):
 
 
 __all__ = ["draw_mesh_item", "draw_tile", "is_mesh_item", "level_of_detail", "mip_pyramid",
-           "raster_tile", "svg_elements", "tile_density"]
+           "raster_tile", "svg_elements", "tile_density", "vertex_levels"]
