@@ -434,6 +434,14 @@ def test_drawing_context_strokes_images_and_varying_twist():
     ctx.stroke()
     (item,) = ctx.showpage()
     assert isinstance(item, DeformedImage)
+    page_to_png([item], 320, 260)  # the image's skia pyramid is now cached on its item
+    ctx.gsave()  # refers to the definition, copies nothing of it
+    ctx.grestore()
+    import copy
+    import pickle
+
+    again = pickle.loads(pickle.dumps(copy.deepcopy(item.image)))
+    assert np.array_equal(again.pixels, item.image.pixels)
     with pytest.raises(DocumentError, match="twist knots"):
         ctx.settwist([1, 2, 3])
 

@@ -157,7 +157,10 @@ class DrawingContext:
 
     def gsave(self):
         """Push a copy of the graphics state (the current path included)."""
-        self._stack.append(copy.deepcopy(self._g))
+        # the definition is referred to, not copied (as PostScript's current font is): it may
+        # hold large images
+        g = self._g
+        self._stack.append(copy.deepcopy(g, {id(g.definition): g.definition}))
 
     def grestore(self):
         """Pop the graphics state saved by the matching :meth:`gsave`."""

@@ -96,6 +96,12 @@ class ImageItem(PictureItem):
             self.subpaths = [polygon_subpath(_apply_h(self.placement, [(0, 0), (w, 0), (w, h),
                                                                        (0, h)]))]
 
+    def __getstate__(self):
+        # the renderer's skia images cannot be copied or pickled; they are rebuilt on demand
+        state = dict(self.__dict__)
+        state.pop("_skia_levels", None)
+        return state
+
     def texel(self, xy):
         """Texel coordinates of definition points, shape (M, 2) -> (M, 2)."""
         return _apply_h(np.linalg.inv(self.placement), xy)
