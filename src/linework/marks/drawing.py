@@ -3,9 +3,10 @@
 Layers of strokes; each stroke is a backbone of N points with per-vertex thickness (right,
 left), colour, alpha and visibility, a medium, an optional texture and an optional mark. A
 layer may also hold filled shapes (:class:`DrawingShape`: what skeletal-stroke documents and
-the PostScript-like context draw), painted before its strokes, and text labels
-(:class:`DrawingLabel`), painted after them. Coordinates are Freestyle's: pixels, origin bottom
-left, y up.
+the PostScript-like context draw) and deformed pictures (:class:`DrawingPicture`: raster images
+and gradient fills of skeletal strokes, triangle meshes clipped by an outline), painted in
+their order before its strokes, and text labels (:class:`DrawingLabel`), painted after them.
+Coordinates are Freestyle's: pixels, origin bottom left, y up.
 """
 
 from __future__ import annotations
@@ -149,6 +150,119 @@ class DrawingShape:
 
 
 @dataclass
+class DrawingPicture:
+    """A raster image or a colour gradient deformed along a stroke: a triangle mesh whose
+    inside is interpolated (texel coordinates into ``image``, or vertex colours), clipped by a
+    vector outline. Drawn by ``linework.marks.picture_meshes``.
+
+    Attributes
+    ----------
+    outline : list of ndarray of shape (K, 2)
+        Closed polygons, Freestyle coordinates (pixels, y up); together one shape (holes by
+        ``fill_rule``). The mesh is drawn inside it only.
+    positions : ndarray of shape (N, 2)
+        The mesh's vertices, Freestyle coordinates.
+    triangles : ndarray of shape (T, 3), int
+        Indices into ``positions``.
+    tex : ndarray of shape (N, 2) or None
+        An image's texel coordinates at each vertex (x right, y down over ``[0, W] × [0, H]``
+        of the full-size image).
+    colors : ndarray of shape (N, 4) or None
+        A gradient's straight RGBA at each vertex, in [0, 1] (when there is no image).
+    image : ndarray of shape (H, W, 4), uint8, or None
+        Straight RGBA pixels; shared by the pictures of one definition (not copied).
+    sampling : str
+        ``"mipmap"`` (trilinear), ``"linear"`` or ``"nearest"``: how the image is filtered.
+    alpha : float
+        Opacity of the whole picture, in [0, 1].
+    fill_rule : str
+        ``"nonzero"`` or ``"evenodd"``, of the outline.
+    medium : str
+        ``"opaque"``, ``"humid"`` or ``"dry"``, as for strokes.
+    """
+
+    outline: list
+    positions: np.ndarray
+    triangles: np.ndarray
+    tex: np.ndarray | None = None
+    colors: np.ndarray | None = None
+    image: np.ndarray | None = None
+    sampling: str = "mipmap"
+    alpha: float = 1.0
+    fill_rule: str = "nonzero"
+    medium: str = "opaque"
+
+    def to_dict(self, digits=4):
+        """A JSON-ready dict (``"kind": "picture"``); the image is inline, base64 PNG."""
+        import base64
+
+        from linework.marks.picture_meshes import encode_rgba_png
+
+        out = {
+            "kind": "picture",
+            "outline": [np.round(np.asarray(p, float), digits).tolist() for p in self.outline],
+            "positions": np.round(np.asarray(self.positions, float), digits).tolist(),
+            "triangles": np.asarray(self.triangles, np.int64).tolist(),
+            "alpha": round(float(self.alpha), digits),
+            "fill_rule": self.fill_rule,
+            "medium": self.medium,
+        }
+        if self.image is not None:
+            out["tex"] = np.round(np.asarray(self.tex, float), digits).tolist()
+            out["image"] = base64.b64encode(encode_rgba_png(self.image)).decode("ascii")
+            out["sampling"] = self.sampling
+        else:
+            out["colors"] = np.round(np.asarray(self.colors, float), digits).tolist()
+        return out
+
+    @classmethod
+    def from_dict(cls, d, where="picture"):
+        """The inverse of :meth:`to_dict`.
+
+        Raises
+        ------
+        RenderError
+            An image that is not base64 PNG.
+        """
+        import base64
+        import binascii
+
+        from linework.errors import RenderError
+        from linework.marks.picture_meshes import decode_rgba_png
+
+        image = tex = colors = None
+        if d.get("image") is not None:
+            try:
+                raw = base64.b64decode(d["image"], validate=True)
+            except (binascii.Error, ValueError, TypeError):
+                raise RenderError(f"{where}: 'image' is not base64") from None
+            image = decode_rgba_png(raw, where)
+            tex = np.asarray(d["tex"], float).reshape(-1, 2)
+        else:
+            colors = np.asarray(d["colors"], float).reshape(-1, 4)
+        return cls(
+            outline=[np.asarray(p, float).reshape(-1, 2) for p in d["outline"]],
+            positions=np.asarray(d["positions"], float).reshape(-1, 2),
+            triangles=np.asarray(d["triangles"], np.int64).reshape(-1, 3),
+            tex=tex,
+            colors=colors,
+            image=image,
+            sampling=d.get("sampling", "mipmap"),
+            alpha=float(d.get("alpha", 1.0)),
+            fill_rule=d.get("fill_rule", "nonzero"),
+            medium=d.get("medium", "opaque"),
+        )
+
+
+def shape_from_dict(d, where="shape"):
+    """A layer's shape from its dict: a :class:`DrawingPicture` for ``"kind": "picture"``,
+    else a :class:`DrawingShape`."""
+    if d.get("kind") == "picture":
+        return DrawingPicture.from_dict(d, where)
+    return DrawingShape.from_dict(d)
+
+
+@dataclass
 class DrawingLabel:
     """A line of text (sans-serif), its baseline starting at ``(x, y)`` (Freestyle, y up)."""
 
@@ -172,7 +286,10 @@ class DrawingLabel:
 
 @dataclass
 class DrawingLayer:
-    """A named layer (an Inkscape layer in SVG): its shapes, then its strokes, then labels."""
+    """A named layer (an Inkscape layer in SVG): its shapes, then its strokes, then labels.
+
+    ``shapes`` holds :class:`DrawingShape` and :class:`DrawingPicture` elements, painted in
+    their order."""
 
     name: str
     strokes: list = field(default_factory=list)
@@ -193,7 +310,8 @@ class DrawingLayer:
         return cls(
             d.get("name", "layer"),
             [DrawingStroke.from_dict(s) for s in d.get("strokes", [])],
-            [DrawingShape.from_dict(s) for s in d.get("shapes", [])],
+            [shape_from_dict(s, f"layer {d.get('name', 'layer')!r}, shape {i}")
+             for i, s in enumerate(d.get("shapes", []))],
             [DrawingLabel.from_dict(t) for t in d.get("labels", [])],
         )
 

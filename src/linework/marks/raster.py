@@ -372,10 +372,12 @@ def check_shape(shape, where="shape"):
 
     Parameters
     ----------
-    shape : DrawingShape
+    shape : DrawingShape or DrawingPicture
     where : str
         Names the shape in the message.
     """
+    if hasattr(shape, "triangles"):
+        return check_picture(shape, where)
     if shape.medium not in MEDIA:
         raise RenderError(f"{where}: unknown medium {shape.medium!r} (expected {', '.join(MEDIA)})")
     if shape.fill_rule not in FILL_RULES:
@@ -399,9 +401,52 @@ def check_shape(shape, where="shape"):
                           f"{len(shape.polygons)} polylines")  # fmt: skip
 
 
+def check_picture(picture, where="picture"):
+    """Raise :class:`RenderError` for a :class:`~linework.marks.drawing.DrawingPicture` the
+    back ends cannot draw (unknown medium, fill rule or sampling; malformed arrays; triangles
+    naming no vertex; neither an image with texel coordinates nor vertex colours)."""
+    from linework.marks.picture_meshes import SAMPLINGS
+
+    if picture.medium not in MEDIA:
+        raise RenderError(f"{where}: unknown medium {picture.medium!r} "
+                          f"(expected {', '.join(MEDIA)})")  # fmt: skip
+    if picture.fill_rule not in FILL_RULES:
+        raise RenderError(f"{where}: unknown fill rule {picture.fill_rule!r} "
+                          f"(expected {', '.join(FILL_RULES)})")  # fmt: skip
+    if picture.sampling not in SAMPLINGS:
+        raise RenderError(f"{where}: unknown sampling {picture.sampling!r} "
+                          f"(expected {', '.join(SAMPLINGS)})")  # fmt: skip
+    a = float(picture.alpha)
+    if not (np.isfinite(a) and 0 <= a):
+        raise RenderError(f"{where}: alpha must be a finite number >= 0, got {a!r}")
+    pos = np.asarray(picture.positions, float)
+    if pos.ndim != 2 or pos.shape[1:] != (2,) or not np.all(np.isfinite(pos)):
+        raise RenderError(f"{where}: positions must be finite, of shape (N, 2)")
+    tri = np.asarray(picture.triangles)
+    if (tri.ndim != 2 or tri.shape[1:] != (3,) or not np.issubdtype(tri.dtype, np.integer)
+            or (tri.size and (tri.min() < 0 or tri.max() >= len(pos)))):
+        raise RenderError(f"{where}: triangles must be (T, 3) indices into the "
+                          f"{len(pos)} positions")  # fmt: skip
+    if picture.image is not None:
+        img = np.asarray(picture.image)
+        if img.ndim != 3 or img.shape[2] != 4 or img.dtype != np.uint8 or 0 in img.shape:
+            raise RenderError(f"{where}: image must be (H, W, 4) uint8 RGBA pixels")
+        per_vertex, name, cols = picture.tex, "tex", 2
+    else:
+        per_vertex, name, cols = picture.colors, "colors", 4
+    v = None if per_vertex is None else np.asarray(per_vertex, float)
+    if v is None or v.shape != (len(pos), cols) or not np.all(np.isfinite(v)):
+        raise RenderError(f"{where}: {name} must be finite, of shape ({len(pos)}, {cols})")
+    for i, poly in enumerate(picture.outline):
+        xy = np.asarray(poly, float)
+        if xy.ndim != 2 or xy.shape[1:] != (2,) or not np.all(np.isfinite(xy)):
+            raise RenderError(f"{where}: outline polygon {i} must be finite, of shape (K, 2)")
+
+
 def _draw_layers(canvas, drawing, scale, inverted, tolerance):
     """A drawing whose layers hold shapes or labels: layer by layer, its shapes (each one mark
-    with its medium), its strokes (:func:`draw_drawing` of that layer alone), its labels."""
+    with its medium; pictures as meshes, ``picture_meshes.py``), its strokes
+    (:func:`draw_drawing` of that layer alone), its labels."""
     from linework.marks.drawing import Drawing, DrawingLayer
 
     for layer in drawing.layers:  # fail before drawing anything
@@ -410,7 +455,13 @@ def _draw_layers(canvas, drawing, scale, inverted, tolerance):
     height = drawing.height * scale
     for layer in drawing.layers:
         for shape in getattr(layer, "shapes", ()):
-            draw_fills(canvas, [shape], _blend(shape.medium, inverted), scale, height, inverted)
+            blend = _blend(shape.medium, inverted)
+            if hasattr(shape, "triangles"):  # a DrawingPicture (picture_meshes.py)
+                from linework.marks.picture_meshes import draw_picture
+
+                draw_picture(canvas, shape, blend, scale, height, inverted)
+            else:
+                draw_fills(canvas, [shape], blend, scale, height, inverted)
         if layer.strokes:
             alone = DrawingLayer(layer.name, layer.strokes)
             draw_drawing(canvas, Drawing(drawing.width, drawing.height, [alone]), scale, inverted,

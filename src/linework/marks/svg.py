@@ -49,10 +49,14 @@ def _hex(rgb):
 
 def _header(drawing):
     w, h = drawing.width, drawing.height
+    # pictures' tiles are <image xlink:href>, which SVG 1.1 viewers need
+    pictures = any(hasattr(shape, "triangles") for layer in drawing.layers
+                   for shape in getattr(layer, "shapes", ()))  # fmt: skip
+    xlink = 'xmlns:xlink="http://www.w3.org/1999/xlink" ' if pictures else ""
     return [
         '<?xml version="1.0" encoding="UTF-8"?>',
         '<svg xmlns="http://www.w3.org/2000/svg" '
-        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
+        f'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" {xlink}'
         f'width="{w}" height="{h}" viewBox="0 0 {w} {h}">',
         f'<rect width="{w}" height="{h}" fill="#ffffff"/>',
     ]
@@ -193,7 +197,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
     n_masks = 0
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
-        out.extend(_esc(line) for line in _shapes_svg(layer, h))
+        out.extend(_esc(line) for line in _shapes_svg(layer, h, li))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
                 out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
@@ -287,10 +291,22 @@ def _fills_svg(fills, height, medium):
     return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
 
 
-def _shapes_svg(layer, height):
-    """SVG lines of a layer's shapes, each one mark with its own medium."""
-    return [line for shape in getattr(layer, "shapes", ())
-            for line in _fills_svg([shape], height, shape.medium)]  # fmt: skip
+def _shapes_svg(layer, height, index=0):
+    """SVG lines of a layer's shapes, each one mark with its own medium.
+
+    A :class:`~linework.marks.drawing.DrawingPicture` is a raster tile clipped by its vector
+    outline (``picture_meshes.picture_svg``), its clip path named by the layer's ``index``.
+    """
+    from linework.marks.picture_meshes import picture_svg
+
+    out = []
+    for i, shape in enumerate(getattr(layer, "shapes", ())):
+        if hasattr(shape, "triangles"):
+            out.extend(picture_svg(shape, f"picture{index + 1}-{i + 1}", height,
+                                   _blend_attr(shape.medium)))
+        else:
+            out.extend(_fills_svg([shape], height, shape.medium))
+    return out
 
 
 def _labels_svg(layer, height):
@@ -493,7 +509,7 @@ def _centerline_svg(drawing):
     pos_before = pos_after = np.zeros(2)
     for li, layer in enumerate(drawing.layers):
         out.append(_layer_open(li, layer))
-        out.extend(_shapes_svg(layer, h))  # shapes stay filled: they have no centre line
+        out.extend(_shapes_svg(layer, h, li))  # shapes stay filled: they have no centre line
         pens = {}
         for si, s in enumerate(layer.strokes):
             check_stroke(s, f"layer {layer.name!r}, stroke {si}")

@@ -77,7 +77,9 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
     Returns
     -------
     list of DeformedItem
-        The picture items, then the sub-strokes' items, in painting order.
+        The picture items, then the sub-strokes' items, in painting order; an image or a
+        gradient fill gives a :class:`~linework.skeletal.picture_mesh.DeformedImage` or
+        :class:`~linework.skeletal.picture_mesh.DeformedShading` (its outline and a mesh).
 
     Notes
     -----
@@ -103,10 +105,10 @@ def apply_stroke(definition, path, width=None, shear=0.0, twist=0.0, reverse=Fal
     scale = np.array([definition.length, definition.thickness])
     subpaths = [[(sp.ctrl / scale, sp.is_line, sp.closed) for sp in item.subpaths]
                 for item in definition.items]
-    return deform_items(smap, definition.items, subpaths, tolerance, fill, stroke)
+    return deform_items(smap, definition.items, subpaths, tolerance, fill, stroke, scale)
 
 
-def deform_items(smap, items, subpaths, tolerance, fill=None, stroke=None):
+def deform_items(smap, items, subpaths, tolerance, fill=None, stroke=None, picture_scale=None):
     """Deform picture items given in parametric coordinates.
 
     Parameters
@@ -119,6 +121,10 @@ def deform_items(smap, items, subpaths, tolerance, fill=None, stroke=None):
     tolerance : float
     fill, stroke : str, optional
         Colour overrides.
+    picture_scale : ndarray of shape (2,), optional
+        The definition's (length, thickness): definition coordinates per ``(u, v)``, where
+        images and gradient fills are placed. Without it they are drawn as their flat
+        stand-ins (a gradient's mean colour; an image not at all).
 
     Returns
     -------
@@ -150,13 +156,19 @@ def deform_items(smap, items, subpaths, tolerance, fill=None, stroke=None):
             polys.append(pl)
             closed.append(is_closed)
             k += 1
-        out.append(DeformedItem(polys, closed,
-                                fill=fill if (fill is not None and item.fill) else item.fill,
-                                stroke=stroke if (stroke is not None and item.stroke)
-                                else item.stroke,
-                                fill_rule=item.fill_rule,
-                                stroke_width=item.stroke_width if item.cosmetic else 0.0,
-                                opacity=item.opacity))
+        done = DeformedItem(polys, closed,
+                            fill=fill if (fill is not None and item.fill) else item.fill,
+                            stroke=stroke if (stroke is not None and item.stroke)
+                            else item.stroke,
+                            fill_rule=item.fill_rule,
+                            stroke_width=item.stroke_width if item.cosmetic else 0.0,
+                            opacity=item.opacity)
+        # images and gradient fills (picture_items.py) add a mesh inside the deformed outline
+        more = getattr(item, "deform_picture", None)
+        if more is None or picture_scale is None:
+            out.append(done)
+        else:
+            out.append(more(smap, done, picture_scale, tolerance, fill))
     return out
 
 

@@ -16,8 +16,10 @@ applies the current definition along it. ``gsave``/``grestore`` keep a path for 
 
 Coordinates are those of the page: SVG's, y down. A page is a list of
 :class:`~linework.skeletal.apply.DeformedItem` (filled polylines, and cosmetic centre lines
-with a constant width). :func:`page_drawing` makes it a :class:`~linework.marks.drawing.Drawing`
-(filled shapes in a layer, y flipped up), which the marks back ends render: :func:`page_bytes`
+with a constant width; images and gradient fills are its subclasses with a triangle mesh,
+``picture_mesh.py``). :func:`page_drawing` makes it a :class:`~linework.marks.drawing.Drawing`
+(filled shapes and, for the meshes, :class:`~linework.marks.drawing.DrawingPicture` elements in
+a layer, y flipped up), which the marks back ends render: :func:`page_bytes`
 (and :func:`page_to_svg`, :func:`page_to_png`, :func:`page_to_pdf`) give a file's text or
 bytes, and :func:`write_page` writes it whole or not at all.
 """
@@ -118,8 +120,15 @@ class DrawingContext:
             self._g.shear = np.column_stack([k[:, 0], np.radians(k[:, 1])]).tolist()
 
     def settwist(self, degrees):
-        """Twist angle in degrees (the ribbon turns over: width times its cosine)."""
-        self._g.twist = math.radians(float(degrees))
+        """Twist angle in degrees (the ribbon turns over: width times its cosine); a number
+        or ``(u, degrees)`` knots along the stroke (Fig 8c: the flesh turning over)."""
+        if np.isscalar(degrees):
+            self._g.twist = math.radians(float(degrees))
+            return
+        k = np.asarray(degrees, dtype=np.float64)
+        if k.ndim != 2 or k.shape[1] != 2 or not np.all(np.isfinite(k)):
+            raise DocumentError("twist knots must be (u, degrees) pairs")
+        self._g.twist = np.column_stack([k[:, 0], np.radians(k[:, 1])]).tolist()
 
     def setrgbcolor(self, r, g, b):
         """Colour of fills, and of strokes (overriding the picture's colours)."""
@@ -149,7 +158,10 @@ class DrawingContext:
 
     def gsave(self):
         """Push a copy of the graphics state (the current path included)."""
-        self._stack.append(copy.deepcopy(self._g))
+        # the definition is referred to, not copied (as PostScript's current font is): it may
+        # hold large images
+        g = self._g
+        self._stack.append(copy.deepcopy(g, {id(g.definition): g.definition}))
 
     def grestore(self):
         """Pop the graphics state saved by the matching :meth:`gsave`."""
@@ -347,14 +359,16 @@ def _colour_rgb(colour):
     return np.array([c.red, c.green, c.blue], float) / 255.0
 
 
-def page_drawing(shapes, width, height, background=None, labels=(), layer="page"):
+def page_drawing(shapes, width, height, background=None, labels=(), layer="page",
+                 image_sampling=None):
     """The :class:`~linework.marks.drawing.Drawing` of a page, for the marks back ends.
 
     Each shape becomes a :class:`~linework.marks.drawing.DrawingShape` (opaque medium) in one
     layer, in painting order, its y flipped from the page's y down to the Drawing's y up: a
-    filled item a fill, a cosmetic stroke a line of its width; an item with neither paints
-    nothing. A background is a first layer, ``"background"``, holding one rectangle over the
-    page.
+    filled item a fill, a cosmetic stroke a line of its width, a deformed image or gradient
+    fill a :class:`~linework.marks.drawing.DrawingPicture` (its mesh clipped by its outline);
+    an item with none of these paints nothing. A background is a first layer,
+    ``"background"``, holding one rectangle over the page.
 
     Parameters
     ----------
@@ -367,12 +381,15 @@ def page_drawing(shapes, width, height, background=None, labels=(), layer="page"
         Captions, their baseline at (x, y) in page coordinates, grey ``#333333``.
     layer : str
         The name of the layer holding the shapes.
+    image_sampling : {"mipmap", "linear", "nearest"}, optional
+        Overrides every image's own sampling (for comparisons).
 
     Returns
     -------
     Drawing
     """
     from linework.marks.drawing import Drawing, DrawingLabel, DrawingLayer, DrawingShape, _size
+    from linework.skeletal.picture_render import drawing_picture, is_mesh_item
 
     def up(polyline):
         xy = np.array(polyline, dtype=float).reshape(-1, 2)
@@ -386,6 +403,11 @@ def page_drawing(shapes, width, height, background=None, labels=(), layer="page"
             DrawingShape([page], _colour_rgb(background))]))  # fmt: skip
     items = []
     for it in shapes:
+        if is_mesh_item(it):  # an image or a gradient: its mesh inside its outline
+            picture = drawing_picture(it, height, image_sampling)
+            if picture is not None:
+                items.append(picture)
+            continue
         kept = [(up(pl), bool(c)) for pl, c in zip(it.polylines, it.closed, strict=True)
                 if len(pl)]  # fmt: skip
         if not kept:
@@ -411,11 +433,16 @@ def page_to_svg(shapes, width, height, background=None, labels=()):
     return drawing_to_svg(page_drawing(shapes, width, height, background, labels))
 
 
-def page_to_png(shapes, width, height, scale=1.0, background=None, labels=()):
-    """PNG bytes of a page: :func:`page_drawing` through the marks' raster renderer."""
+def page_to_png(shapes, width, height, scale=1.0, background=None, labels=(),
+                image_sampling=None):
+    """PNG bytes of a page: :func:`page_drawing` through the marks' raster renderer.
+
+    ``image_sampling`` (``"mipmap"``, ``"linear"``, ``"nearest"``) overrides the images' own.
+    """
     from linework.marks.raster import render_png
 
-    return render_png(page_drawing(shapes, width, height, background, labels), scale)
+    return render_png(page_drawing(shapes, width, height, background, labels,
+                                   image_sampling=image_sampling), scale)
 
 
 def page_to_pdf(shapes, width, height, scale=1.0, background=None, labels=()):
