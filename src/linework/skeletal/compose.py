@@ -143,7 +143,9 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
                        joint=joint, miter_limit=miter_limit,
                        extent=_extent(subpaths, lay.substrokes, main.thickness),
                        fold_step=fold_step)
-    out = deform_items(smap, main.items, subpaths, item_tol, fill, stroke)
+    # images and gradients are placed by the definition's own box (not by the layout's)
+    out = deform_items(smap, main.items, subpaths, item_tol, fill, stroke,
+                       np.array([main.length, main.thickness]))
     for j, (sub, shape) in enumerate(zip(main.substrokes, lay.substrokes, strict=True)):
         where = f"definition {main.name!r}: substrokes[{j}] ({sub.definition!r})"
         mapped = _mapped_path(smap, shape, scale, tolerance)

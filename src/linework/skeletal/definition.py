@@ -14,7 +14,9 @@ scale); an explicit ``box`` matrix (3×3, perspective allowed) may be given inst
 inverse is applied to every vertex and control point before the parametric coordinates are
 recorded, as the paper does. The picture's own strokes are outlined into filled paths (their
 width then deforms with the flesh) unless the shape is marked cosmetic
-(``vector-effect="non-scaling-stroke"`` or ``data-cosmetic="true"``).
+(``vector-effect="non-scaling-stroke"`` or ``data-cosmetic="true"``). Raster images
+(``<image>``, :meth:`StrokeDefinition.from_image`) and gradient fills (``url(#id)``) become the
+item kinds of ``picture_items.py``.
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ from linework.skeletal.path import parse_subpaths
 from linework.skeletal.substroke import SELF, Recursion, SubStroke
 
 FORMAT = "linework.skeletal-definition"
-VERSION = 2  # 2: item ids, sub-strokes, mode, anchoring, recursion; 1 still loads
+VERSION = 2  # 2: item ids, sub-strokes, mode, anchoring, recursion, images, gradients
 MODES = ("deferred", "flattened")
 
 
@@ -248,7 +250,8 @@ class StrokeDefinition:
             first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
             raise DocumentError(f"{label}: malformed SVG: {first}") from None
         name = name or (FsPath(label).stem if label != "<svg text>" else "stroke")
-        shapes = [e for e in doc.elements() if isinstance(e, se.Shape)]
+        elements = list(doc.elements())
+        shapes = [e for e in elements if isinstance(e, se.Shape)]
         bb = None if box is not None else next((e for e in shapes if e.id == backbone), None)
         th_el = next((e for e in shapes if e.id == "thickness"), None)
         if box is None and bb is None:
@@ -299,11 +302,16 @@ class StrokeDefinition:
                     "(data-thickness on the backbone or an element with id 'thickness')"
                 )
         from linework.skeletal.anchoring import Anchoring, Instance, SubStrokeShape
+        from linework.skeletal.picture_items import SvgPictures
         from linework.skeletal.svg_parts import instance_from_definition, read_picture
 
-        picture = [e for e in shapes if e is not bb and e is not th_el]
+        pictures = SvgPictures(text, label, hinv)  # images and gradients (picture_items.py)
+        # shapes and images in document order (the index names an image's gradient scope)
+        picture = [(i, e) for i, e in enumerate(elements)
+                   if isinstance(e, se.SVGImage)
+                   or (isinstance(e, se.Shape) and e is not bb and e is not th_el)]
         items, substrokes, parts, groups = read_picture(picture, hinv, scale, outline_strokes,
-                                                        label)
+                                                        label, pictures)
         found = []
         for aspect, (inst_items, inst_subs) in sorted(groups.items()):
             found.append(Instance(aspect, [it.subpaths for it in inst_items],
@@ -332,15 +340,50 @@ class StrokeDefinition:
                                     "number") from None
         return out
 
+    @classmethod
+    def from_image(cls, source, name=None, backbone=None, thickness=None, length=None,
+                   sampling="mipmap"):
+        """A definition whose picture is one raster image (PNG, JPEG, ...).
+
+        Parameters
+        ----------
+        source : str, os.PathLike or ndarray of shape (H, W[, C])
+            An image file, or pixels (uint8, or floats in [0, 1]).
+        backbone : ((x0, y0), (x1, y1)), optional
+            The reference backbone in pixels (x right, y down); by default the image's
+            horizontal centre line, from its left edge to its right edge.
+        thickness : float, optional
+            The reference thickness in pixels; by default the image's height, so that the
+            image fills the reference band.
+        length : float, optional
+            Overrides the backbone's length.
+        sampling : {"mipmap", "linear", "nearest"}
+
+        Raises
+        ------
+        DocumentError
+            An unreadable image file, a backbone of no length.
+        """
+        from linework.skeletal.picture_items import definition_from_image
+
+        return definition_from_image(cls, source, name=name, backbone=backbone,
+                                     thickness=thickness, length=length, sampling=sampling)
+
     # -- JSON ------------------------------------------------------------------------------------
 
-    def to_json(self):
+    def to_json(self, folder=None, images="inline"):
         """A JSON-ready dict; the picture is stored inline as path data.
 
-        A plain definition is written as version 1 (what older linework reads); sub-strokes,
-        anchoring, item ids, a flattened mode or recursion make it version 2.
+        Images (``picture_items.ImageItem``) are stored inline as base64 PNG, or with
+        ``images="reference"`` by their file's name relative to ``folder`` (where the JSON
+        goes). A plain definition of flat fills is written as version 1 (what older linework
+        reads); sub-strokes, anchoring, item ids, a flattened mode, recursion, images or
+        gradient fills make it version 2.
         """
+        from linework.skeletal.picture_items import item_json_extra
+
         items = []
+        pictures = False
         for it in self.items:
             entry = {
                 "d": it.d(),
@@ -353,7 +396,9 @@ class StrokeDefinition:
             }
             if it.id is not None:
                 entry["id"] = it.id
-            items.append(entry)
+            extra = item_json_extra(it, folder, images)
+            pictures = pictures or bool(extra)
+            items.append(entry | extra)
         out = {
             "format": FORMAT,
             "version": 1,
@@ -370,19 +415,22 @@ class StrokeDefinition:
             out["anchoring"] = anchoring_to_json(self.anchoring)
         if self.recursion is not None:
             out["recursion"] = self.recursion.to_json()
-        if len(out) > 6 or any(it.id is not None for it in self.items):
+        if len(out) > 6 or pictures or any(it.id is not None for it in self.items):
             out["version"] = VERSION
         return out
 
-    def save(self, filename):
-        """Write the definition as JSON."""
+    def save(self, filename, images="inline"):
+        """Write the definition as JSON (images inline, or by reference: see :meth:`to_json`)."""
         from linework.atomic import write_atomic
 
-        write_atomic(str(filename), json.dumps(self.to_json(), indent=1))
+        folder = FsPath(filename).resolve().parent
+        write_atomic(str(filename), json.dumps(self.to_json(folder, images), indent=1))
 
     @classmethod
-    def from_json(cls, data):
-        """Inverse of :meth:`to_json`."""
+    def from_json(cls, data, folder=None):
+        """Inverse of :meth:`to_json`; image files named by reference resolve in ``folder``."""
+        from linework.skeletal.picture_items import item_from_json
+
         if not isinstance(data, dict) or data.get("format") != FORMAT:
             raise DocumentError(f"not a skeletal stroke definition (format must be {FORMAT!r})")
         version = data.get("version", 1)
@@ -396,7 +444,7 @@ class StrokeDefinition:
         for i, it in enumerate(data["items"]):
             if "d" not in it:
                 raise DocumentError(f"definition item {i} has no path data 'd'")
-            items.append(PictureItem(
+            items.append(item_from_json(it, PictureItem(
                 subpaths=_subpaths_from_d(it["d"]),
                 fill=it.get("fill", "#000000"),  # absent: black, as an SVG shape; null: none
                 fill_rule=it.get("fill_rule", "nonzero"),
@@ -405,7 +453,7 @@ class StrokeDefinition:
                 cosmetic=bool(it.get("cosmetic", False)),
                 opacity=float(it.get("opacity", 1.0)),
                 id=None if it.get("id") is None else str(it["id"]),
-            ))
+            ), folder, f"definition item {i}"))
         subs = data.get("substrokes", [])
         if not isinstance(subs, list):
             raise DocumentError("definition 'substrokes' must be a list")
@@ -431,7 +479,7 @@ class StrokeDefinition:
             raise DocumentError(f"{filename}: cannot read: {exc.strerror}") from None
         except json.JSONDecodeError as exc:
             raise DocumentError(f"{filename}: not JSON: {exc.msg} at line {exc.lineno}") from None
-        return cls.from_json(data)
+        return cls.from_json(data, FsPath(filename).resolve().parent)
 
 
 def _read_source(source):
@@ -500,8 +548,10 @@ def _color(c):
     return c.hex[:7] if len(c.hex) > 7 else c.hex
 
 
-def _items_from_shape(e, hinv, scale, outline_strokes, label):
+def _items_from_shape(e, hinv, scale, outline_strokes, label, pictures=None, index=None):
     import svgelements as se
+
+    from linework.skeletal.gradient import url_reference
 
     try:
         d = se.Path(e).d()
@@ -514,24 +564,40 @@ def _items_from_shape(e, hinv, scale, outline_strokes, label):
         sp.ctrl = _apply_h(hinv, sp.ctrl)
     fill = _color(e.fill)
     stroke = _color(e.stroke)
+    # a paint url(#id) is a gradient (svgelements reads it as black): picture_items.py
+    fill_ref = pictures is not None and url_reference(e.values.get("fill")) is not None
+    stroke_ref = pictures is not None and url_reference(e.values.get("stroke")) is not None
+    stroke = stroke or ("#000000" if stroke_ref else None)
     sw = float(e.stroke_width or 0.0) if stroke else 0.0
     opacity = float(e.values.get("opacity", 1.0) or 1.0)
     cosmetic = (e.values.get("vector-effect") == "non-scaling-stroke"
                 or str(e.values.get("data-cosmetic", "")).lower() == "true")
     rule = e.values.get("fill-rule", "nonzero") or "nonzero"
     out = []
-    if fill is not None:
+    if fill_ref:
+        out.extend(pictures.gradient_item(e, index, e.values["fill"], subs, rule, opacity))
+    elif fill is not None:
         out.append(PictureItem(subs, fill=fill, fill_rule=rule, opacity=opacity))
     if stroke is not None and sw > 0:
         if cosmetic or not outline_strokes:
-            out.append(PictureItem(subs, fill=None, stroke=stroke, stroke_width=sw,
-                                   cosmetic=True, opacity=opacity))
+            if stroke_ref:  # a constant-width line has no gradient: its mean colour
+                flat = pictures.gradient_item(e, index, e.values["stroke"], subs, "nonzero",
+                                              opacity, which="stroke")
+                stroke = flat[0].fill if flat else None
+            if stroke is not None:
+                out.append(PictureItem(subs, fill=None, stroke=stroke, stroke_width=sw,
+                                       cosmetic=True, opacity=opacity))
         else:
             join = e.values.get("stroke-linejoin", "miter")
             cap = e.values.get("stroke-linecap", "butt")
             limit = float(e.values.get("stroke-miterlimit", 4.0) or 4.0)
             outline = outline_stroke(subs, sw / scale, join, cap, limit)
-            out.append(PictureItem(outline, fill=stroke, fill_rule="nonzero", opacity=opacity))
+            if stroke_ref:
+                out.extend(pictures.gradient_item(e, index, e.values["stroke"], outline,
+                                                  "nonzero", opacity, which="stroke"))
+            else:
+                out.append(PictureItem(outline, fill=stroke, fill_rule="nonzero",
+                                       opacity=opacity))
     return out
 
 

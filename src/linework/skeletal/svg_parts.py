@@ -38,17 +38,21 @@ def _float_attr(e, key, label, default=None):
         raise DocumentError(f"{label}: {key}={raw!r} is not a number") from None
 
 
-def read_picture(shapes, hinv, scale, outline_strokes, label):
+def read_picture(shapes, hinv, scale, outline_strokes, label, pictures=None):
     """Items, sub-strokes, anchored parts and instances of the shapes of a definition.
 
     Parameters
     ----------
-    shapes : list of svgelements.Shape
-        The picture's shapes (backbone and thickness elements left out).
+    shapes : list of (int, svgelements.Shape or svgelements.SVGImage)
+        The picture's shapes and images (backbone and thickness elements left out), each with
+        its index in ``doc.elements()``.
     hinv : ndarray of shape (3, 3)
         Picture coordinates -> definition coordinates.
     scale : float
         Picture units per definition unit.
+    pictures : linework.skeletal.picture_items.SvgPictures, optional
+        Reads images and gradient fills (without it, images are skipped and gradients are
+        black).
 
     Returns
     -------
@@ -61,7 +65,7 @@ def read_picture(shapes, hinv, scale, outline_strokes, label):
     from linework.skeletal.anchoring import AnchorPart
 
     groups = {}
-    for e in shapes:
+    for index, e in shapes:
         raw = e.values.get("data-aspect")
         key = None
         if raw is not None:
@@ -69,15 +73,17 @@ def read_picture(shapes, hinv, scale, outline_strokes, label):
                 key = float(raw)
             except ValueError:
                 raise DocumentError(f"{label}: data-aspect={raw!r} is not a number") from None
-        groups.setdefault(key, []).append(e)
-    items, subs, anchors = _read(groups.pop(None, []), hinv, scale, outline_strokes, label)
+        groups.setdefault(key, []).append((index, e))
+    items, subs, anchors = _read(groups.pop(None, []), hinv, scale, outline_strokes, label,
+                                 pictures)
     parts = []
     for (ox, oy), (item_ix, sub_ix) in anchors.items():
         origin = _apply_point(hinv, ox, oy)
         parts.append(AnchorPart(origin, tuple(item_ix), tuple(sub_ix)))
     instances = {}
     for aspect, group in groups.items():
-        it, sb, _ = _read(group, hinv, scale, outline_strokes, f"{label} (data-aspect {aspect:g})")
+        it, sb, _ = _read(group, hinv, scale, outline_strokes, f"{label} (data-aspect {aspect:g})",
+                          pictures)
         instances[aspect] = (it, sb)
     return items, subs, parts, instances
 
@@ -87,14 +93,14 @@ def _apply_point(h, x, y):
     return (float(q[0] / q[2]), float(q[1] / q[2]))
 
 
-def _read(shapes, hinv, scale, outline_strokes, label):
+def _read(shapes, hinv, scale, outline_strokes, label, pictures):
     import svgelements as se
 
     from linework.skeletal.definition import _apply_h, _items_from_shape, _subpaths_from_d
     from linework.skeletal.substroke import SubStroke
 
     items, subs, anchors = [], [], {}
-    for e in shapes:
+    for index, e in shapes:
         anchor = e.values.get("data-anchor")
         key = None
         if anchor is not None:
@@ -120,7 +126,10 @@ def _read(shapes, hinv, scale, outline_strokes, label):
             if key is not None:
                 anchors.setdefault(key, ([], []))[1].append(len(subs) - 1)
             continue
-        new = _items_from_shape(e, hinv, scale, outline_strokes, label)
+        if isinstance(e, se.SVGImage):
+            new = pictures.image_item(e, index) if pictures is not None else []
+        else:
+            new = _items_from_shape(e, hinv, scale, outline_strokes, label, pictures, index)
         for it in new:
             it.id = e.id
         if key is not None:
