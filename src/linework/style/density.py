@@ -42,8 +42,9 @@ class CausalDensity:
         if self.width < 1 or self.height < 1:
             raise StyleError(f"causal density needs an image of at least 1x1, got {width}x{height}")
         self._surface = None
+        # the surface's ink, read back where each stroke was drawn (a stroke's bounds are
+        # small, queries are many: reading the surface per query would cost more)
         self._coverage = np.zeros((self.height, self.width))
-        self._stale = False
         self._blurred = {}
 
     # --- drawing ------------------------------------------------------------------------
@@ -59,18 +60,31 @@ class CausalDensity:
 
     def add(self, stroke):
         """Draw one stroke into the coverage now."""
-        self._draw(stroke)
-        self._changed()
+        bounds = self._draw(stroke)
+        if bounds is not None:
+            self._read_back(*bounds)
 
     def commit(self, strokes):
         """Draw the strokes of a finished style module (called by ``end_layer``)."""
-        for s in strokes:
-            self._draw(s)
-        self._changed()
+        drawn = [self._draw(s) for s in strokes]
+        if any(b is not None for b in drawn):
+            self._read_back(0, 0, self.width, self.height)
 
-    def _changed(self):
-        self._stale = True
+    def _read_back(self, x0, y0, x1, y1):
+        """Copy the ink of pixels [x0, x1) x [y0, y1) (Freestyle rows, bottom-up) from the
+        drawing surface into :attr:`coverage`."""
+        import skia
+
+        h = self.height
+        x0, y0 = max(int(x0), 0), max(int(y0), 0)
+        x1, y1 = min(int(x1), self.width), min(int(y1), h)
         self._blurred.clear()
+        if x0 >= x1 or y0 >= y1:
+            return
+        # skia's rows go down: Freestyle rows [y0, y1) are skia rows [h - y1, h - y0)
+        part = self._surface.makeImageSnapshot(skia.IRect.MakeLTRB(x0, h - y1, x1, h - y0))
+        # ink on the inverted page: the mean of the colour channels
+        self._coverage[y0:y1, x0:x1] = part.toarray()[::-1, :, :3].mean(axis=2) / 255.0
 
     def _draw(self, stroke):
         """Draw a stroke with the mark renderer itself, so what is counted is what is drawn
@@ -79,20 +93,16 @@ class CausalDensity:
         from linework.marks.raster import draw_drawing
 
         if len(stroke) == 0:
-            return
+            return None
         mark = stroke if hasattr(stroke, "points") and not hasattr(stroke, "_arr") else None
         if mark is None:
             mark = stroke_to_drawing(stroke, "causal density")
         one = Drawing(self.width, self.height, [DrawingLayer("density", [mark])])
         draw_drawing(self._canvas(), one, 1.0, inverted=True)
+        return _bounds(mark, self.width, self.height)
 
     @property
     def coverage(self):
-        if self._stale and self._surface is not None:
-            rgba = self._surface.makeImageSnapshot().toarray()
-            # ink on the inverted page: the mean of the colour channels
-            self._coverage = rgba[::-1, :, :3].mean(axis=2) / 255.0
-            self._stale = False
         return self._coverage
 
     # --- queries ------------------------------------------------------------------------
@@ -107,16 +117,7 @@ class CausalDensity:
         cx0, cy0, cx1, cy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
         if cx0 >= cx1 or cy0 >= cy1:
             return out
-        if self._stale and self._surface is not None:
-            import skia
-
-            # skia's rows go down: Freestyle rows [cy0, cy1) are skia rows [h - cy1, h - cy0)
-            rect = skia.IRect.MakeLTRB(cx0, h - cy1, cx1, h - cy0)
-            part = self._surface.makeImageSnapshot(rect).toarray()
-            block = part[::-1, :, :3].mean(axis=2) / 255.0
-        else:
-            block = self.coverage[cy0:cy1, cx0:cx1]
-        out[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0] = block
+        out[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0] = self._coverage[cy0:cy1, cx0:cx1]
         return out
 
     def _local_density(self, xs, ys, sigma):
@@ -180,6 +181,19 @@ class CausalDensity:
         out = map_coordinates(img, coords, order=1, mode="constant", cval=0.0)
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
         return float(out) if out.ndim == 0 else out
+
+
+def _bounds(mark, width, height):
+    """Pixels (x0, y0, x1, y1), Freestyle rows, that drawing ``mark`` may have inked: its
+    backbone's box grown by its widest thickness (caps included) and antialiasing. The whole
+    page for a skeletal mark, whose picture may reach past the thickness."""
+    if mark.mark is not None:
+        return 0, 0, width, height
+    pts = np.asarray(mark.points, float)
+    reach = float(np.max(np.sum(mark.thickness, axis=1), initial=0.0)) + 3.0
+    lo = np.floor(pts.min(axis=0) - reach)
+    hi = np.ceil(pts.max(axis=0) + reach)
+    return int(lo[0]), int(lo[1]), int(hi[0]) + 1, int(hi[1]) + 1
 
 
 def _gaussian(d, sigma):
