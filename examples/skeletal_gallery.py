@@ -11,11 +11,11 @@ import sys
 from pathlib import Path
 
 from linework.skeletal.context import DrawingContext, write_page
-from linework.skeletal.starter import STARTER_NAMES
 
 ROOT = Path(__file__).resolve().parents[1]
 
-# per starter: width, and the curve in a 240 x 200 cell (start, two controls, end)
+# per starter stroke shown: width, and the curve in a 240 x 200 cell (start, two controls, end);
+# the recursive and higher-order starters have figures of their own (skeletal_figures.py)
 CELL = (240, 200)
 CURVES = {
     "round_brush": (22, [(25, 150), (70, 40), (160, 170), (215, 60)]),
@@ -37,11 +37,11 @@ CURVES = {
 def fig4(outdir):
     """Every starter stroke along its own curve, a grid of 5 by 3 cells."""
     cols = 5
-    rows = -(-len(STARTER_NAMES) // cols)
+    rows = -(-len(CURVES) // cols)
     w, h = CELL[0] * cols, CELL[1] * rows
     ctx = DrawingContext(w, h)
     labels = []
-    for k, name in enumerate(STARTER_NAMES):
+    for k, name in enumerate(CURVES):
         ox, oy = CELL[0] * (k % cols), CELL[1] * (k // cols)
         width, pts = CURVES[name]
         (x0, y0), (x1, y1), (x2, y2), (x3, y3) = [(ox + x, oy + y) for x, y in pts]

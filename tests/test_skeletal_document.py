@@ -51,7 +51,8 @@ def test_starter_library_has_the_promised_strokes():
 def test_every_starter_applies_along_a_curve_within_its_reach(name):
     d = starter_definition(name)
     # the picture stays on the backbone's span, so the stroke starts and ends with its path
-    xs = np.concatenate([sp.ctrl[..., 0].ravel() for it in d.items for sp in it.subpaths])
+    xs = np.concatenate([sp.ctrl[..., 0].ravel() for it in d.items for sp in it.subpaths]
+                        + [s.ctrl[..., 0].ravel() for s in d.substrokes])
     assert xs.min() >= -1e-9 and xs.max() <= d.length + 1e-9
     width = 40.0
     items = apply_stroke(d, CURVE, width=width, tolerance=0.1)
@@ -61,7 +62,9 @@ def test_every_starter_applies_along_a_curve_within_its_reach(name):
     # every point lies within the picture's reach of the path (no stray geometry)
     path = parse_path(CURVE)
     samples = path.position(np.linspace(0, path.length, 4001))
-    dist = np.min(np.linalg.norm(pts[:, None, :] - samples[None, :, :], axis=2), axis=1)
+    from scipy.spatial import cKDTree
+
+    dist = cKDTree(samples).query(pts)[0]  # recursive starters have many points
     reach = width * max(d.extent()) + 0.1 + path.length / 4000
     assert dist.max() <= reach
     # and the picture covers the path from end to end

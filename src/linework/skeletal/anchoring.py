@@ -428,11 +428,9 @@ def _selected(part, pts, item_ids, sub_ids, where):
     """Points of the picture that ``part`` holds, shape (N,) bool."""
     sel = np.zeros(len(pts.xy), bool)
     for ref in part.items:
-        k = _index(ref, item_ids, "item", where)
-        sel |= pts.item == k
+        sel |= np.isin(pts.item, _indices(ref, item_ids, "item", where))
     for ref in part.substrokes:
-        k = _index(ref, sub_ids, "sub-stroke", where)
-        sel |= pts.sub == k
+        sel |= np.isin(pts.sub, _indices(ref, sub_ids, "sub-stroke", where))
     if part.region is not None:
         kind, *v = part.region
         x, y = pts.xy[:, 0], pts.xy[:, 1]
@@ -449,17 +447,19 @@ def _selected(part, pts, item_ids, sub_ids, where):
     return sel
 
 
-def _index(ref, ids, what, where):
+def _indices(ref, ids, what, where):
+    """The indices ``ref`` names: itself (an index) or every one with that id."""
     if isinstance(ref, bool):
         raise DocumentError(f"{where}: {what} {ref!r} is neither an index nor an id")
     if isinstance(ref, int):
         if not 0 <= ref < len(ids):
             raise DocumentError(f"{where}: there is no {what} {ref} (the definition has "
                                 f"{len(ids)})")
-        return ref
-    if ref in ids:
-        return ids.index(ref)
-    raise DocumentError(f"{where}: no {what} has the id {ref!r}")
+        return [ref]
+    found = [k for k, i in enumerate(ids) if i == ref]
+    if not found:
+        raise DocumentError(f"{where}: no {what} has the id {ref!r}")
+    return found
 
 
 @dataclass

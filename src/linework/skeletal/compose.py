@@ -42,6 +42,7 @@ from linework.skeletal.anchoring import (
     Anchoring,
     AnchorPart,
     Instance,
+    _indices,
     aspect_factor,
     layout,
     mean_width,
@@ -52,7 +53,7 @@ from linework.skeletal.path import Path
 from linework.skeletal.substroke import DEFAULT_TERMINAL, SELF
 
 MAX_LEVELS = 64  # a recursion stopped by size alone still ends here
-MAX_APPLICATIONS = 100_000  # sub-stroke applications in one top-level stroke
+MAX_APPLICATIONS = 20_000  # sub-stroke applications in one top-level stroke (a few ms each)
 
 
 @dataclass
@@ -150,10 +151,14 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
         if mapped is None:
             continue  # the main map squeezed it to nothing
         sub_path, u_main, along = mapped
-        w = shape.width * np.abs(width_at(width, u_main, main.thickness)) / main.thickness
+        # a mirrored sub-stroke is applied at a negated width (its left becomes its right),
+        # and so is every sub-stroke of a mirrored stroke: mirror images compose
+        signed = sub.sign * shape.width * width_at(width, u_main, main.thickness) \
+            / main.thickness
+        w = np.abs(signed)
         # width knots in the sub-stroke's own u, which runs backwards on a reversed one
         u_sub = 1.0 - along if sub.reverse else along
-        knots = float(w[0]) if np.ptp(w) == 0 else np.column_stack([u_sub, w])
+        knots = float(signed[0]) if np.ptp(signed) == 0 else np.column_stack([u_sub, signed])
         target, level, named = _target(definition, sub, walk, _level, sub_path, w, where)
         walk.applications += 1
         if walk.applications > MAX_APPLICATIONS:
@@ -162,9 +167,11 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
                                 "recursion a smaller max_depth or a larger min_size")
         colour = fill if fill is not None else sub.color
         scolour = stroke if stroke is not None else sub.color
+        # fold avoidance need not test ribs closer than the output can show (sub-strokes
+        # are small: at D/64 a deep level would test thousands of ribs per stroke)
         kwargs = dict(width=knots, shear=shape.shear, reverse=sub.reverse, joint=sub.joint,
                       miter_limit=sub.miter_limit, tolerance=tolerance, fill=colour,
-                      stroke=scolour, fold_step=fold_step)
+                      stroke=scolour, fold_step=max(fold_step, tolerance))
         if target.is_plain:
             out.extend(apply_stroke(target, sub_path, **kwargs))
             continue
@@ -230,15 +237,73 @@ def _mapped_path(smap, shape, scale, tolerance):
         loop = np.vstack([pts, end[-1]])
         u_loop = np.append(uv[:, 0], ctrl_uv[-1, 3, 0])
     step = np.hypot(*np.diff(loop, axis=0).T)
-    keep = np.r_[True, step > 0]
+    # steps far below the tolerance are rounding (a map squeezing a part to a point): a
+    # path with them has no tangent there
+    keep = np.r_[True, step > 1e-6 * tolerance]
     loop, u_loop = loop[keep], u_loop[keep]
-    cum = np.r_[0.0, np.cumsum(step[step > 0])]
+    step = np.hypot(*np.diff(loop, axis=0).T)
+    cum = np.r_[0.0, np.cumsum(step)]
     if len(loop) < 2 or not cum[-1] > 0:
         return None
+    # as few vertices as a quarter of the tolerance allows: every vertex of a path is a
+    # joint that every picture edge of the sub-stroke must have a vertex at, and the
+    # sub-stroke's own sub-strokes would inherit them all, level after level
+    kept = simplify_polyline(loop, 0.25 * tolerance)
+    loop, u_loop = loop[kept], u_loop[kept]
+    cum = np.r_[0.0, np.cumsum(np.hypot(*np.diff(loop, axis=0).T))]
     frac = cum / cum[-1]
     if shape.closed and len(loop) > 3:
         return Path.polyline(loop[:-1], closed=True), u_loop[:-1], frac[:-1]
     return Path.polyline(loop), u_loop, frac
+
+
+def simplify_polyline(points, tolerance):
+    """Douglas–Peucker: the vertices to keep so that the polyline moves at most ``tolerance``.
+
+    All open intervals are split at once on each round (vectorised over the vertices).
+
+    Parameters
+    ----------
+    points : ndarray of shape (N, 2)
+    tolerance : float
+
+    Returns
+    -------
+    ndarray of shape (N,), bool
+        The first and last vertices are always kept.
+    """
+    n = len(points)
+    keep = np.zeros(n, bool)
+    keep[[0, -1]] = True
+    lo = np.array([0])
+    hi = np.array([n - 1])
+    while len(lo):
+        inner = hi - lo - 1
+        ok = inner > 0
+        lo, hi, inner = lo[ok], hi[ok], inner[ok]
+        if not len(lo):
+            break
+        owner = np.repeat(np.arange(len(lo)), inner)
+        first = np.cumsum(inner) - inner
+        idx = lo[owner] + 1 + np.arange(int(inner.sum())) - first[owner]
+        a, b, p = points[lo[owner]], points[hi[owner]], points[idx]
+        ab = b - a
+        den = np.sum(ab * ab, axis=1)
+        t = np.divide(np.sum((p - a) * ab, axis=1), den, out=np.zeros(len(p)), where=den > 0)
+        dist = np.hypot(*(p - (a + np.clip(t, 0.0, 1.0)[:, None] * ab)).T)
+        worst = np.maximum.reduceat(dist, first)
+        split = worst > tolerance
+        if not np.any(split):
+            break
+        # the farthest vertex of each interval to split (the first of equals)
+        at = dist == worst[owner]
+        at &= split[owner]
+        pick_owner, pick_first = np.unique(owner[at], return_index=True)
+        mid = idx[np.flatnonzero(at)[pick_first]]
+        keep[mid] = True
+        lo, hi = (np.concatenate([lo[pick_owner], mid]),
+                  np.concatenate([mid, hi[pick_owner]]))
+    return keep
 
 
 def _extent(subpaths, shapes, thickness):
@@ -289,7 +354,8 @@ def flatten(definition, library=None, tolerance=0.01):
         path = Path.from_pieces(
             [("line", c[0], c[3]) if line else ("cubic", *c)
              for c, line in zip(sub.ctrl, sub.is_line, strict=True)], closed=sub.closed)
-        got = apply_stroke(target, path, width=sub.width, shear=sub.shear, reverse=sub.reverse,
+        got = apply_stroke(target, path, width=sub.sign * sub.width, shear=sub.shear,
+                           reverse=sub.reverse,
                            joint=sub.joint, miter_limit=sub.miter_limit, tolerance=tolerance,
                            fill=sub.color, stroke=sub.color, library=library)
         owner_of[j] = []
@@ -310,11 +376,9 @@ def flatten(definition, library=None, tolerance=0.01):
         for part in definition.anchoring.parts:
             picked = list(part.items)
             for ref in part.substrokes:
-                k = ref if isinstance(ref, int) else (ids.index(ref) if ref in ids else None)
-                if k is None:
-                    raise DocumentError(f"definition {definition.name!r}: anchoring: no "
-                                        f"sub-stroke has the id {ref!r}")
-                picked += owner_of.get(k, [])
+                for k in _indices(ref, ids, "sub-stroke",
+                                  f"definition {definition.name!r}: anchoring"):
+                    picked += owner_of.get(k, [])
             parts.append(AnchorPart(part.origin, tuple(picked), (), part.region))
         instances = [Instance(i.aspect, i.items, []) for i in definition.anchoring.instances]
         anchoring = Anchoring(parts, instances, definition.anchoring.interpolation)
@@ -337,4 +401,4 @@ def aspect_of(definition, path_length, width=None):
 
 
 __all__ = ["MAX_APPLICATIONS", "MAX_LEVELS", "apply_composite", "aspect_of", "flatten",
-           "resolve_name", "width_at"]
+           "resolve_name", "simplify_polyline", "width_at"]

@@ -218,8 +218,9 @@ def _definition(entry, label, where, folder):
         except DocumentError as exc:
             raise _within(label, where, exc) from None
     _unknown(entry, DEFINITION_KEYS, label, where)
-    try:
-        return StrokeDefinition.from_json({"format": FORMAT, **entry})
+    try:  # an inline definition is called by its key unless it names itself
+        return StrokeDefinition.from_json({"format": FORMAT, "name": where.split(".", 1)[1],
+                                           **entry})
     except DocumentError as exc:
         raise _within(label, where, exc) from None
     except (TypeError, ValueError, AttributeError) as exc:  # a wrongly typed field inside

@@ -17,8 +17,9 @@ from __future__ import annotations
 import numpy as np
 
 from linework.errors import DocumentError
-from linework.skeletal.anchoring import Anchoring, Instance
+from linework.skeletal.anchoring import Anchoring, AnchorPart, Instance
 from linework.skeletal.definition import PictureItem, StrokeDefinition, _subpaths_from_d
+from linework.skeletal.substroke import SELF, Recursion, SubStroke
 
 _N = 48  # outline samples along a profile: smooth at tolerance 0.1 on strokes a few 100 px long
 
@@ -321,6 +322,53 @@ def _plant():
     return d
 
 
+def _sierpinski():
+    # Fig 10a: a pure recursive stroke, three half-size copies of itself, a triangle at the
+    # last level. The box is an equilateral triangle's: L = 100, T = 50√3; its base on +y
+    L = 100.0
+    T = 50.0 * float(np.sqrt(3.0))
+    h = T / 4
+    # full precision (repr), so that the levels are exact
+    tri = f"M0,{T / 2!r} L{L!r},{T / 2!r} L{L / 2!r},{-T / 2!r} Z"
+    triangle = StrokeDefinition([_item(tri, "#1b4f72")], L, T, name="sierpinski_triangle")
+    subs = [SubStroke.from_d(SELF, f"M0,{h!r} L50,{h!r}", T / 2),
+            SubStroke.from_d(SELF, f"M50,{h!r} L100,{h!r}", T / 2),
+            SubStroke.from_d(SELF, f"M25,{-h!r} L75,{-h!r}", T / 2)]
+    return StrokeDefinition([], L, T, name="sierpinski", substrokes=subs,
+                            recursion=Recursion(max_depth=5, min_size=1.0, terminal=triangle))
+
+
+def _flower():
+    # a stalk and a bloom wider than the band; the bloom is anchored (zeroth order, to the
+    # backbone's end) to keep its aspect ratio: it stays round at the tip of a stalk of any
+    # length
+    L, T = 60.0, 30.0
+    stalk = _poly_d([(0, -1.2), (36, -0.9), (36, 0.9), (0, 1.2)])
+    petals = " ".join(_ellipse_d(44 + 8 * np.cos(a), 8 * np.sin(a), 7.5)
+                      for a in np.linspace(0, 2 * np.pi, 5, endpoint=False) + 0.3)
+    items = [_item(stalk, "#2f6b2b"),
+             PictureItem(_subpaths_from_d(petals), fill="#d9487a", id="bloom"),
+             PictureItem(_subpaths_from_d(_ellipse_d(44, 0, 5)), fill="#f4d03f", id="bloom")]
+    return StrokeDefinition(items, L, T, name="flower",
+                            anchoring=Anchoring([AnchorPart((L, 0.0), items=("bloom",))]))
+
+
+def _flowering_plant():
+    # Fig 10b: a stem and a leaf (two polygons) and two copies of itself, the stem going on
+    # (mirrored, so that branches and leaves alternate sides) and a side branch; five levels
+    # deep, a flower at the last
+    L, T = 100.0, 50.0
+    stem = _poly_d([(0, -2.4), (42, -1.7), (42, 1.7), (0, 2.4)])
+    leaf = _lens_d((14, 0), (32, 14), 4.0, n=18)
+    a = np.radians(48)
+    tip = (28 + 52 * float(np.cos(a)), -52 * float(np.sin(a)))
+    subs = [SubStroke.from_d(SELF, "M40,0 C60,0 80,-1 100,3", 30.0, mirror=True),
+            SubStroke.from_d(SELF, f"M28,0 L{tip[0]!r},{tip[1]!r}", 26.0)]
+    return StrokeDefinition([_item(stem, "#2f6b2b"), _item(leaf, "#4f9c3f")], L, T,
+                            name="flowering_plant", substrokes=subs,
+                            recursion=Recursion(max_depth=5, min_size=1.0, terminal="flower"))
+
+
 def _ribbon():
     # a test band: crossbars show the ribs, edge lines the band (the joint figures use it)
     L, T = 100.0, 20.0
@@ -349,6 +397,9 @@ _BUILDERS = {
     "head": _head,
     "plant": _plant,
     "ribbon": _ribbon,
+    "sierpinski": _sierpinski,
+    "flower": _flower,
+    "flowering_plant": _flowering_plant,
 }
 
 STARTER_NAMES = tuple(_BUILDERS)

@@ -42,6 +42,9 @@ class SubStroke:
     joint : {"mitre", "bevel", "round"}
     miter_limit : float
     reverse : bool
+    mirror : bool
+        Apply the definition mirrored across its backbone (left and right swapped): how
+        a recursive plant puts its branches on alternate sides.
     color : str, optional
         ``#rrggbb`` that overrides the sub-stroke picture's colours.
     id : str, optional
@@ -57,6 +60,7 @@ class SubStroke:
     joint: str = "mitre"
     miter_limit: float = 4.0
     reverse: bool = False
+    mirror: bool = False
     color: str | None = None
     id: str | None = None
 
@@ -85,6 +89,11 @@ class SubStroke:
             raise DocumentError(f"sub-stroke {self.definition!r}: joint must be mitre, bevel "
                                 f"or round, got {self.joint!r}")
 
+    @property
+    def sign(self):
+        """−1 for a mirrored sub-stroke (its width is applied negated), else 1."""
+        return -1.0 if self.mirror else 1.0
+
     @classmethod
     def from_d(cls, definition, d, width, **kw):
         """A sub-stroke along SVG path data ``d`` (one sub-path; arcs become cubics)."""
@@ -112,6 +121,8 @@ class SubStroke:
             out["miter_limit"] = self.miter_limit
         if self.reverse:
             out["reverse"] = True
+        if self.mirror:
+            out["mirror"] = True
         if self.color is not None:
             out["color"] = self.color
         if self.id is not None:
@@ -121,7 +132,7 @@ class SubStroke:
     @classmethod
     def from_json(cls, data, where="substrokes[0]"):
         keys = {"definition", "d", "width", "shear", "joint", "miter_limit", "reverse",
-                "color", "id"}
+                "mirror", "color", "id"}
         if not isinstance(data, dict):
             raise DocumentError(f"{where} must be an object")
         extra = sorted(set(data) - keys)
@@ -145,6 +156,7 @@ class SubStroke:
                               joint=data.get("joint", "mitre"),
                               miter_limit=float(data.get("miter_limit", 4.0)),
                               reverse=bool(data.get("reverse", False)),
+                              mirror=bool(data.get("mirror", False)),
                               color=data.get("color"), id=data.get("id"))
         except DocumentError as exc:
             raise DocumentError(f"{where}: {str(exc).rstrip(': ')}") from None
