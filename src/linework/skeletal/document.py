@@ -219,8 +219,11 @@ def _definition(entry, label, where, folder):
             raise _within(label, where, exc) from None
     _unknown(entry, DEFINITION_KEYS, label, where)
     try:
-        # an image stored by reference is named relative to the document
-        return StrokeDefinition.from_json({"format": FORMAT, **entry}, folder)
+        # an inline definition is called by its key unless it names itself; an image stored
+        # by reference is named relative to the document
+        return StrokeDefinition.from_json(
+            {"format": FORMAT, "name": where.split(".", 1)[1], **entry}, folder
+        )
     except DocumentError as exc:
         raise _within(label, where, exc) from None
     except (TypeError, ValueError, AttributeError) as exc:  # a wrongly typed field inside
