@@ -240,6 +240,10 @@ def test_shear_width_point_records_width_and_shear():
         assert abs(got.width - want.width) <= 1e-9
         assert abs(got.shear - want.shear) <= 1e-9
         assert np.max(np.abs(got.ctrl - want.ctrl)) <= 1e-9
+    # past the last instance (stretched) it keeps that instance's width and shear
+    got = layout(anch, [], [shape], 3.0).substrokes[0]
+    assert abs(got.width - 4.0) <= 1e-9 and abs(got.shear - math.radians(-30)) <= 1e-9
+    assert np.allclose(got.ctrl, inst[1].ctrl * [1.5, 1], atol=1e-9)
     # no anchoring reaches it: it keeps its width and shear while its path stretches
     got = layout(Anchoring(), [], [shape], 3.0).substrokes[0]
     assert got.width == 6.0 and got.shear == 0.0 and got.ctrl[0, 3, 0] == 120.0

@@ -23,7 +23,8 @@ Outside the range of the instances (the original included) ``outside`` decides:
 
 * ``"stretch"`` (the default): the nearest end instance's layout is stretched along to the
   box, ``(x, y) -> (x r / r_end, y)``: the picture keeps the look of its most extreme
-  instance and fills the path like an unanchored one, however far r goes;
+  instance and fills the path like an unanchored one, however far r goes (its sub-strokes
+  keep that instance's width and shear, as unanchored ones do);
 * ``"extend"``: the interpolant goes on: the polynomial itself (the paper's model; it grows
   like ``(r − 1)^n``, so features fly apart far out), or Catmull-Rom's end tangent (linear:
   points that stretch or follow a zeroth-order anchor in the end instances keep doing
@@ -525,7 +526,14 @@ def layout(anchoring, items, substrokes, r, item_ids=(), sub_ids=(), covered_ite
             order = np.argsort(aspects)
             moved = catmull_rom(aspects[order], pos[order], r_at)
         if r_at != r:
-            moved[:, 0] *= r / r_at  # the end instance, stretched along to the box
+            # the end instance, stretched along to the box; its sub-strokes keep their width
+            # and shear there (their shear-width points keep their place from the path end)
+            q = np.flatnonzero(base.sw)
+            ends = np.array([np.flatnonzero((base.sub == j) & ~base.sw)[-1]
+                             for j in base.sub[q]], dtype=int)
+            rel = moved[q] - moved[ends]
+            moved[:, 0] *= r / r_at
+            moved[q] = moved[ends] + rel
         out[cov] = moved
         anchored |= cov
     if anchoring is not None and anchoring.parts:

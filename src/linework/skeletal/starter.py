@@ -17,7 +17,7 @@ from __future__ import annotations
 import numpy as np
 
 from linework.errors import DocumentError
-from linework.skeletal.anchoring import Anchoring, AnchorPart, Instance
+from linework.skeletal.anchoring import Anchoring, AnchorPart, Instance, SubStrokeShape
 from linework.skeletal.definition import PictureItem, StrokeDefinition, _subpaths_from_d
 from linework.skeletal.substroke import SELF, Recursion, SubStroke
 
@@ -65,6 +65,7 @@ def _lens_d(p0, p1, half_width, n=16):
 
 
 def _item(d, fill, rule="nonzero", opacity=1.0):
+    # (opacity < 1: a tint over what lies below)
     return PictureItem(_subpaths_from_d(d), fill=fill, fill_rule=rule, opacity=opacity)
 
 
@@ -369,6 +370,94 @@ def _flowering_plant():
                             recursion=Recursion(max_depth=5, min_size=1.0, terminal="flower"))
 
 
+def _eye_picture(box, opening):
+    """An eye 16 long centred in a box ``box`` long; ``opening`` is the lids' half gap."""
+    cx = box / 2
+    lid = _lens_d((cx - 8.6, 0), (cx + 8.6, 0), opening + 0.7, n=24)
+    white = _lens_d((cx - 8, 0), (cx + 8, 0), opening, n=24)
+    iris = _ellipse_d(cx, 0, 3.0, min(3.0, 0.95 * opening))
+    pupil = _ellipse_d(cx, 0, 1.4, min(1.4, 0.5 * opening))
+    return [_item(lid, "#3b2a20"), _item(white, "#ffffff"), _item(iris, "#3f7fbf"),
+            _item(pupil, "#111111")]
+
+
+# the eye's instances: (aspect factor, half gap between the lids); closed from 1.7 on
+EYE_VIEWS = ((1.0, 4.2), (1.35, 2.0), (1.7, 0.15), (2.2, 0.15))
+
+
+def _eye():
+    # Fig 16's eye: open at its reference aspect, closing as its stroke gets longer (its
+    # width fixed): piecewise (Catmull-Rom) anchoring from three instances. The eye keeps its
+    # length and stays centred; only the lids move
+    L, T = 20.0, 10.0
+    (_, opening), *others = EYE_VIEWS
+    instances = [Instance(r, [it.subpaths for it in _eye_picture(r * L, o)])
+                 for r, o in others]
+    return StrokeDefinition(_eye_picture(L, opening), L, T, name="eye",
+                            anchoring=Anchoring([], instances, "catmull_rom"))
+
+
+def _cubeface(right_eye=32.0):
+    """Fig 16's face; ``right_eye`` is the right eye's path length, the blink control
+    (32 open, 44 half closed, 54.4 closed: aspect 1, 1.35, 1.7 at the eyes' width 16)."""
+    # two eyes that are anchored sub-strokes 'eye' (their aspect, and so their blink, does
+    # not change as the face is foreshortened) and a mouth foreshortened with the face
+    L, T = 100.0, 100.0
+    mouth = "M28,24 C40,38 60,38 72,24 C60,32 40,32 28,24 Z"
+    cheeks = _ellipse_d(20, 10, 7, 5) + " " + _ellipse_d(80, 10, 7, 5)
+    half = right_eye / 2
+    subs = [SubStroke.from_d("eye", "M14,-18 L46,-18", 16.0, id="left_eye"),
+            SubStroke.from_d("eye", f"M{70 - half!r},-18 L{70 + half!r},-18", 16.0,
+                             id="right_eye")]
+    parts = [AnchorPart((30.0, -18.0), substrokes=("left_eye",)),
+             AnchorPart((70.0, -18.0), substrokes=("right_eye",))]
+    # a plate the colour of the cube's front face, so that the face is a tile on its own
+    plate = ("M6,-50 L94,-50 C97.3,-50 100,-47.3 100,-44 L100,44 C100,47.3 97.3,50 94,50 "
+             "L6,50 C2.7,50 0,47.3 0,44 L0,-44 C0,-47.3 2.7,-50 6,-50 Z")
+    return StrokeDefinition([_item(plate, "#e8b86d"), _item(cheeks, "#e59a7a", opacity=0.6),
+                             _item(mouth, "#8c2f2a")],
+                            L, T, name="cubeface", substrokes=subs,
+                            anchoring=Anchoring(parts))
+
+
+def _cube_picture(box, front):
+    """The cube's faces and its face sub-stroke in a box ``box`` long, the front face
+    ``front`` wide: as the box gets longer the cube turns its side towards us."""
+    top, bottom, rise = -28.0, 50.0, 22.0
+    side = box - front
+    a, b = (0.0, top), (front, top)
+    c, d = (box, top - rise), (side, top - rise)
+    items = [
+        _item(_poly_d([a, b, c, d]), "#f4e3b5"),
+        _item(_poly_d([a, b, (front, bottom), (0, bottom)]), "#e8b86d"),
+        _item(_poly_d([b, c, (box, bottom - rise), (front, bottom)]), "#b7863f"),
+    ]
+    mid = 0.5 * (top + bottom)
+    face = SubStroke.from_d("cubeface", f"M2,{mid!r} L{front - 2!r},{mid!r}",
+                            bottom - top - 4, id="face")
+    return items, [face]
+
+
+# the cube's instances: (aspect factor, front face width)
+CUBE_VIEWS = ((1.0, 78.0), (1.5, 66.0), (2.0, 50.0))
+
+
+def _cube():
+    # Fig 16: a pseudo-3D cube, second-order anchored from instances at aspect 1, 1.5 and 2
+    # (it turns as its stroke gets longer), whose face is the sub-stroke 'cubeface'
+    L, T = 100.0, 100.0
+    (_, front), *others = CUBE_VIEWS
+    items, subs = _cube_picture(L, front)
+    instances = []
+    for r, f in others:
+        it, sb = _cube_picture(r * L, f)
+        instances.append(Instance(r, [i.subpaths for i in it],
+                                  [SubStrokeShape(s.ctrl, s.is_line, s.closed, s.width,
+                                                  s.shear) for s in sb]))
+    return StrokeDefinition(items, L, T, name="cube", substrokes=subs,
+                            anchoring=Anchoring([], instances))
+
+
 def _ribbon():
     # a test band: crossbars show the ribs, edge lines the band (the joint figures use it)
     L, T = 100.0, 20.0
@@ -400,6 +489,9 @@ _BUILDERS = {
     "sierpinski": _sierpinski,
     "flower": _flower,
     "flowering_plant": _flowering_plant,
+    "eye": _eye,
+    "cubeface": _cubeface,
+    "cube": _cube,
 }
 
 STARTER_NAMES = tuple(_BUILDERS)
