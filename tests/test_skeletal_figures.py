@@ -30,7 +30,7 @@ def test_figure_script_writes_every_figure(tmp_path):
                  "fig16_cube"):
         png = (tmp_path / f"{name}.png").read_bytes()
         assert png[:8] == b"\x89PNG\r\n\x1a\n" and struct.unpack(">II", png[16:24])[0] > 500
-        assert (tmp_path / f"{name}.svg").read_text().startswith("<svg")
+        assert "<svg" in (tmp_path / f"{name}.svg").read_text()[:200]  # after the XML declaration
 
 
 def test_the_example_document_renders(tmp_path, capsys):
