@@ -40,7 +40,7 @@ import numpy as np
 
 from linework.errors import RenderError
 from linework.marks.outline import CAPS, outlines, stroke_mesh, visible_runs
-from linework.marks.skeletal_marks import is_skeletal, mark_fills
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal
 
 MEDIA = ("opaque", "humid", "dry")
 TOLERANCE = 0.1  # output pixels between round joins and their polygons
@@ -310,13 +310,26 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
     for s in pieces.strokes:  # fail before drawing anything
         if s.texture:
             _texture_image(s.texture)
-    caps = np.array([getattr(pieces.strokes[k], "cap", "butt") for k in pieces.owner], object)
-    poly, poff = outlines(pieces.points, pieces.thickness, pieces.offsets, caps, tolerance)
     height = drawing.height * scale
+    skeletal = np.array([is_skeletal(s) for s in pieces.strokes], bool)
+    marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance)
+    # the strip outlines of the other strokes, all at once; a skeletal stroke's pieces get
+    # empty outlines, so that every piece keeps its place in the arrays
+    plain = ~skeletal[pieces.owner]
+    caps = np.array([getattr(pieces.strokes[k], "cap", "butt") for k in pieces.owner], object)
+    sizes_in = np.diff(pieces.offsets)
+    poly = np.zeros((0, 2))
+    sizes = np.zeros(len(plain), np.int64)
+    if plain.any():
+        rows = np.repeat(plain, sizes_in)
+        offs_in = np.r_[0, np.cumsum(sizes_in[plain])]
+        poly, poff_in = outlines(pieces.points[rows], pieces.thickness[rows], offs_in,
+                                 caps[plain], tolerance)  # fmt: skip
+        sizes[plain] = np.diff(poff_in)
+    poff = np.r_[0, np.cumsum(sizes)]
     poly = poly.astype(np.float32)
     poly[:, 1] = height - poly[:, 1]
     pts32 = poly.tobytes()
-    sizes = np.diff(poff)
     nonempty = sizes >= 3
     # verbs: move, line ..., close per polygon; polygons of one stroke follow each other
     vsizes = np.where(nonempty, sizes + 1, 0)
@@ -337,12 +350,11 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
     paint = skia.Paint(AntiAlias=True)
     for a, b, k, ok in zip(starts.tolist(), ends.tolist(), owner[starts].tolist(),
                            has_any.tolist(), strict=True):  # fmt: skip
-        if not ok:
-            continue
         stroke = pieces.strokes[k]
-        if is_skeletal(stroke):  # the deformed picture instead of the strip
-            _draw_skeletal(canvas, stroke, _blend(stroke.medium, inverted), scale, height,
-                           tolerance, inverted, _where(drawing, k))  # fmt: skip
+        if skeletal[k]:  # the deformed picture instead of the strip
+            _draw_skeletal(canvas, marks.get(k, []), _blend(stroke.medium, inverted), inverted)
+            continue
+        if not ok:
             continue
         path = _path_from_polygons(pts32, verbs, poff[a], poff[b], voff[a], voff[b])
         blend = _blend(stroke.medium, inverted)
@@ -361,35 +373,71 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
 
 
-def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, where):
+def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance):
+    """The skia paths of every skeletal mark of a drawing, made together.
+
+    Returns
+    -------
+    dict of int to list of (skia.Path, MarkFill)
+        Per stroke (index into ``pieces.strokes``), its fills in drawing order.
+    """
+    ks = np.flatnonzero(skeletal)
+    if len(ks) == 0:
+        return {}
+    strokes = [pieces.strokes[k] for k in ks]
+    fills = drawing_mark_fills(strokes, tolerance / scale, [_where(drawing, k) for k in ks])
+    # every polygon of every fill in one float32 buffer and one verb buffer
+    flat = [f for per in fills for f in per]
+    polys = [p for f in flat for p in f.polygons]
+    if not polys:
+        return {}
+    sizes = np.array([len(p) for p in polys], np.int64)
+    pts = np.concatenate(polys) * scale
+    pts[:, 1] = height - pts[:, 1]
+    pts32 = pts.astype(np.float32).tobytes()
+    poff = np.r_[0, np.cumsum(sizes)]
+    voff = np.r_[0, np.cumsum(sizes + 1)]
+    verbs = np.ones(voff[-1], np.uint8)
+    verbs[voff[:-1]] = 0
+    verbs[voff[1:] - 1] = 5
+    verbs = verbs.tobytes()
+    skia = _skia()
+    out = {}
+    i = 0
+    for k, per in zip(ks.tolist(), fills, strict=True):
+        paths = []
+        for f in per:
+            j = i + len(f.polygons)
+            if j > i:
+                path = _path_from_polygons(pts32, verbs, poff[i], poff[j], voff[i], voff[j])
+                if f.fill_rule == "evenodd":
+                    path.setFillType(skia.PathFillType.kEvenOdd)
+                paths.append((path, f))
+            i = j
+        out[k] = paths
+    return out
+
+
+def _draw_skeletal(canvas, paths, blend, inverted):
     """A stroke with a skeletal mark: its deformed picture's fills (``skeletal_marks.py``).
 
-    A picture of several fills is drawn in one layer composited with the medium's blend, so
-    that its parts cover each other as in the picture and the medium acts on the whole mark.
+    A picture of several fills (or pieces of colour) is drawn in one layer composited with
+    the medium's blend, so that its parts cover each other as in the picture and the medium
+    acts on the whole mark.
     """
-    skia = _skia()
-    fills = mark_fills(stroke, tolerance / scale, where)
-    if not fills:
+    if not paths:
         return
-    paths = []
-    for f in fills:
-        path = skia.Path()
-        for poly in f.polygons:
-            xy = np.asarray(poly, float) * scale
-            path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], True)
-        if f.fill_rule == "evenodd":
-            path.setFillType(skia.PathFillType.kEvenOdd)
-        paths.append(path)
-    grouped = len(fills) > 1
+    skia = _skia()
+    grouped = len(paths) > 1
     if grouped:
-        bounds = paths[0].computeTightBounds()
-        for p in paths[1:]:
+        bounds = paths[0][0].computeTightBounds()
+        for p, _ in paths[1:]:
             bounds.join(p.computeTightBounds())
         canvas.saveLayer(bounds.makeOutset(2, 2), skia.Paint(BlendMode=blend))
     paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
-    for f, path in zip(fills, paths, strict=True):
-        rgb = 1.0 - f.rgb if inverted else f.rgb
-        paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(f.alpha)))
+    for path, f in paths:
+        r, g, b = (1.0 - f.rgb if inverted else f.rgb).tolist()
+        paint.setColor4f(skia.Color4f(r, g, b, float(f.alpha)))
         canvas.drawPath(path, paint)
     if grouped:
         canvas.restore()

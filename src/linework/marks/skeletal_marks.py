@@ -1,37 +1,44 @@
 """Skeletal strokes as marks: a stroke definition's picture bent along a drawing stroke.
 
-A stroke whose ``mark`` is ``{"type": "skeletal", "definition": NAME_OR_FILE, "fit": ...,
-"colorize": ..., "repeat": N}`` (set by ``freestyle.shaders.SkeletalStrokeShader``) is drawn
-as the filled paths of its definition, deformed along the stroke (``linework.skeletal``),
-instead of its strip outline. This module turns such a stroke into filled polygons; the back
-ends (``raster.py``, ``svg.py``, ``pdf.py``) draw them with the stroke's medium.
+A stroke whose ``mark`` is ``{"type": "skeletal", "definition": NAME_OR_FILE, ...}`` (set by
+``freestyle.shaders.SkeletalStrokeShader``) is drawn as the filled paths of its definition,
+deformed along the stroke (``linework.skeletal``), instead of its strip outline. This module
+turns such strokes into filled polygons; the back ends (``raster.py``, ``svg.py``,
+``pdf.py``) draw them with the stroke's medium.
+
+The mark's keys: ``definition`` (a library name or a definition JSON file); ``fit``
+(``"stretch"``, ``"guides"`` or ``"repeat"``) with ``guides`` ``[g0, g1]``, or ``repeat``
+(tile length, drawing pixels), ``gap`` (pixels between tiles) and ``remainder``
+(``"stretch"`` or ``"space"``): see ``skeletal_fit.py``; ``colorize`` (``"tints"``,
+``"none"``, ``"tints_and_shades"``, ``"hue_shift"``) with an optional ``key_color``: see
+``skeletal_colour.py``.
 
 The geometry, per visible run of the stroke:
 
-* **Backbone.** The run's points, repeated points dropped, as a polyline ``Path`` with round
-  joints (the skeletal joints: the convex side of a corner follows a circle, the concave side
-  is compressed towards the macroscopic centre of curvature, and ribs from distant parts are
-  kept from crossing: the fold avoidance of ``skeletal/deform.py``).
+* **Backbone.** The run's points, repeated points dropped, as a polyline with round joints
+  (the skeletal joints: the convex side of a corner follows a circle, the concave side is
+  compressed towards the macroscopic centre of curvature, and ribs from distant parts are kept
+  from crossing: the fold avoidance of ``skeletal/deform.py``). A run that ends where it
+  starts (within 1e-6 of its length) is a loop, its seam a joint.
 * **Width and offset.** Freestyle's thickness is (right, left) with the right to the right of
   travel in its y-up coordinates. The mark's width at a vertex is ``right + left`` (linear in
   arc length between vertices, as the strip renderer's is) and its backbone is the stroke's
   shifted by ``(left - right) / 2`` along the left normal, which is the skeletal map's ``+v``
   side (the direction of travel turned +90°), so the mark covers exactly the strip's band.
-* **Fit.** ``"stretch"``: the definition is stretched over the whole run, however short.
-  ``"repeat"``: copies of the definition, each ``repeat`` pixels long along the run, placed end
-  to end; the last copy is stretched to end with the run (between one and two tiles long),
-  and a run shorter than one tile has one stretched copy. The copies are put into one picture
-  first, so they bend through joints together and fold avoidance sees them all.
+* **Fit** (``skeletal_fit.py``): the picture's ``u`` becomes arc length along the run.
 
-Colour (``colorize``):
+Colour along the mark: the stroke's colour and alpha vary along it. Each visible run is cut
+into pieces of one colour and alpha, as SVG cuts plain strokes (a segment takes the mean of
+its two vertices, quantised to 8-bit colour and alpha to 1/1000; consecutive segments that
+agree form a piece), and every picture fill is cut across the run at the pieces' ends: the
+cut follows the rib there, exactly, since ribs are straight. Each piece of a fill takes its
+piece's colour through the colourisation mode and its alpha times the item's opacity. A
+piece reaches half a pixel under the next one (drawn after it), so that no seam shows.
 
-* ``"tints"`` (the default; art brushes' *tints*): each picture fill's luminance ``Y`` (Rec.
-  709 weights on its sRGB values) becomes a tint of the stroke's colour ``c``: ``c + Y (1 - c)``.
-  Black parts take the stroke's colour, white stays white, greys become lighter tints.
-* ``"none"``: the picture's own colours.
-
-The stroke's colour and alpha are their means over the run's vertices (a colour varying along
-a skeletal mark is not drawn yet); the alpha multiplies each picture item's opacity.
+Speed. A drawing's marks are made together (:func:`drawing_mark_fills`): runs that provably
+need no fold avoidance (``skeletal_folds.py``) are mapped through one skeletal map over all of
+them end to end (``skeletal_chain.py``), the others through a map of their own, and the
+pictures are polygonised by ``skeletal_tessellate.py``.
 """
 
 from __future__ import annotations
@@ -42,11 +49,13 @@ import numpy as np
 
 from linework.errors import LineworkError, RenderError
 from linework.marks.outline import dedupe, stroke_outline, visible_runs
+from linework.marks.skeletal_chain import Run, chain_runs, single_chain
+from linework.marks.skeletal_colour import COLORIZE, colorize, key_colour, parse_colour
+from linework.marks.skeletal_fit import FITS, check_fit, place, template
 
-FITS = ("stretch", "repeat")
-COLORIZE = ("tints", "none")
-_LUMA = np.array([0.2126, 0.7152, 0.0722])
 _MIN_WIDTH = 1e-3  # a zero width would make the compression limits divide by zero
+SEAM_OVERLAP = 0.5  # drawing pixels a colour piece reaches under the next one
+SIMPLIFY_SHARE = 0.25  # of the tolerance, for simplifying the backbones
 
 
 @dataclass
@@ -69,6 +78,20 @@ class MarkFill:
     fill_rule: str = "nonzero"
 
 
+@dataclass
+class MarkSettings:
+    """A skeletal mark's settings, checked (see :func:`check_mark`)."""
+
+    definition: object
+    fit: str
+    colorize: str
+    repeat: float | None = None
+    gap: float = 0.0
+    remainder: str = "stretch"
+    guides: tuple | None = None
+    key: np.ndarray | None = None
+
+
 def is_skeletal(stroke):
     """Whether a drawing stroke is drawn with a skeletal mark."""
     mark = getattr(stroke, "mark", None)
@@ -76,12 +99,17 @@ def is_skeletal(stroke):
 
 
 def check_mark(mark, where="stroke"):
-    """The mark's settings, checked: ``(definition, fit, colorize, repeat)``.
+    """The mark's settings, checked.
+
+    Returns
+    -------
+    MarkSettings
 
     Raises
     ------
     RenderError
-        A missing or unknown definition, fit or colourisation, or a bad repeat length.
+        A missing or unknown definition, fit, remainder or colourisation, a bad repeat
+        length, gap or guides.
     """
     from linework.skeletal.library import resolve
 
@@ -92,69 +120,12 @@ def check_mark(mark, where="stroke"):
         definition = resolve(name)
     except LineworkError as exc:
         raise RenderError(f"{where}: {exc}") from None
-    fit = mark.get("fit", "stretch")
-    if fit not in FITS:
-        raise RenderError(f"{where}: unknown skeletal fit {fit!r} (expected {', '.join(FITS)})")
-    colorize = mark.get("colorize", "tints")
-    if colorize not in COLORIZE:
-        raise RenderError(
-            f"{where}: unknown colorize {colorize!r} (expected {', '.join(COLORIZE)})"
-        )
-    repeat = mark.get("repeat")
-    if fit == "repeat":
-        try:
-            repeat = float(repeat)
-        except (TypeError, ValueError):
-            raise RenderError(
-                f"{where}: fit 'repeat' needs a repeat length, got {repeat!r}"
-            ) from None
-        if not (repeat > 0 and np.isfinite(repeat)):
-            raise RenderError(f"{where}: repeat length must be positive, got {repeat!r}")
-    return definition, fit, colorize, repeat
-
-
-def _rgb(colour):
-    """An SVG colour string as floats in [0, 1] (black for anything unreadable)."""
-    if isinstance(colour, str) and len(colour) == 7 and colour.startswith("#"):
-        try:
-            return np.array([int(colour[i : i + 2], 16) for i in (1, 3, 5)]) / 255.0
-        except ValueError:
-            pass
-    from svgelements import Color
-
-    c = Color(colour)
-    if c.value is None:
-        return np.zeros(3)
-    return np.array([c.red, c.green, c.blue], float) / 255.0
-
-
-def _tiled(definition, length, tile):
-    """``definition`` repeated every ``tile`` along ``length``, the last copy stretched.
-
-    The copies go into one definition ``length`` long (same thickness), each copy's picture
-    scaled along the backbone into its slot: an affine map, exact for the Béziers.
-    """
-    from linework.skeletal.definition import PictureItem, StrokeDefinition, SubPath
-
-    n = max(1, int(length // tile))
-    starts = np.arange(n) * tile
-    sizes = np.full(n, float(tile))
-    sizes[-1] = length - starts[-1]
-    if n == 1:
-        return definition
-    fx = sizes / definition.length
-    items = []
-    for it in definition.items:
-        subs = []
-        for sp in it.subpaths:
-            for x0, f in zip(starts.tolist(), fx.tolist(), strict=True):
-                c = sp.ctrl.copy()
-                c[..., 0] = x0 + c[..., 0] * f
-                subs.append(SubPath(c, sp.is_line, sp.closed))
-        items.append(PictureItem(subs, fill=it.fill, fill_rule=it.fill_rule, stroke=it.stroke,
-                                 stroke_width=it.stroke_width, cosmetic=it.cosmetic,
-                                 opacity=it.opacity))  # fmt: skip
-    return StrokeDefinition(items, float(length), definition.thickness, name=definition.name)
+    fit, repeat, gap, remainder, guides = check_fit(mark, definition, where)
+    mode = mark.get("colorize", "tints")
+    if mode not in COLORIZE:
+        raise RenderError(f"{where}: unknown colorize {mode!r} (expected {', '.join(COLORIZE)})")
+    key = key_colour(definition, mark.get("key_color")) if mode == "hue_shift" else None
+    return MarkSettings(definition, fit, mode, repeat, gap, remainder, guides, key)
 
 
 def _left_normals(pts):
@@ -169,6 +140,23 @@ def _left_normals(pts):
     # a U-turn has no mean: keep the incoming segment's normal there
     n[1:-1] = np.where(norm[:, None] > 1e-9, mid / np.maximum(norm, 1e-12)[:, None], n_seg[:-1])
     return n
+
+
+def _backbone(points, thickness):
+    """The shifted backbone, the width and the kept vertices' indices, or None."""
+    pts = np.asarray(points, float)
+    th = np.maximum(np.asarray(thickness, float), 0.0)
+    idx = np.arange(len(pts))
+    pts, th, idx = dedupe(pts, th, idx)
+    if len(pts) < 2:
+        return None
+    shift = 0.5 * (th[:, 1] - th[:, 0])
+    if np.any(np.abs(shift) > 1e-9):
+        pts = pts + shift[:, None] * _left_normals(pts)
+        pts, th, idx = dedupe(pts, th, idx)
+        if len(pts) < 2:
+            return None
+    return pts, np.maximum(th.sum(axis=1), _MIN_WIDTH), idx
 
 
 def run_backbone(points, thickness):
@@ -186,97 +174,299 @@ def run_backbone(points, thickness):
         The shifted backbone (repeated points dropped) and the width at its vertices; None for
         a run of no length.
     """
-    pts, th = dedupe(np.asarray(points, float), np.maximum(np.asarray(thickness, float), 0.0))
-    if len(pts) < 2:
-        return None
-    shift = 0.5 * (th[:, 1] - th[:, 0])
-    if np.any(np.abs(shift) > 1e-9):
-        pts = pts + shift[:, None] * _left_normals(pts)
-        pts, th = dedupe(pts, th)
-        if len(pts) < 2:
-            return None
-    return pts, np.maximum(th.sum(axis=1), _MIN_WIDTH)
+    got = _backbone(points, thickness)
+    return None if got is None else got[:2]
 
 
-def mark_fills(stroke, tolerance=0.1, where="stroke"):
-    """The filled shapes of a stroke's skeletal mark.
+def colour_pieces(color, alpha):
+    """Pieces of one colour and alpha along a run (see the module docstring).
 
     Parameters
     ----------
-    stroke : DrawingStroke
-        Its ``mark`` is a skeletal mark (see :func:`is_skeletal`).
-    tolerance : float
-        Largest distance between the polygons and the exact deformation, in drawing pixels.
-    where : str
-        Names the stroke in error messages.
+    color : ndarray of shape (M, 3)
+    alpha : ndarray of shape (M,)
+        At the run's (kept) vertices.
 
     Returns
     -------
-    list of MarkFill
-        In the picture's order (later items drawn over earlier ones).
+    bounds : ndarray of shape (P + 1,), int
+        Piece ``k`` runs from vertex ``bounds[k]`` to vertex ``bounds[k + 1]``.
+    rgb : ndarray of shape (P, 3)
+    alpha : ndarray of shape (P,)
+        The mean of the first segment's two vertices (all segments of a piece agree to the
+        quantisation).
+    """
+    c = np.round((color[:-1] + color[1:]) * 127.5).astype(np.int64)
+    a = np.round((alpha[:-1] + alpha[1:]) * 500).astype(np.int64)
+    key = np.column_stack([c, a])
+    change = np.flatnonzero((np.diff(key, axis=0) != 0).any(axis=1)) + 1
+    bounds = np.r_[0, change, len(color) - 1]
+    # the piece's colour: its first segment's mean, unquantised (a uniform stroke keeps its own)
+    s0 = bounds[:-1]
+    return bounds, 0.5 * (color[s0] + color[s0 + 1]), 0.5 * (alpha[s0] + alpha[s0 + 1])
+
+
+def _clip_half(xy, w, c, above):
+    """The part of a closed polygon where ``w >= c`` (``above``) or ``w <= c``."""
+    inside = w >= c if above else w <= c
+    if inside.all() or not inside.any():
+        return (xy, w) if inside.all() else (xy[:0], w[:0])
+    nxt = np.roll(np.arange(len(w)), -1)
+    cross = inside != inside[nxt]
+    count = inside.astype(np.int64) + cross
+    src = np.repeat(np.arange(len(w)), count)
+    first = np.cumsum(count) - count
+    is_cross = (np.arange(len(src)) - first[src] == inside[src].astype(np.int64))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = (c - w[src]) / (w[nxt[src]] - w[src])
+    out = xy[src].copy()
+    sel = is_cross
+    out[sel] = xy[src[sel]] + f[sel, None] * (xy[nxt[src[sel]]] - xy[src[sel]])
+    wout = np.where(sel, c, w[src])
+    return out, wout
+
+
+def _clip_along(xy, w, lo, hi):
+    """The part of a closed polygon with ``lo <= w <= hi`` (a polygon, maybe empty)."""
+    xy, w = _clip_half(xy, w, lo, True)
+    if len(xy):
+        xy, w = _clip_half(xy, w, hi, False)
+    return xy
+
+
+@dataclass
+class _RunWork:
+    stroke: int
+    run: Run
+    settings: MarkSettings
+    color: np.ndarray  # (M, 3) at the run's vertices before simplification
+    alpha: np.ndarray  # (M,)
+    s_full: np.ndarray  # (M,) their arc length
+    kept: np.ndarray  # (M,) bool: the vertices of the simplified backbone
+    ctrl: np.ndarray = None
+    is_line: np.ndarray = None
+    sub: np.ndarray = None
+    copies: int = 1
+    result: tuple = None
+
+
+def _prepare(strokes, wheres, tolerance):
+    """Settings per stroke and the runs to draw, simplified, with their pictures fitted."""
+    from linework.marks.simplify import simplify
+
+    settings, found = [], []
+    for k, (s, where) in enumerate(zip(strokes, wheres, strict=True)):
+        st = check_mark(s.mark, where)
+        settings.append(st)
+        color = np.clip(np.asarray(s.color, float), 0, 1)
+        alpha = np.clip(np.asarray(s.alpha, float), 0, 1)
+        for lo, hi in visible_runs(np.asarray(s.visible, bool)):
+            got = _backbone(s.points[lo:hi], s.thickness[lo:hi])
+            if got is None:
+                continue
+            pts, width, idx = got
+            s_full = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
+            closed = len(pts) > 3 and np.hypot(*(pts[-1] - pts[0])) < 1e-6 * max(s_full[-1], 1)
+            if closed:
+                pts = pts.copy()
+                pts[-1] = pts[0]
+            found.append((k, pts, width, closed, color[lo:hi][idx], alpha[lo:hi][idx], s_full))
+    if not found:
+        return settings, []
+    # the backbones within a share of the tolerance: fewer joints to map, same picture
+    sizes = np.array([len(f[1]) for f in found])
+    offsets = np.r_[0, np.cumsum(sizes)]
+    keep = simplify(np.concatenate([f[1] for f in found]), np.concatenate([f[2] for f in found]),
+                    offsets, SIMPLIFY_SHARE * tolerance)
+    work = []
+    for m, (k, pts, width, closed, color, alpha, s_full) in enumerate(found):
+        kept = keep[offsets[m] : offsets[m + 1]]
+        if closed and kept.sum() < 4:
+            kept = np.ones(len(pts), bool)
+        st = settings[k]
+        run = Run(pts[kept], width[kept], closed)
+        w = _RunWork(k, run, st, color, alpha, s_full, kept)
+        length = float(run.arclength[-1])
+        w.ctrl, w.is_line, w.sub, w.copies = place(
+            template(st.definition, st.guides), st.fit, length, float(np.mean(width)),
+            st.repeat, st.gap, st.remainder)
+        work.append(w)
+    return settings, work
+
+
+def _map(chain, extent, folds, tolerance):
+    from linework.skeletal.deform import SkeletalMap
+    from linework.skeletal.path import Path
+
+    path = Path.polyline(chain.points, closed=chain.closed)
+    w = chain.knots[:, 1]
+    # one width for all: a number, so the map takes its fast path for constant widths
+    width = float(w[0]) if np.all(w == w[0]) else np.column_stack([chain.knots[:, 0]
+                                                                   / path.length, w])
+    return SkeletalMap(path, width=width, joint="round", extent=extent, nonlocal_folds=folds,
+                       fold_step=tolerance)
+
+
+def _deform_chain(chain, members, work, extent, folds, tolerance):
+    """Map the pictures of the runs ``members`` (of ``work``) along ``chain``."""
+    from linework.marks.skeletal_tessellate import deform_polygons
+
+    smap = _map(chain, extent, folds, tolerance)
+    ctrl, lines, sub, closed, across = [], [], [], [], []
+    base = 0
+    for j, k in enumerate(members):
+        w = work[k]
+        c = w.ctrl.copy()
+        c[..., 0] += chain.start[j]
+        ctrl.append(c)
+        lines.append(w.is_line)
+        sub.append(w.sub + base)
+        tpl_closed = template(w.settings.definition, w.settings.guides).sub_closed
+        closed.append(np.tile(tpl_closed, w.copies))
+        across.append(np.full(len(c), float(w.run.width.max())))
+        base += len(tpl_closed) * w.copies
+    xy, along, offsets = deform_polygons(smap, np.concatenate(ctrl), np.concatenate(lines),
+                                         np.concatenate(sub), np.concatenate(closed),
+                                         np.concatenate(across), tolerance)  # fmt: skip
+    base = 0
+    for j, k in enumerate(members):
+        w = work[k]
+        n = len(np.tile(template(w.settings.definition, w.settings.guides).sub_closed,
+                        w.copies))
+        offs = offsets[base : base + n + 1]
+        lo, hi = offs[0], offs[-1]
+        w.result = (xy[lo:hi], along[lo:hi] - chain.start[j], offs - lo)
+        base += n
+
+
+def _deform_all(work, tolerance, wheres):
+    """Map every run's picture: one chain per picture extent, fold-avoiding runs alone."""
+    from linework.marks.skeletal_folds import needs_fold_avoidance
+
+    groups = {}
+    for k, w in enumerate(work):
+        groups.setdefault(w.settings.definition.extent(), []).append(k)
+    for extent, members in groups.items():
+        runs = [work[k].run for k in members]
+        ext = np.tile(np.asarray(extent, float), (len(runs), 1))
+        folds = needs_fold_avoidance(runs, ext)
+        batch = [k for k, f in zip(members, folds, strict=True) if not f]
+        alone = [k for k, f in zip(members, folds, strict=True) if f]
+        reach = np.array([work[k].run.width.max() * max(extent) for k in batch])
+        jobs = [(chain, [batch[m] for m in idx], False)
+                for chain, idx in chain_runs([work[k].run for k in batch], reach)]
+        jobs += [(single_chain(work[k].run), [k], True) for k in alone]
+        for chain, ids, fold in jobs:
+            try:
+                _deform_chain(chain, ids, work, extent, fold, tolerance)
+            except LineworkError:
+                # find the stroke at fault: each run on its own map
+                for k in ids:
+                    try:
+                        _deform_chain(single_chain(work[k].run), [k], work, extent, True,
+                                      tolerance)
+                    except LineworkError as exc:
+                        where = wheres[work[k].stroke]
+                        raise RenderError(f"{where}: skeletal mark: {exc}") from None
+
+
+def _fills_of_run(w, tolerance):
+    """MarkFills of one run's deformed picture, in the picture's order."""
+    st = w.settings
+    definition = st.definition
+    tpl = template(definition, st.guides)
+    xy, along, offs = w.result
+    nsub = len(tpl.sub_item)
+    bounds, rgb, alp = colour_pieces(w.color, w.alpha)
+    # where the pieces end on the simplified backbone (its arc length at the kept vertices)
+    cuts = np.interp(w.s_full[bounds], w.s_full[w.kept], w.run.arclength)
+    out = []
+    for item_index, item in enumerate(definition.items):
+        subs = [c * nsub + i for c in range(w.copies)
+                for i in np.flatnonzero(tpl.sub_item == item_index)]  # fmt: skip
+        polys = [(xy[offs[i] : offs[i + 1]], along[offs[i] : offs[i + 1]]) for i in subs]
+        if item.stroke_width > 0 and item.stroke and item.cosmetic:
+            # a cosmetic stroke: constant width, in the colour of the run's middle
+            half = 0.5 * item.stroke_width
+            outlines = []
+            for (pl, _), i in zip(polys, subs, strict=True):
+                closed = tpl.sub_closed[i % nsub]
+                line = np.vstack([pl, pl[:1]]) if closed else pl
+                poly = stroke_outline(line, np.full((len(line), 2), half), "round", tolerance)
+                if len(poly) >= 3:
+                    outlines.append(poly)
+            mid = len(rgb) // 2
+            colour = colorize(parse_colour(item.stroke), rgb[mid : mid + 1], st.colorize, st.key)
+            out.append(MarkFill(outlines, colour[0], float(alp[mid]) * item.opacity))
+            continue
+        if not item.fill:
+            continue
+        polys = [(p, a) for p, a in polys if len(p) >= 3]
+        if not polys:
+            continue
+        colours = colorize(parse_colour(item.fill), rgb, st.colorize, st.key)
+        if len(rgb) == 1:
+            out.append(MarkFill([p for p, _ in polys], colours[0],
+                                float(alp[0]) * item.opacity, item.fill_rule))  # fmt: skip
+            continue
+        for k in range(len(rgb)):
+            lo = cuts[k] if k else -np.inf
+            hi = cuts[k + 1] + SEAM_OVERLAP if k < len(rgb) - 1 else np.inf
+            pieces = []
+            for p, a in polys:
+                if a.max() < lo or a.min() > hi:
+                    continue
+                q = _clip_along(p, a, lo, hi)
+                if len(q) >= 3:
+                    pieces.append(q)
+            if pieces:
+                out.append(MarkFill(pieces, colours[k], float(alp[k]) * item.opacity,
+                                    item.fill_rule))  # fmt: skip
+    return out
+
+
+def drawing_mark_fills(strokes, tolerance=0.1, wheres=None):
+    """The filled shapes of many strokes' skeletal marks, made together.
+
+    Parameters
+    ----------
+    strokes : list of DrawingStroke
+        Each with a skeletal mark (see :func:`is_skeletal`).
+    tolerance : float
+        Largest distance between the polygons and the exact deformation, in drawing pixels.
+    wheres : list of str, optional
+        Names the strokes in error messages.
+
+    Returns
+    -------
+    list of list of MarkFill
+        Per stroke, in the picture's order (later items drawn over earlier ones).
 
     Raises
     ------
     RenderError
         A bad mark (see :func:`check_mark`).
     """
-    from linework.skeletal.apply import apply_stroke
-    from linework.skeletal.path import Path
-
-    definition, fit, colorize, repeat = check_mark(stroke.mark, where)
-    out = []
-    color = np.clip(np.asarray(stroke.color, float), 0, 1)
-    alpha = np.clip(np.asarray(stroke.alpha, float), 0, 1)
-    for lo, hi in visible_runs(np.asarray(stroke.visible, bool)):
-        got = run_backbone(stroke.points[lo:hi], stroke.thickness[lo:hi])
-        if got is None:
-            continue
-        pts, width = got
-        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
-        length = float(s[-1])
-        defn = _tiled(definition, length, repeat) if fit == "repeat" else definition
-        # a constant width as a number: the map then takes its per-segment fast path
-        knots = float(width[0]) if np.ptp(width) == 0 else np.column_stack([s / length, width])
-        try:
-            # fold avoidance need not look at ribs closer than the output can show
-            # a run that ends where it starts is a closed path: its seam is a joint, and fold
-            # avoidance does not take its two ends for distant parts that meet
-            closed = len(pts) > 3 and np.hypot(*(pts[-1] - pts[0])) < 1e-6 * max(length, 1.0)
-            items = apply_stroke(defn, Path.polyline(pts, closed=closed), width=knots,
-                                 joint="round",
-                                 tolerance=tolerance, fold_step=tolerance)  # fmt: skip
-        except LineworkError as exc:
-            raise RenderError(f"{where}: skeletal mark: {exc}") from None
-        c = color[lo:hi].mean(axis=0)
-        a = float(alpha[lo:hi].mean())
-        for it in items:
-            if it.stroke_width > 0 and it.stroke:  # a cosmetic stroke: constant width
-                polys = []
-                half = 0.5 * it.stroke_width
-                for pl, closed in zip(it.polylines, it.closed, strict=True):
-                    line = np.vstack([pl, pl[:1]]) if closed else pl
-                    th = np.full((len(line), 2), half)
-                    poly = stroke_outline(line, th, "round", tolerance)
-                    if len(poly) >= 3:
-                        polys.append(poly)
-                out.append(MarkFill(polys, _colour(it.stroke, c, colorize), a * it.opacity))
-                continue
-            if not it.fill:
-                continue
-            polys = [pl for pl in it.polylines if len(pl) >= 3]
-            if polys:
-                out.append(MarkFill(polys, _colour(it.fill, c, colorize), a * it.opacity,
-                                    it.fill_rule))  # fmt: skip
+    if wheres is None:
+        wheres = ["stroke"] * len(strokes)
+    _, work = _prepare(strokes, wheres, tolerance)
+    if work:
+        _deform_all(work, tolerance, wheres)
+    out = [[] for _ in strokes]
+    for w in work:
+        out[w.stroke].extend(_fills_of_run(w, tolerance))
     return out
 
 
-def _colour(picture_colour, stroke_rgb, colorize):
-    pic = _rgb(picture_colour)
-    if colorize == "none":
-        return pic
-    y = float(_LUMA @ pic)
-    return stroke_rgb + y * (1.0 - stroke_rgb)
+def mark_fills(stroke, tolerance=0.1, where="stroke"):
+    """The filled shapes of one stroke's skeletal mark (see :func:`drawing_mark_fills`).
+
+    Returns
+    -------
+    list of MarkFill
+    """
+    return drawing_mark_fills([stroke], tolerance, [where])[0]
 
 
-__all__ = ["COLORIZE", "FITS", "MarkFill", "check_mark", "is_skeletal", "mark_fills",
-           "run_backbone"]  # fmt: skip
+__all__ = ["COLORIZE", "FITS", "MarkFill", "MarkSettings", "check_mark", "colour_pieces",
+           "drawing_mark_fills", "is_skeletal", "mark_fills", "run_backbone"]  # fmt: skip

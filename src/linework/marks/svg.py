@@ -22,7 +22,7 @@ import numpy as np
 
 from linework.marks.outline import outlines, visible_runs
 from linework.marks.raster import TOLERANCE, _check_kinds, _check_shapes, check_stroke
-from linework.marks.skeletal_marks import is_skeletal, mark_fills
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal
 
 BLEND_CSS = {"opaque": None, "humid": "multiply", "dry": "darken"}
 _FORMATS = {}
@@ -174,17 +174,18 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
             np.array(end_caps, object),
         )
         poly[:, 1] = h - poly[:, 1]
+    marks = _skeletal_fills(drawing)
     # The whole document is one format string, filled by one % with every coordinate: the
     # formatting then runs in C, not once per stroke. Literal text has its % doubled.
     out = [_esc(line) for line in _header(drawing)]
+    coords = []  # coordinate arrays in document order (with skeletal marks)
     kept = np.zeros(len(items), bool)
     k = 0
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
-                out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
-                                                                      f"stroke {si}"))
+                out.extend(_skeletal_svg(marks[li, si], s.medium, h, coords))
                 continue
             subs = []
             while k < len(items) and items[k][:2] == (li, si):
@@ -192,6 +193,8 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
                 if n >= 3:
                     subs.append((items[k], "M" + _fmt(n) + "Z"))
                     kept[k] = True
+                    if marks:  # interleaved with skeletal marks: in document order
+                        coords.append(poly[poff[k] : poff[k + 1]])
                 k += 1
             if not subs:
                 continue
@@ -212,30 +215,48 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     out.extend(_esc(line) for line in paper_layer)
     out.append("</svg>")
     template = "\n".join(out) + "\n"
-    if not kept.any():
+    if not marks:  # the plain strokes' outlines only: already in document order
+        if not kept.any():
+            return template % ()
+        return template % tuple(poly[np.repeat(kept, np.diff(poff))].reshape(-1).tolist())
+    if not coords:
         return template % ()
-    rows = np.repeat(kept, np.diff(poff))
-    return template % tuple(poly[rows].reshape(-1).tolist())
+    return template % tuple(np.concatenate(coords).reshape(-1).tolist())
 
 
-def _skeletal_svg(stroke, height, where):
-    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths.
+def _skeletal_fills(drawing):
+    """The fills of every skeletal mark of a drawing, made together: {(layer, stroke): fills}."""
+    keys, strokes, wheres = [], [], []
+    for li, layer in enumerate(drawing.layers):
+        for si, s in enumerate(layer.strokes):
+            if is_skeletal(s):
+                keys.append((li, si))
+                strokes.append(s)
+                wheres.append(f"layer {layer.name!r}, stroke {si}")
+    if not strokes:
+        return {}
+    return dict(zip(keys, drawing_mark_fills(strokes, TOLERANCE, wheres), strict=True))
+
+
+def _skeletal_svg(fills, medium, height, coords):
+    """SVG lines (format strings) of a skeletal mark's fills; their coordinates go to
+    ``coords``, y flipped.
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
     so that the picture's parts cover each other and the medium acts on the whole mark.
     """
-    fills = mark_fills(stroke, TOLERANCE, where)
     paths = []
     for f in fills:
         d = []
         for poly in f.polygons:
             xy = np.asarray(poly, float).copy()
             xy[:, 1] = height - xy[:, 1]
-            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + "Z")
+            coords.append(xy)
+            d.append("M" + _fmt(len(xy)) + "Z")
         opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
         rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
         paths.append(f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}')
-    blend = _blend_attr(stroke.medium)
+    blend = _blend_attr(medium)
     if len(paths) == 1:
         return [paths[0] + f"{blend}/>"]
     if not paths:

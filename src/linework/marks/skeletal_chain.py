@@ -1,0 +1,220 @@
+"""Many skeletal-mark backbones as one path, so that one skeletal map serves them all.
+
+Building a :class:`~linework.skeletal.deform.SkeletalMap` costs a few milliseconds of fixed
+numpy overhead whatever the path's size, and a drawing has hundreds of strokes. So the marks
+put the backbones of many visible runs end to end, joined by *connectors* (polylines that
+carry no picture), build one map over the chain without non-local fold avoidance, and map
+every run's picture through it at the run's arc lengths on the chain.
+
+Why the map on a run is then the map of the run alone. The map at arc length ``s`` depends on
+the piece holding ``s``: its end tangents, the rib tilt at its two ends (set by the turns at
+its joints), its compression (from that tilt and the width) and the joint factors, each the
+smaller of the raw factors of the two pieces meeting there. A connector therefore
+
+* leaves a run's end along the run's last tangent, exactly: the turn there is zero, which the
+  map treats as no joint, as at a free end (and likewise arrives along the first tangent);
+* turns by at most ``MAX_TURN`` at its own corners, with pieces at least
+  ``CONNECTOR_REACH`` picture reaches long: its compression is then 1 and its round-joint
+  outlines stay off its ends, so its raw factor where it meets a run is 1, the largest
+  possible, and the joint factor there is the run's own.
+
+A closed run (a loop) is entered through two extra pieces before its seam (copies of its last
+two) and left through two after it (copies of its first two): its seam is then a joint with
+the loop's own turn and factors on both sides, as in a closed path.
+
+Fold avoidance of distant parts (``SkeletalMap(nonlocal_folds=True)``) would see the other
+runs and the connectors; runs that need it get their own map instead
+(``skeletal_folds.needs_fold_avoidance`` decides).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+MAX_TURN = math.radians(150.0)
+CONNECTOR_REACH = 10.0  # connector pieces are at least this many picture reaches long
+
+
+@dataclass
+class Run:
+    """One visible run of a stroke with a skeletal mark, ready to be mapped.
+
+    Attributes
+    ----------
+    points : ndarray of shape (M, 2)
+        The mark's backbone (shifted between right and left, repeated points dropped); a
+        closed run has ``points[-1] == points[0]`` exactly.
+    width : ndarray of shape (M,)
+        The mark's width at the vertices.
+    closed : bool
+    """
+
+    points: np.ndarray
+    width: np.ndarray
+    closed: bool = False
+
+    @property
+    def arclength(self):
+        """Arc length at the vertices, shape (M,)."""
+        return np.r_[0.0, np.cumsum(np.hypot(*np.diff(self.points, axis=0).T))]
+
+
+@dataclass
+class Chain:
+    """Runs end to end on one polyline.
+
+    Attributes
+    ----------
+    points : ndarray of shape (V, 2)
+        The chain's vertices.
+    knots : ndarray of shape (V, 2)
+        ``(s, width)`` at the vertices that carry a width (the runs' own), ``s`` in arc
+        length along the chain.
+    start : ndarray of shape (R,)
+        Arc length on the chain where each run starts (its seam for a loop).
+    length : ndarray of shape (R,)
+        Each run's own length.
+    closed : bool
+        The chain is one closed run and nothing else (then the chain is that loop itself).
+    """
+
+    points: np.ndarray
+    knots: np.ndarray
+    start: np.ndarray
+    length: np.ndarray
+    closed: bool = False
+
+
+def _unit(v):
+    return v / np.hypot(v[..., 0], v[..., 1])[..., None]
+
+
+def _turn(a, b):
+    """Unsigned turning angle from direction ``a`` to direction ``b``."""
+    return abs(math.atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]))
+
+
+def connector(end, leave, start, arrive, piece):
+    """Corner points of a connector from ``end`` (left along ``leave``) to ``start``.
+
+    Parameters
+    ----------
+    end, start : ndarray of shape (2,)
+    leave, arrive : ndarray of shape (2,)
+        Unit tangents: the connector's first piece points along ``leave``, its last along
+        ``arrive``.
+    piece : float
+        Shortest piece.
+
+    Returns
+    -------
+    ndarray of shape (K, 2) or None
+        The corners strictly between ``end`` and ``start`` (at least the two on the
+        tangents); None when no route of the allowed shape was found.
+    """
+    p1 = end + piece * leave
+    q1 = start - piece * arrive
+    left_a = np.array([-leave[1], leave[0]])
+    left_b = np.array([-arrive[1], arrive[0]])
+    options = [[]]
+    for sa in (1.0, -1.0):
+        options.append([p1 + piece * sa * left_a])
+    for sb in (1.0, -1.0):
+        options.append([q1 - piece * sb * left_b])
+    for sa in (1.0, -1.0):
+        for sb in (1.0, -1.0):
+            options.append([p1 + piece * sa * left_a, q1 - piece * sb * left_b])
+    for mid in options:
+        pts = np.array([end, p1, *mid, q1, start])
+        seg = np.diff(pts, axis=0)
+        length = np.hypot(seg[:, 0], seg[:, 1])
+        if length.min() < piece * (1 - 1e-9):
+            continue
+        d = seg / length[:, None]
+        # the first and last pieces are along the tangents by construction
+        if all(_turn(d[i], d[i + 1]) <= MAX_TURN for i in range(len(d) - 1)):
+            return pts[1:-1]
+    return None
+
+
+def _run_vertices(run):
+    """The run's vertices on the chain, and how many lead in before its start."""
+    p = run.points
+    if not run.closed:
+        return p, 0
+    # two pieces before the seam and two after it: the seam's joint sees the loop's turns
+    return np.vstack([p[-3:-1], p, p[1:3]]), 2
+
+
+def _run_widths(run):
+    if not run.closed:
+        return run.width
+    return np.r_[run.width[-3:-1], run.width, run.width[1:3]]
+
+
+def chain_runs(runs, reach):
+    """Put runs end to end with connectors, in order, starting new chains where needed.
+
+    Parameters
+    ----------
+    runs : list of Run
+    reach : ndarray of shape (R,)
+        How far each run's picture reaches from its backbone at most (width times extent).
+
+    Returns
+    -------
+    list of (Chain, list of int)
+        The chains and, for each, the indices of its runs.
+    """
+    chains = []
+    parts, widths, members, first, last = [], [], [], [], []
+    count = 0  # vertices in the chain so far
+
+    def flush():
+        pts = np.concatenate(parts)
+        w = np.concatenate(widths)
+        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
+        has = ~np.isnan(w)
+        chains.append((Chain(pts, np.column_stack([s[has], w[has]]), s[first], s[last] - s[first]),
+                       list(members)))
+
+    prev = None
+    for k, run in enumerate(runs):
+        verts, lead = _run_vertices(run)
+        if prev is not None:
+            pverts, preach = prev
+            piece = CONNECTOR_REACH * max(preach, float(reach[k])) + 1.0
+            glue = connector(pverts[-1], _unit(pverts[-1] - pverts[-2]), verts[0],
+                             _unit(verts[1] - verts[0]), piece)
+            if glue is None:
+                flush()
+                parts, widths, members, first, last = [], [], [], [], []
+                count = 0
+            else:
+                parts.append(glue)
+                widths.append(np.full(len(glue), np.nan))  # no width of its own: interpolated
+                count += len(glue)
+        first.append(count + lead)
+        last.append(count + lead + len(run.points) - 1)
+        parts.append(verts)
+        widths.append(np.asarray(_run_widths(run), float))
+        members.append(k)
+        count += len(verts)
+        prev = (verts, float(reach[k]))
+    if members:
+        flush()
+    return chains
+
+
+def single_chain(run):
+    """A chain holding one run as it is (a loop stays a closed path)."""
+    s = run.arclength
+    return Chain(run.points, np.column_stack([s, run.width]), np.zeros(1), s[-1:].copy(),
+                 closed=run.closed)
+
+
+__all__ = ["CONNECTOR_REACH", "MAX_TURN", "Chain", "Run", "chain_runs", "connector",
+           "single_chain"]  # fmt: skip

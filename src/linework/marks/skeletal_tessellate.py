@@ -1,0 +1,218 @@
+"""Polygons of pictures bent by a skeletal map, within a tolerance, for the marks.
+
+``skeletal.deform.deform_segments`` is the general tool. The marks take a cheaper route that
+their backbones allow (always polylines, drawn at an output tolerance):
+
+1. **Flatten in picture space.** A picture cubic becomes ``n`` chords, uniform in its
+   parameter, with ``n`` from the bound on a cubic's second derivative: a chord over ``1/n``
+   of the parameter is within ``(3/4) max|Δ²P| / n²`` of the curve, measured in output units
+   (arc length along, the run's width across). The flattening takes a quarter of the
+   tolerance.
+2. **Forced knots.** Each chord gets a vertex wherever it crosses a backbone vertex (the map
+   has a kink at every joint) and where it crosses ``v = 0`` (the two sides' lateral factors
+   meet there). Between those, on one backbone segment, the map of a chord is smooth and bends
+   one way: a parabola (the rib tilt is linear along a segment) or, on the convex side of a
+   round joint, an arc that meets the straight part tangentially.
+3. **Midpoint test.** Every interval's midpoint is mapped, and the interval halved until the
+   midpoint is within a third of the tolerance of the chord and the two half-chords do not
+   turn back on each other, as ``deform_segments`` does. For a curve that bends one way the
+   chord's error is a concave function along it, at most twice its midpoint value.
+
+What the general tool does beyond this: a priori splits every quarter of the picture's reach
+along the path, there to catch kinks that a midpoint could step over on curved paths and
+picture curves. On a polyline, with curves flattened first, every kink is a forced knot or a
+tangential meeting, so they are not needed; they cost most of the time for thin marks (a
+1.5-pixel-wide mark along a 1000-pixel stroke would get 5000 a priori points per picture
+edge).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+FLATTEN_SHARE = 0.25  # of the tolerance, for flattening picture curves
+MAX_FLATTEN = 4096  # chords per picture curve at most
+MAX_DEPTH = 24
+
+
+def flatten(ctrl, is_line, across, tolerance):
+    """Chord vertices of picture segments: the segment and parameter of each.
+
+    Parameters
+    ----------
+    ctrl : ndarray of shape (K, 4, 2)
+        Cubic Béziers (lines with inner points at thirds) in ``(s, v)``: arc length in output
+        units along, reference thicknesses across.
+    is_line : ndarray of shape (K,), bool
+    across : ndarray of shape (K,)
+        Output units per unit of ``v`` (the largest width of the segment's run).
+    tolerance : float
+
+    Returns
+    -------
+    seg : ndarray of shape (P,), int
+    t : ndarray of shape (P,)
+        Each segment's chord vertices from ``t = 0`` (its end excluded), in order.
+    """
+    k = len(ctrl)
+    scaled = ctrl * np.stack([np.ones(k), across], axis=1)[:, None, :]
+    d2 = np.maximum(np.hypot(*(scaled[:, 0] - 2 * scaled[:, 1] + scaled[:, 2]).T),
+                    np.hypot(*(scaled[:, 1] - 2 * scaled[:, 2] + scaled[:, 3]).T))
+    n = np.ceil(np.sqrt(0.75 * d2 / (FLATTEN_SHARE * tolerance)))
+    n = np.where(is_line, 1, np.clip(n, 1, MAX_FLATTEN)).astype(np.int64)
+    seg = np.repeat(np.arange(k), n)
+    first = np.cumsum(n) - n
+    t = (np.arange(len(seg)) - np.repeat(first, n)) / np.repeat(n, n)
+    return seg, t
+
+
+def _bezier(c, t):
+    tt = t[:, None]
+    mt = 1.0 - tt
+    return (mt**3 * c[:, 0] + 3 * mt * mt * tt * c[:, 1] + 3 * mt * tt * tt * c[:, 2]
+            + tt**3 * c[:, 3])
+
+
+def _chord_error(mid, a, b):
+    ab = b - a
+    den = np.einsum("ij,ij->i", ab, ab)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.clip(np.einsum("ij,ij->i", mid - a, ab) / den, 0.0, 1.0)
+    t = np.where(den > 0, t, 0.0)
+    d = mid - (a + t[:, None] * ab)
+    return np.hypot(d[:, 0], d[:, 1])
+
+
+def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
+    """Picture sub-paths bent by ``smap``, as polylines within ``tolerance``.
+
+    Parameters
+    ----------
+    smap : SkeletalMap
+        On a polyline; ``reverse``, shear and twist unused.
+    ctrl : ndarray of shape (K, 4, 2)
+        The picture's segments in ``(s, v)``: ``s`` arc length along the map's path, ``v``
+        in reference thicknesses (positive to the left).
+    is_line : ndarray of shape (K,), bool
+    sub : ndarray of shape (K,), int
+        Sub-path of each segment, non-decreasing; a sub-path's segments in order.
+    closed : ndarray of shape (S,), bool
+        Whether each sub-path closes (its last segment's end is its first's start).
+    across : ndarray of shape (K,)
+        Output units per unit of ``v`` (for flattening).
+    tolerance : float
+
+    Returns
+    -------
+    points : ndarray of shape (P, 2)
+        The polylines one after the other; a closed one does not repeat its first point.
+    along : ndarray of shape (P,)
+        Each point's picture ``s`` (for cutting the mark along its length).
+    offsets : ndarray of shape (S + 1,), int
+        Sub-path ``i`` is ``points[offsets[i]:offsets[i + 1]]``.
+    """
+    ctrl = np.asarray(ctrl, float).reshape(-1, 4, 2)
+    nsub = len(closed)
+    if len(ctrl) == 0:
+        return np.zeros((0, 2)), np.zeros(0), np.zeros(nsub + 1, np.int64)
+    length = smap.length
+    seg, t = flatten(ctrl, is_line, across, tolerance)
+    sv = _bezier(ctrl[seg], t)
+    psub = sub[seg]
+    # vertex ordinal within its sub-path: the key that orders everything inserted later
+    sub_first = np.searchsorted(psub, np.arange(nsub))
+    count = np.diff(np.r_[sub_first, len(psub)])
+    key = (np.arange(len(psub)) - sub_first[psub]).astype(float)
+    # open sub-paths end at their last segment's end point
+    last_seg = np.searchsorted(sub, np.arange(nsub), side="right") - 1
+    opened = np.flatnonzero(~np.asarray(closed, bool) & (count > 0))
+    if len(opened):
+        sv = np.vstack([sv, ctrl[last_seg[opened], 3]])
+        psub = np.r_[psub, opened]
+        key = np.r_[key, count[opened].astype(float)]
+    order = np.lexsort((key, psub))
+    sv, psub, key = sv[order], psub[order], key[order]
+    # edges: each vertex to the next of its sub-path (a closed one back to its start)
+    start = np.searchsorted(psub, np.arange(nsub))
+    stop = np.r_[start[1:], len(psub)]
+    nxt = np.arange(1, len(psub) + 1)
+    is_last = np.zeros(len(psub), bool)
+    is_last[stop[stop > start] - 1] = True
+    nxt[is_last] = start[psub[is_last]]
+    has_edge = ~is_last | np.asarray(closed, bool)[psub]
+    ea = np.flatnonzero(has_edge)
+    eb = nxt[ea]
+    a, b = sv[ea], sv[eb]
+    key_b = np.where(is_last[ea], key[ea] + 1.0, key[eb])
+    # forced knots: backbone vertices and v = 0 crossings, exact on the straight chords
+    brk = np.asarray(smap.path.piece_start[1:], float)
+    lo, hi = np.minimum(a[:, 0], b[:, 0]), np.maximum(a[:, 0], b[:, 0])
+    i0 = np.searchsorted(brk, lo, side="right")
+    cnt = np.maximum(np.searchsorted(brk, hi, side="left") - i0, 0)
+    rep = np.repeat(np.arange(len(ea)), cnt)
+    off = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tb = (brk[i0[rep] + off] - a[rep, 0]) / (b[rep, 0] - a[rep, 0])
+    cross = a[:, 1] * b[:, 1] < 0
+    tv = a[cross, 1] / (a[cross, 1] - b[cross, 1])
+    fe = np.r_[rep, np.flatnonzero(cross)]
+    ft = np.r_[tb, tv]
+    keep = (ft > 1e-12) & (ft < 1 - 1e-12)
+    fe, ft = fe[keep], ft[keep]
+    pts_sv = np.vstack([sv, a[fe] + ft[:, None] * (b[fe] - a[fe])])
+    pts_sub = np.r_[psub, psub[ea[fe]]]
+    pts_key = np.r_[key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])]
+    order = np.lexsort((pts_key, pts_sub))
+    pts_sv, pts_sub, pts_key = pts_sv[order], pts_sub[order], pts_key[order]
+    xy = smap.map_uv(pts_sv[:, 0] / length, pts_sv[:, 1])
+
+    # intervals between consecutive points of a sub-path (a closed one's last back to first)
+    start = np.searchsorted(pts_sub, np.arange(nsub))
+    stop = np.r_[start[1:], len(pts_sub)]
+    nxt = np.arange(1, len(pts_sub) + 1)
+    is_last = np.zeros(len(pts_sub), bool)
+    is_last[stop[stop > start] - 1] = True
+    nxt[is_last] = start[pts_sub[is_last]]
+    has = ~is_last | np.asarray(closed, bool)[pts_sub]
+    ia = np.flatnonzero(has)
+    ib = nxt[ia]
+    a_sv, b_sv = pts_sv[ia], pts_sv[ib]
+    a_xy, b_xy = xy[ia], xy[ib]
+    a_key = pts_key[ia]
+    b_key = np.where(is_last[ia], a_key + 1.0, pts_key[ib])
+    a_sub = pts_sub[ia]
+    new_sv, new_xy, new_sub, new_key = [pts_sv], [xy], [pts_sub], [pts_key]
+    for _depth in range(MAX_DEPTH):
+        if len(a_sv) == 0:
+            break
+        m_sv = 0.5 * (a_sv + b_sv)
+        m_xy = smap.map_uv(m_sv[:, 0] / length, m_sv[:, 1])
+        err = _chord_error(m_xy, a_xy, b_xy)
+        h0 = m_xy - a_xy
+        h1 = b_xy - m_xy
+        turn_ok = np.einsum("ij,ij->i", h0, h1) >= 0.7 * np.hypot(*h0.T) * np.hypot(*h1.T)
+        short = np.hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
+        bad = (err > tolerance / 3.0) | ~(turn_ok | short)
+        if not bad.any():
+            break
+        m_key = 0.5 * (a_key[bad] + b_key[bad])
+        new_sv.append(m_sv[bad])
+        new_xy.append(m_xy[bad])
+        new_sub.append(a_sub[bad])
+        new_key.append(m_key)
+        a_sv, b_sv = np.vstack([a_sv[bad], m_sv[bad]]), np.vstack([m_sv[bad], b_sv[bad]])
+        a_xy, b_xy = np.vstack([a_xy[bad], m_xy[bad]]), np.vstack([m_xy[bad], b_xy[bad]])
+        a_key, b_key = np.r_[a_key[bad], m_key], np.r_[m_key, b_key[bad]]
+        a_sub = np.r_[a_sub[bad], a_sub[bad]]
+    if len(new_sv) > 1:
+        pts_sv = np.vstack(new_sv)
+        xy = np.vstack(new_xy)
+        pts_sub = np.concatenate(new_sub)
+        pts_key = np.concatenate(new_key)
+        order = np.lexsort((pts_key, pts_sub))
+        pts_sv, xy, pts_sub = pts_sv[order], xy[order], pts_sub[order]
+    offsets = np.searchsorted(pts_sub, np.arange(nsub + 1))
+    return xy, pts_sv[:, 0], offsets
+
+
+__all__ = ["deform_polygons", "flatten"]
