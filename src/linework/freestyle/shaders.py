@@ -1245,34 +1245,53 @@ class SkeletalStrokeShader(StrokeShader):
     A linework addition. The stroke's mark becomes the definition's picture, deformed along
     the stroke's backbone with round joints and fold avoidance; its width follows the
     stroke's thickness (right + left, centred between them) and its fills take the stroke's
-    colour and alpha (``linework.marks.skeletal_marks`` describes the mark backend).
+    colour and alpha along its length (``linework.marks.skeletal_marks`` describes the mark
+    backend, ``skeletal_fit`` the fits and ``skeletal_colour`` the colourisations).
 
     Parameters
     ----------
     definition : str or os.PathLike
-        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``; see
-        ``linework.skeletal.library``) or a definition JSON file
-        (``StrokeDefinition.save``).
-    fit : {"stretch", "repeat"}
-        ``stretch``: the picture over the whole stroke; ``repeat``: a copy every ``repeat``
-        pixels, the last one stretched to end with the stroke.
-    colorize : {"tints", "none"}
+        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``, or
+        a name of the starter library; see ``linework.skeletal.library``) or a definition
+        JSON file (``StrokeDefinition.save``).
+    fit : {"stretch", "guides", "repeat"}
+        ``stretch``: the picture over the whole stroke; ``guides``: only the part between
+        the two guides stretches, the ends keep their shape (in proportion to the width);
+        ``repeat``: a copy every ``repeat`` pixels.
+    colorize : {"tints", "none", "tints_and_shades", "hue_shift"}
         ``tints``: the picture's black becomes the stroke's colour and its greys tints of it;
+        ``tints_and_shades``: black and white stay, mid grey becomes the stroke's colour;
+        ``hue_shift``: the key colour becomes the stroke's colour, the others turn with it;
         ``none``: the picture's own colours.
     repeat : float, optional
         Tile length in pixels for ``fit="repeat"`` (default: the definition's own length).
+    gap : float
+        Pixels between tiles.
+    remainder : {"stretch", "space"}
+        What takes the length left over by whole tiles: the last tile (``stretch``) or the
+        gaps (``space``).
+    guides : (float, float), optional
+        ``(g0, g1)`` in ``u`` (0 to 1 along the definition), ``g0 < g1``, for
+        ``fit="guides"``; default: the definition's own (``meta["guides"]``).
+    key_color : str or (float, float, float), optional
+        The picture colour that ``hue_shift`` maps to the stroke's colour (default: the
+        definition's ``meta["key_color"]``, else its largest fill's colour).
 
     Raises
     ------
     StyleError
-        An unknown definition name, a file that does not load, an unknown fit or colouring,
-        or a repeat length that is not positive.
+        An unknown definition name, a file that does not load, an unknown fit, remainder or
+        colouring, a repeat length that is not positive, a negative gap, guides that are not
+        ``0 <= g0 < g1 <= 1`` or a definition without guides for ``fit="guides"``.
     """
 
-    def __init__(self, definition, fit="stretch", colorize="tints", repeat=None):
+    def __init__(self, definition, fit="stretch", colorize="tints", repeat=None, gap=0.0,
+                 remainder="stretch", guides=None, key_color=None):
         import os
 
         from linework.errors import LineworkError
+        from linework.marks.skeletal_colour import parse_colour
+        from linework.marks.skeletal_fit import REMAINDERS, check_guides
         from linework.marks.skeletal_marks import COLORIZE, FITS
         from linework.skeletal.library import resolve
 
@@ -1295,6 +1314,35 @@ class SkeletalStrokeShader(StrokeShader):
             if not tile > 0:
                 raise StyleError(f"{name}: repeat must be a positive length, got {repeat!r}")
             self._mark["repeat"] = float(tile)
+            space = _num(name, "gap", gap)
+            if space < 0:
+                raise StyleError(f"{name}: gap must not be negative, got {gap!r}")
+            if remainder not in REMAINDERS:
+                raise StyleError(f"{name}: unknown remainder {remainder!r} "
+                                 f"({', '.join(REMAINDERS)})")  # fmt: skip
+            if space or remainder != "stretch":
+                self._mark.update(gap=space, remainder=remainder)
+        if fit == "guides":
+            given = guides if guides is not None else loaded.meta.get("guides")
+            if given is None:
+                raise StyleError(f"{name}: fit 'guides' needs guides: definition "
+                                 f"{definition!r} has none")  # fmt: skip
+            try:
+                g0, g1 = check_guides(given, name)
+            except LineworkError as exc:
+                raise StyleError(str(exc)) from None
+            if guides is not None:
+                self._mark["guides"] = [g0, g1]
+        if key_color is not None:
+            if isinstance(key_color, str):
+                self._mark["key_color"] = key_color
+            else:
+                try:
+                    rgb = parse_colour(key_color)
+                except (TypeError, ValueError):
+                    raise StyleError(f"{name}: key_color must be a colour name or three "
+                                     f"numbers, got {key_color!r}") from None
+                self._mark["key_color"] = [float(c) for c in rgb]
 
     def shade(self, stroke):
         stroke.mark = dict(self._mark)

@@ -40,7 +40,7 @@ import numpy as np
 
 from linework.errors import RenderError
 from linework.marks.outline import CAPS, outlines, stroke_mesh, visible_runs
-from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal, vector_pieces
 
 MEDIA = ("opaque", "humid", "dry")
 TOLERANCE = 0.1  # output pixels between round joins and their polygons
@@ -312,7 +312,7 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
             _texture_image(s.texture)
     height = drawing.height * scale
     skeletal = np.array([is_skeletal(s) for s in pieces.strokes], bool)
-    marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance)
+    marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted)
     # the strip outlines of the other strokes, all at once; a skeletal stroke's pieces get
     # empty outlines, so that every piece keeps its place in the arrays
     plain = ~skeletal[pieces.owner]
@@ -352,7 +352,8 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
                            has_any.tolist(), strict=True):  # fmt: skip
         stroke = pieces.strokes[k]
         if skeletal[k]:  # the deformed picture instead of the strip
-            _draw_skeletal(canvas, marks.get(k, []), _blend(stroke.medium, inverted), inverted)
+            _draw_skeletal(canvas, marks.get(k, []), _blend(stroke.medium, inverted), inverted,
+                           scale, height, tolerance)  # fmt: skip
             continue
         if not ok:
             continue
@@ -373,24 +374,38 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
 
 
-def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance):
+def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted):
     """The skia paths of every skeletal mark of a drawing, made together.
 
     Returns
     -------
-    dict of int to list of (skia.Path, MarkFill)
-        Per stroke (index into ``pieces.strokes``), its fills in drawing order.
+    dict of int to list of (str, list of (skia.Path, MarkFill), MarkFill, float)
+        Per stroke (index into ``pieces.strokes``), its parts in drawing order: the kind
+        (``"fill"``: one colour; ``"mesh"``: a colour varying along the mark, drawn through a
+        colour mesh under the fill's path; ``"pieces"``: the same cut into pieces of one
+        colour, for vector output), the paths, the fill itself and the parts' group alpha.
     """
     ks = np.flatnonzero(skeletal)
     if len(ks) == 0:
         return {}
     strokes = [pieces.strokes[k] for k in ks]
-    fills = drawing_mark_fills(strokes, tolerance / scale, [_where(drawing, k) for k in ks])
-    # every polygon of every fill in one float32 buffer and one verb buffer
-    flat = [f for per in fills for f in per]
+    marks = drawing_mark_fills(strokes, tolerance / scale, [_where(drawing, k) for k in ks])
+    parts = {}
+    flat = []  # every MarkFill to make a path of, in order
+    for k, fills in zip(ks.tolist(), marks, strict=True):
+        out = parts[k] = []
+        for f in fills:
+            if f.shade is None or inverted:
+                out.append(["fill" if f.shade is None else "mesh", [f], f, 1.0])
+                flat.append(f)
+                continue
+            cut, group_alpha = vector_pieces(f)
+            out.append(["pieces", cut, f, group_alpha])
+            flat.extend(cut)
     polys = [p for f in flat for p in f.polygons]
     if not polys:
         return {}
+    # every polygon of every fill in one float32 buffer and one verb buffer
     sizes = np.array([len(p) for p in polys], np.int64)
     pts = np.concatenate(polys) * scale
     pts[:, 1] = height - pts[:, 1]
@@ -402,45 +417,81 @@ def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance):
     verbs[voff[1:] - 1] = 5
     verbs = verbs.tobytes()
     skia = _skia()
-    out = {}
+    paths = {}
     i = 0
-    for k, per in zip(ks.tolist(), fills, strict=True):
-        paths = []
-        for f in per:
-            j = i + len(f.polygons)
-            if j > i:
-                path = _path_from_polygons(pts32, verbs, poff[i], poff[j], voff[i], voff[j])
-                if f.fill_rule == "evenodd":
-                    path.setFillType(skia.PathFillType.kEvenOdd)
-                paths.append((path, f))
-            i = j
-        out[k] = paths
-    return out
+    for f in flat:
+        j = i + len(f.polygons)
+        if j > i:
+            path = _path_from_polygons(pts32, verbs, poff[i], poff[j], voff[i], voff[j])
+            if f.fill_rule == "evenodd":
+                path.setFillType(skia.PathFillType.kEvenOdd)
+            paths[id(f)] = path
+        i = j
+    for out in parts.values():
+        for part in out:
+            part[1] = [(paths[id(f)], f) for f in part[1] if id(f) in paths]
+    return parts
 
 
-def _draw_skeletal(canvas, paths, blend, inverted):
+def _draw_skeletal(canvas, parts, blend, inverted, scale, height, tolerance):
     """A stroke with a skeletal mark: its deformed picture's fills (``skeletal_marks.py``).
 
-    A picture of several fills (or pieces of colour) is drawn in one layer composited with
-    the medium's blend, so that its parts cover each other as in the picture and the medium
-    acts on the whole mark.
+    A picture of several parts (fills, pieces of colour, a colour mesh) is drawn in one layer
+    composited with the medium's blend, so that its parts cover each other as in the picture
+    and the medium acts on the whole mark.
     """
-    if not paths:
+    parts = [p for p in parts if p[1]]
+    if not parts:
         return
     skia = _skia()
-    grouped = len(paths) > 1
+    grouped = len(parts) > 1 or parts[0][0] != "fill"
     if grouped:
-        bounds = paths[0][0].computeTightBounds()
-        for p, _ in paths[1:]:
-            bounds.join(p.computeTightBounds())
-        canvas.saveLayer(bounds.makeOutset(2, 2), skia.Paint(BlendMode=blend))
+        bounds = parts[0][1][0][0].computeTightBounds()
+        for _, paths, _, _ in parts:
+            for p, _ in paths:
+                bounds.join(p.computeTightBounds())
+        bounds = bounds.makeOutset(2, 2)
+        canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
     paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
-    for path, f in paths:
-        r, g, b = (1.0 - f.rgb if inverted else f.rgb).tolist()
-        paint.setColor4f(skia.Color4f(r, g, b, float(f.alpha)))
-        canvas.drawPath(path, paint)
+    for kind, paths, fill, group_alpha in parts:
+        if kind == "mesh":
+            _draw_shaded(canvas, paths[0][0], fill.shade, inverted, scale, height, tolerance)
+            continue
+        if group_alpha < 1:
+            canvas.saveLayer(bounds, skia.Paint(Alphaf=group_alpha))
+        for path, f in paths:
+            r, g, b = (1.0 - f.rgb if inverted else f.rgb).tolist()
+            paint.setColor4f(skia.Color4f(r, g, b, float(f.alpha)))
+            canvas.drawPath(path, paint)
+        if group_alpha < 1:
+            canvas.restore()
     if grouped:
         canvas.restore()
+
+
+def _draw_shaded(canvas, path, shade, inverted, scale, height, tolerance):
+    """A fill whose colour varies along its mark: a colour mesh along the run, masked by the
+    fill's antialiased path (as :func:`_draw_layered` draws a plain stroke of varying colour)."""
+    skia = _skia()
+    canvas.saveLayer(path.computeTightBounds().makeOutset(2, 2), None)
+    half = np.repeat(shade.reach[:, None] * scale, 2, axis=1)
+    pos, _uv, src, tri = stroke_mesh(shade.points * scale, half, "square", tolerance,
+                                     inflate=1.0)  # fmt: skip
+    if len(tri):
+        c = shade.rgb[src]
+        if inverted:
+            c = 1.0 - c
+        argb = np.round(np.column_stack([shade.alpha[src], c]) * 255).astype(np.uint32)
+        colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
+        verts = skia.Vertices(
+            skia.Vertices.kTriangles_VertexMode,
+            [skia.Point(x, height - y) for x, y in pos.tolist()], None, colors.tolist(),
+            tri.reshape(-1).tolist(),
+        )  # fmt: skip
+        mesh_paint = skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
+        canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
+    canvas.drawPath(path, skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kDstIn))
+    canvas.restore()
 
 
 def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):

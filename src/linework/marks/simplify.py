@@ -1,9 +1,19 @@
-"""Douglas–Peucker simplification of many polylines at once, with a width along them.
+"""Simplifying the backbones of skeletal marks, many at once, within a tolerance.
 
-A vertex is dropped when the polyline through the kept ones stays within ``eps`` of it, in
-position and in half-width (the width interpolated linearly along the chord, as the mark
-renderers interpolate it). All polylines are processed together, one level of the recursion
-at a time: every interval still too far from its chord is split at its farthest vertex.
+Douglas–Peucker, one level of the recursion at a time for all polylines together: every
+interval of kept vertices whose chord is too far from a vertex between them is split at the
+farthest one.
+
+"Too far" is measured on what the skeletal map does with the backbone, not on the backbone
+alone. A dropped vertex ``k`` (arc length ``s_k`` along its polyline, unit normal ``N_k``, the
+mean of its segments', and the mark's reach ``r_k`` across) stands for three points: the
+backbone point ``P_k`` and the two rib tips ``P_k ± r_k N_k``. On the chord from ``a`` to
+``b`` the map puts them at the same arc-length fraction ``σ = (s_k - s_a) / (s_b - s_a)``:
+``C = a + σ (b - a)`` and ``C ± r(σ) R(σ)``, with the reach interpolated linearly and the rib
+``R`` the blend ``(1 - σ) N_a + σ N_b`` scaled to a unit normal component, as the map tilts its
+ribs between the joints (at a free end, the chord's own normal). The error is the largest of
+the three distances. So a wide mark keeps more vertices than a thin one on the same curve:
+along a bend, its tips would otherwise slide along the stroke.
 """
 
 from __future__ import annotations
@@ -13,19 +23,60 @@ import numpy as np
 MAX_LEVELS = 200  # a spiral splits one vertex per level; beyond this, keep what is left
 
 
-def simplify(points, width, offsets, eps):
-    """Which vertices to keep.
+def vertex_normals(points, offsets, closed):
+    """Unit left normals at the vertices: the mean of the adjacent segments' normals.
+
+    Parameters
+    ----------
+    points : ndarray of shape (V, 2)
+    offsets : ndarray of shape (P + 1,), int
+    closed : ndarray of shape (P,), bool
+        A closed polyline repeats its first point last; its seam takes both segments.
+
+    Returns
+    -------
+    ndarray of shape (V, 2)
+    """
+    points = np.asarray(points, float)
+    offsets = np.asarray(offsets, np.int64)
+    first, last = offsets[:-1], offsets[1:] - 1
+    d = np.zeros_like(points)
+    d[:-1] = np.diff(points, axis=0)  # the segment leaving each vertex
+    ln = np.hypot(d[:, 0], d[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        n_out = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None],
+                         0.0)  # fmt: skip
+    n_out[last[last >= first]] = 0.0  # nothing leaves a polyline's last vertex
+    n_in = np.zeros_like(n_out)
+    n_in[1:] = n_out[:-1]
+    n_in[first[last >= first]] = 0.0
+    loop = np.asarray(closed, bool) & (last > first)
+    # a loop's seam: its last segment comes in, its first goes out
+    n_in[first[loop]] = n_out[last[loop] - 1]
+    n_out[last[loop]] = n_out[first[loop]]
+    mean = n_in + n_out
+    norm = np.hypot(mean[:, 0], mean[:, 1])
+    # a U-turn has no mean: the incoming segment's normal
+    fallback = np.where(np.hypot(n_in[:, 0], n_in[:, 1])[:, None] > 0, n_in, n_out)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(norm[:, None] > 1e-9, mean / norm[:, None], fallback)
+
+
+def simplify(points, reach, offsets, eps, closed=None):
+    """Which vertices of many polylines to keep (see the module docstring).
 
     Parameters
     ----------
     points : ndarray of shape (V, 2)
         The polylines one after the other.
-    width : ndarray of shape (V,)
+    reach : ndarray of shape (V,)
+        How far the mark reaches across at each vertex (0: the backbone alone).
     offsets : ndarray of shape (P + 1,), int
         Polyline ``k`` is ``points[offsets[k]:offsets[k + 1]]``.
     eps : float
-        Largest distance from a dropped vertex to the chord replacing it, and largest error of
-        its half-width.
+        Largest error of a dropped vertex's points.
+    closed : ndarray of shape (P,), bool, optional
+        Closed polylines (first point repeated last).
 
     Returns
     -------
@@ -33,13 +84,22 @@ def simplify(points, width, offsets, eps):
         The first and last vertex of every polyline are kept.
     """
     points = np.asarray(points, float)
-    half = 0.5 * np.asarray(width, float)
+    reach = np.asarray(reach, float)
     offsets = np.asarray(offsets, np.int64)
+    closed = np.zeros(len(offsets) - 1, bool) if closed is None else np.asarray(closed, bool)
+    normal = vertex_normals(points, offsets, closed)
+    s = np.zeros(len(points))
+    if len(points) > 1:
+        s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
     keep = np.zeros(len(points), bool)
     nonempty = offsets[1:] > offsets[:-1]
-    keep[offsets[:-1][nonempty]] = True
-    keep[offsets[1:][nonempty] - 1] = True
     starts, ends = offsets[:-1][nonempty], offsets[1:][nonempty] - 1
+    keep[starts] = True
+    keep[ends] = True
+    free_start = np.zeros(len(points), bool)
+    free_end = np.zeros(len(points), bool)
+    free_start[starts[~closed[nonempty]]] = True
+    free_end[ends[~closed[nonempty]]] = True
     for _level in range(MAX_LEVELS):
         cnt = ends - starts - 1
         live = cnt > 0
@@ -49,16 +109,27 @@ def simplify(points, width, offsets, eps):
         first = np.cumsum(cnt) - cnt
         iv = np.repeat(np.arange(len(starts)), cnt)
         idx = starts[iv] + 1 + np.arange(len(iv)) - first[iv]
-        a, b, p = points[starts[iv]], points[ends[iv]], points[idx]
+        ia, ib = starts[iv], ends[iv]
+        a, b, p = points[ia], points[ib], points[idx]
         d = b - a
-        ln2 = d[:, 0] ** 2 + d[:, 1] ** 2
-        ap = p - a
+        ln = np.hypot(d[:, 0], d[:, 1])
+        span = s[ib] - s[ia]
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = np.where(ln2 > 0, (ap[:, 0] * d[:, 0] + ap[:, 1] * d[:, 1]) / ln2, 0.0)
-        t = np.clip(t, 0.0, 1.0)
-        off = np.hypot(ap[:, 0] - t * d[:, 0], ap[:, 1] - t * d[:, 1])
-        dh = np.abs(half[starts[iv]] + t * (half[ends[iv]] - half[starts[iv]]) - half[idx])
-        err = np.maximum(off, dh)
+            sig = np.where(span > 0, (s[idx] - s[ia]) / span, 0.0)
+            nc = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None],
+                          normal[idx])  # fmt: skip
+        na = np.where(free_start[ia][:, None], nc, normal[ia])
+        nb = np.where(free_end[ib][:, None], nc, normal[ib])
+        rib = (1.0 - sig)[:, None] * na + sig[:, None] * nb
+        comp = np.einsum("ij,ij->i", rib, nc)
+        rib = rib / np.where(np.abs(comp) > 1e-9, comp, 1.0)[:, None]
+        c = a + sig[:, None] * d
+        r = (1.0 - sig) * reach[ia] + sig * reach[ib]
+        tip = r[:, None] * rib
+        own = reach[idx][:, None] * normal[idx]
+        err = np.hypot(*(c - p).T)
+        err = np.maximum(err, np.hypot(*(c + tip - p - own).T))
+        err = np.maximum(err, np.hypot(*(c - tip - p + own).T))
         worst = np.maximum.reduceat(err, first)
         split = worst > eps
         if not split.any():
@@ -70,9 +141,9 @@ def simplify(points, width, offsets, eps):
         keep[mid] = True
         starts = np.r_[starts[split], mid]
         ends = np.r_[mid, ends[split]]
-    keep[np.concatenate([np.arange(s, e) for s, e in zip(starts, ends, strict=True)]
+    keep[np.concatenate([np.arange(a, b) for a, b in zip(starts, ends, strict=True)]
                         + [np.zeros(0, np.int64)])] = True  # fmt: skip
     return keep
 
 
-__all__ = ["simplify"]
+__all__ = ["simplify", "vertex_normals"]

@@ -80,6 +80,8 @@ def convex_overlap(p, q, eps):
     pp = p[:, None, :, 0] * ax + p[:, None, :, 1] * ay
     qq = q[:, None, :, 0] * ax + q[:, None, :, 1] * ay
     gap = np.maximum(pp.min(axis=2) - qq.max(axis=2), qq.min(axis=2) - pp.max(axis=2))
+    # a pair of coincident points gives no line (a zero axis): it separates nothing
+    gap = np.where((axes[..., 0] == 0) & (axes[..., 1] == 0), -np.inf, gap)
     return np.all(gap < -eps, axis=1)
 
 
@@ -188,7 +190,10 @@ def _segments(runs, extents):
         f0 = np.where(free_start, 1.0, np.minimum(cb[prv], ca) / ca)
         f1 = np.where(free_end, 1.0, np.minimum(ca[nxt], cb) / cb)
         big = np.minimum(np.maximum(da, db), inv)
-        depth[side] = (big * f0, big * f1, big * np.maximum(f0, f1), inv)
+        # the ribs' common point: in front on the concave side (at 1 / κ), behind otherwise
+        with np.errstate(divide="ignore"):
+            behind = np.where((kappa == 0) & (keff != 0), 1.0 / np.abs(keff), np.inf)
+        depth[side] = (big * f0, big * f1, big * np.maximum(f0, f1), inv, behind)
     g.update(t=t, n=nrm, tau0=tau0, tau1=tau1, keff=keff, depth=depth,
              r0=nrm + tau0[:, None] * t, r1=nrm + tau1[:, None] * t,
              rmax=np.sqrt(1.0 + np.maximum(tau0**2, tau1**2)))  # fmt: skip
@@ -201,25 +206,54 @@ def _segments(runs, extents):
     return g
 
 
+_SIGMA = np.linspace(0.0, 1.0, 17)
+
+
+def _convex_excess(g0, g1, behind):
+    """How far the ribs on a convex side may reach past the straight edge between their end
+    depths, shape (N,).
+
+    The ribs' depth is at most ``g0^(1-σ) g1^σ`` (the map's geometric blend of its joint
+    factors). Their lines meet behind the segment, ``behind`` away, so points of one depth lie
+    on a line, and the straight edge between the end depths has depth
+    ``H (1 / ((1 - σ) / (1 + g0 / H) + σ / (1 + g1 / H)) - 1)`` along rib ``σ`` (``H`` =
+    ``behind``; linear in ``σ`` when the ribs are parallel). Where the blend exceeds it (only
+    for ribs fanning out fast between very different end depths) the edge is pushed out by the
+    largest excess on a grid of ``σ``, with a margin for between the grid's points.
+    """
+    sig = _SIGMA[None, :]
+    a, b = g0[:, None], g1[:, None]
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        geo = a ** (1.0 - sig) * b**sig
+        h = behind[:, None]
+        edge = np.where(np.isfinite(h), h * (1.0 / ((1.0 - sig) / (1.0 + a / h)
+                                                   + sig / (1.0 + b / h)) - 1.0),
+                        (1.0 - sig) * a + sig * b)  # fmt: skip
+    over = np.nan_to_num(geo - edge, nan=0.0).max(axis=1)
+    return np.where(over > 0, 1.5 * over, 0.0)
+
+
 def _fans(g, side, scale):
     """Points whose hull holds every segment's ribs on one side, shape (N, 5, 2).
 
     ``side`` is +1 (left) or -1 (right); ``scale`` 1 for the ribs, 2 for the rays cast to
     twice their reach (see the module docstring).
     """
-    g0, g1, gmax, hcc = g["depth"]["l" if side > 0 else "r"]
+    g0, g1, gmax, front, behind = g["depth"]["l" if side > 0 else "r"]
     g0, g1, gmax = scale * g0, scale * g1, scale * gmax
     a, b = g["a"], g["b"]
     r0, r1 = side * g["r0"], side * g["r1"]
-    # on the concave side the ribs converge: per-end depths bound them while they stay short
-    # of the centre of curvature; past it (or on the convex side) the largest depth does
-    finite = np.isfinite(hcc)
-    concave = finite & (gmax <= hcc)
-    g0 = np.where(concave, g0, gmax)[:, None]
-    g1 = np.where(concave, g1, gmax)[:, None]
-    past = finite & (gmax > hcc)
-    centre = np.where(past[:, None], a + np.where(past, hcc, 0.0)[:, None] * r0, a)
-    return np.stack([a, b, b + g1 * r1, a + g0 * r0, centre], axis=1)
+    # on the concave side the ribs converge: the straight edge between the end depths bounds
+    # them while they stay short of their common point; past it the largest depth does (with
+    # the common point itself); on the convex side the edge pushed out where needed
+    concave = np.isfinite(front)
+    short = concave & (gmax <= front)
+    past = concave & ~short
+    push = np.where(concave, 0.0, _convex_excess(g0, g1, behind))
+    d0 = np.where(past, gmax, g0 + push)[:, None]
+    d1 = np.where(past, gmax, g1 + push)[:, None]
+    centre = np.where(past[:, None], a + np.where(past, front, 0.0)[:, None] * r0, a)
+    return np.stack([a, b, b + d1 * r1, a + d0 * r0, centre], axis=1)
 
 
 def _candidates(g):
@@ -340,7 +374,7 @@ def needs_fold_avoidance(runs, extents):
     # stage 1 for neighbours: only the doubled fan's part beyond the centre of curvature
     for x_of, y_of in ((i, j), (j, i)):
         for side in (1.0, -1.0):
-            _, _, gmax, hcc = (d[x_of] for d in g["depth"]["l" if side > 0 else "r"])
+            _, _, gmax, hcc, _ = (d[x_of] for d in g["depth"]["l" if side > 0 else "r"])
             sel = np.flatnonzero(neighbours & (2.0 * gmax > hcc))
             if len(sel) == 0:
                 continue

@@ -70,12 +70,44 @@ class MarkFill:
     alpha : float
     fill_rule : str
         ``"nonzero"`` or ``"evenodd"``.
+    along : list of ndarray of shape (K,), optional
+        Each polygon vertex's arc length along the mark.
+    shade : Shade, optional
+        The colour along the mark where it varies (``rgb`` and ``alpha`` are then its mean);
+        :func:`vector_pieces` cuts the fill into pieces of one colour.
     """
 
     polygons: list
     rgb: np.ndarray
     alpha: float
     fill_rule: str = "nonzero"
+    along: list | None = None
+    shade: Shade | None = None
+
+
+@dataclass
+class Shade:
+    """The colour of a fill along its mark, where the stroke's colour or alpha varies.
+
+    Attributes
+    ----------
+    s : ndarray of shape (M,)
+        Arc length along the mark (as ``MarkFill.along``) at the run's vertices.
+    rgb : ndarray of shape (M, 3)
+        The fill's colour there (colourised).
+    alpha : ndarray of shape (M,)
+        Its alpha there (times the picture item's opacity).
+    points : ndarray of shape (M, 2)
+        The run's backbone (Freestyle coordinates), for a colour mesh under the fill.
+    reach : ndarray of shape (M,)
+        How far the fill may reach from the backbone there.
+    """
+
+    s: np.ndarray
+    rgb: np.ndarray
+    alpha: np.ndarray
+    points: np.ndarray
+    reach: np.ndarray
 
 
 @dataclass
@@ -243,6 +275,8 @@ class _RunWork:
     alpha: np.ndarray  # (M,)
     s_full: np.ndarray  # (M,) their arc length
     kept: np.ndarray  # (M,) bool: the vertices of the simplified backbone
+    points_full: np.ndarray = None  # (M, 2) the backbone before simplification
+    width_full: np.ndarray = None  # (M,)
     ctrl: np.ndarray = None
     is_line: np.ndarray = None
     sub: np.ndarray = None
@@ -276,8 +310,9 @@ def _prepare(strokes, wheres, tolerance):
     # the backbones within a share of the tolerance: fewer joints to map, same picture
     sizes = np.array([len(f[1]) for f in found])
     offsets = np.r_[0, np.cumsum(sizes)]
-    keep = simplify(np.concatenate([f[1] for f in found]), np.concatenate([f[2] for f in found]),
-                    offsets, SIMPLIFY_SHARE * tolerance)
+    reach = np.concatenate([f[2] * max(settings[f[0]].definition.extent()) for f in found])
+    keep = simplify(np.concatenate([f[1] for f in found]), reach, offsets,
+                    SIMPLIFY_SHARE * tolerance, np.array([f[3] for f in found]))
     work = []
     for m, (k, pts, width, closed, color, alpha, s_full) in enumerate(found):
         kept = keep[offsets[m] : offsets[m + 1]]
@@ -285,11 +320,13 @@ def _prepare(strokes, wheres, tolerance):
             kept = np.ones(len(pts), bool)
         st = settings[k]
         run = Run(pts[kept], width[kept], closed)
-        w = _RunWork(k, run, st, color, alpha, s_full, kept)
-        length = float(run.arclength[-1])
+        w = _RunWork(k, run, st, color, alpha, s_full, kept, pts, width)
+        # fitted along the run's own length (tiles and guides at its arc lengths), then scaled
+        # onto the simplified backbone, which is a hair shorter
         w.ctrl, w.is_line, w.sub, w.copies = place(
-            template(st.definition, st.guides), st.fit, length, float(np.mean(width)),
-            st.repeat, st.gap, st.remainder)
+            template(st.definition, st.guides), st.fit, float(s_full[-1]),
+            float(np.mean(width)), st.repeat, st.gap, st.remainder)
+        w.ctrl[..., 0] *= float(run.arclength[-1]) / float(s_full[-1])
         work.append(w)
     return settings, work
 
@@ -377,16 +414,19 @@ def _fills_of_run(w, tolerance):
     tpl = template(definition, st.guides)
     xy, along, offs = w.result
     nsub = len(tpl.sub_item)
-    bounds, rgb, alp = colour_pieces(w.color, w.alpha)
-    # where the pieces end on the simplified backbone (its arc length at the kept vertices)
-    cuts = np.interp(w.s_full[bounds], w.s_full[w.kept], w.run.arclength)
+    uniform = (np.ptp(w.color, axis=0).max() < 0.5 / 255) and (np.ptp(w.alpha) < 0.5 / 1000)
+    # the run's vertices on the simplified backbone's length scale
+    s_mark = np.interp(w.s_full, w.s_full[w.kept], w.run.arclength)
+    # one colour: the stroke's own (a mean would add rounding); else the mean
+    mean_rgb = w.color[:1] if uniform else w.color.mean(axis=0, keepdims=True)
+    mean_alpha = float(w.alpha[0] if uniform else w.alpha.mean())
     out = []
     for item_index, item in enumerate(definition.items):
         subs = [c * nsub + i for c in range(w.copies)
                 for i in np.flatnonzero(tpl.sub_item == item_index)]  # fmt: skip
         polys = [(xy[offs[i] : offs[i + 1]], along[offs[i] : offs[i + 1]]) for i in subs]
         if item.stroke_width > 0 and item.stroke and item.cosmetic:
-            # a cosmetic stroke: constant width, in the colour of the run's middle
+            # a cosmetic stroke: constant width, in the run's mean colour
             half = 0.5 * item.stroke_width
             outlines = []
             for (pl, _), i in zip(polys, subs, strict=True):
@@ -395,34 +435,66 @@ def _fills_of_run(w, tolerance):
                 poly = stroke_outline(line, np.full((len(line), 2), half), "round", tolerance)
                 if len(poly) >= 3:
                     outlines.append(poly)
-            mid = len(rgb) // 2
-            colour = colorize(parse_colour(item.stroke), rgb[mid : mid + 1], st.colorize, st.key)
-            out.append(MarkFill(outlines, colour[0], float(alp[mid]) * item.opacity))
+            colour = colorize(parse_colour(item.stroke), mean_rgb, st.colorize, st.key)
+            out.append(MarkFill(outlines, colour[0], mean_alpha * item.opacity))
             continue
         if not item.fill:
             continue
         polys = [(p, a) for p, a in polys if len(p) >= 3]
         if not polys:
             continue
-        colours = colorize(parse_colour(item.fill), rgb, st.colorize, st.key)
-        if len(rgb) == 1:
-            out.append(MarkFill([p for p, _ in polys], colours[0],
-                                float(alp[0]) * item.opacity, item.fill_rule))  # fmt: skip
-            continue
-        for k in range(len(rgb)):
-            lo = cuts[k] if k else -np.inf
-            hi = cuts[k + 1] + SEAM_OVERLAP if k < len(rgb) - 1 else np.inf
-            pieces = []
-            for p, a in polys:
-                if a.max() < lo or a.min() > hi:
-                    continue
-                q = _clip_along(p, a, lo, hi)
-                if len(q) >= 3:
-                    pieces.append(q)
-            if pieces:
-                out.append(MarkFill(pieces, colours[k], float(alp[k]) * item.opacity,
-                                    item.fill_rule))  # fmt: skip
+        picture = parse_colour(item.fill)
+        fill = MarkFill([p for p, _ in polys],
+                        colorize(picture, mean_rgb, st.colorize, st.key)[0],
+                        mean_alpha * item.opacity, item.fill_rule, [a for _, a in polys])
+        if not uniform:
+            reach = w.width_full * max(definition.extent())
+            fill.shade = Shade(s_mark, colorize(picture, w.color, st.colorize, st.key),
+                               w.alpha * item.opacity, w.points_full, reach)
+        out.append(fill)
     return out
+
+
+def vector_pieces(fill):
+    """A fill whose colour varies along its mark, as pieces of one colour each.
+
+    The pieces follow :func:`colour_pieces` on the fill's shade and are cut across the mark at
+    the pieces' ends. Where the alpha is the same all along, every piece is opaque and reaches
+    ``SEAM_OVERLAP`` under the next one (so that no seam shows), and the alpha is the whole
+    group's; otherwise the pieces abut, each with its own alpha.
+
+    Parameters
+    ----------
+    fill : MarkFill
+        With a ``shade``.
+
+    Returns
+    -------
+    pieces : list of MarkFill
+        In drawing order.
+    group_alpha : float
+        To apply to the pieces together.
+    """
+    sh = fill.shade
+    bounds, rgb, alpha = colour_pieces(sh.rgb, sh.alpha)
+    cuts = sh.s[bounds]
+    same_alpha = np.ptp(sh.alpha) < 0.5 / 1000
+    overlap = SEAM_OVERLAP if same_alpha else 0.0
+    pieces = []
+    for k in range(len(rgb)):
+        lo = cuts[k] if k else -np.inf
+        hi = cuts[k + 1] + overlap if k < len(rgb) - 1 else np.inf
+        polys = []
+        for p, a in zip(fill.polygons, fill.along, strict=True):
+            if a.max() < lo or a.min() > hi:
+                continue
+            q = _clip_along(p, a, lo, hi)
+            if len(q) >= 3:
+                polys.append(q)
+        if polys:
+            pieces.append(MarkFill(polys, rgb[k], 1.0 if same_alpha else float(alpha[k]),
+                                   fill.fill_rule))  # fmt: skip
+    return pieces, float(sh.alpha[0]) if same_alpha else 1.0
 
 
 def drawing_mark_fills(strokes, tolerance=0.1, wheres=None):
@@ -468,5 +540,6 @@ def mark_fills(stroke, tolerance=0.1, where="stroke"):
     return drawing_mark_fills([stroke], tolerance, [where])[0]
 
 
-__all__ = ["COLORIZE", "FITS", "MarkFill", "MarkSettings", "check_mark", "colour_pieces",
-           "drawing_mark_fills", "is_skeletal", "mark_fills", "run_backbone"]  # fmt: skip
+__all__ = ["COLORIZE", "FITS", "MarkFill", "MarkSettings", "Shade", "check_mark",
+           "colour_pieces", "drawing_mark_fills", "is_skeletal", "mark_fills", "run_backbone",
+           "vector_pieces"]  # fmt: skip

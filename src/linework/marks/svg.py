@@ -22,7 +22,7 @@ import numpy as np
 
 from linework.marks.outline import outlines, visible_runs
 from linework.marks.raster import TOLERANCE, _check_kinds, _check_shapes, check_stroke
-from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal, vector_pieces
 
 BLEND_CSS = {"opaque": None, "humid": "multiply", "dry": "darken"}
 _FORMATS = {}
@@ -243,10 +243,12 @@ def _skeletal_svg(fills, medium, height, coords):
     ``coords``, y flipped.
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
-    so that the picture's parts cover each other and the medium acts on the whole mark.
+    so that the picture's parts cover each other and the medium acts on the whole mark. A fill
+    whose colour varies along the mark is a group of pieces of one colour
+    (``skeletal_marks.vector_pieces``), carrying their common opacity.
     """
-    paths = []
-    for f in fills:
+
+    def path(f):
         d = []
         for poly in f.polygons:
             xy = np.asarray(poly, float).copy()
@@ -255,13 +257,23 @@ def _skeletal_svg(fills, medium, height, coords):
             d.append("M" + _fmt(len(xy)) + "Z")
         opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
         rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
-        paths.append(f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}')
+        return f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}'
+
+    lines = []
+    for f in fills:
+        if f.shade is None:
+            lines.append(path(f) + "/>")
+            continue
+        pieces, group_alpha = vector_pieces(f)
+        lines.append(f'<g opacity="{group_alpha:.3f}">' if group_alpha < 1 else "<g>")
+        lines.extend(path(p) + "/>" for p in pieces)
+        lines.append("</g>")
     blend = _blend_attr(medium)
-    if len(paths) == 1:
-        return [paths[0] + f"{blend}/>"]
-    if not paths:
+    if len(lines) == 1:
+        return [lines[0][:-2] + f"{blend}/>"]
+    if not lines:
         return []
-    return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
+    return [f"<g{blend}>", *lines, "</g>"]
 
 
 def _paper_layer(drawing, paper):

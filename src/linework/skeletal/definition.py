@@ -31,6 +31,9 @@ from linework.errors import DocumentError
 from linework.skeletal.path import parse_subpaths
 
 FORMAT = "linework.skeletal-definition"
+# what a definition file keeps of ``meta``: the marks' guides (``[g0, g1]``, the parts of the
+# picture before g0 and after g1 keep their shape) and key colour (for hue shift)
+_JSON_META = ("guides", "key_color")
 
 
 @dataclass
@@ -238,6 +241,8 @@ class StrokeDefinition:
                 }
                 for it in self.items
             ],
+            **({"meta": {k: v for k, v in self.meta.items() if k in _JSON_META}}
+               if any(k in self.meta for k in _JSON_META) else {}),
         }
 
     def save(self, filename):
@@ -267,8 +272,12 @@ class StrokeDefinition:
                 cosmetic=bool(it.get("cosmetic", False)),
                 opacity=float(it.get("opacity", 1.0)),
             ))
+        meta = data.get("meta", {})
+        if not isinstance(meta, dict):
+            raise DocumentError("definition 'meta' must be an object")
         return cls(items, float(data["length"]), float(data["thickness"]),
-                   name=str(data.get("name", "stroke")))
+                   name=str(data.get("name", "stroke")),
+                   meta={k: v for k, v in meta.items() if k in _JSON_META})
 
     @classmethod
     def load(cls, filename):

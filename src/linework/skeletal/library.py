@@ -12,9 +12,11 @@ rectangle  the reference band itself, L = 100, T = 10: drawn along a stroke it i
            with butt caps (the identity check)
 taper      a lens: two cubic arcs meeting in points at both ends, reaching the band's edges at
            the middle
-arrow      a shaft of 2/5 the thickness ending in a barbed arrowhead 6/5 the thickness wide
+arrow      a shaft of 2/5 the thickness ending in a barbed arrowhead 6/5 the thickness wide;
+           guides (0, 0.74): with ``fit="guides"`` the head keeps its shape
 brush      an irregular blob: a blunt, uneven start swelling and thinning to a pointed tip, its
-           edges wobbling by a fixed sum of sines (no random numbers: the same picture always)
+           edges wobbling by a fixed sum of sines (no random numbers: the same picture always);
+           guides (0.1, 0.6): the start and the tip keep their shape
 rope       one slanted strand between two S-curves, L = 20: repeated along a stroke, a twisted
            rope
 ========== ======================================================================================
@@ -56,7 +58,9 @@ def _taper():
 
 
 def _arrow():
-    return _from_d("arrow", "M0,-2 L80,-2 L74,-6 L100,0 L74,6 L80,2 L0,2 Z", 100, 10)
+    d = _from_d("arrow", "M0,-2 L80,-2 L74,-6 L100,0 L74,6 L80,2 L0,2 Z", 100, 10)
+    d.meta["guides"] = (0.0, 0.74)  # the head (from its barbs at x = 74) keeps its shape
+    return d
 
 
 def _brush():
@@ -71,7 +75,9 @@ def _brush():
     bottom = half * body * (1 + 0.10 * np.sin(2 * math.pi * 2.3 * t + 2.2)
                             + 0.07 * np.sin(2 * math.pi * 8.9 * t + 0.3))  # fmt: skip
     pts = np.vstack([np.column_stack([x, -bottom]), np.column_stack([x[::-1], top[::-1]])])
-    return _from_d("brush", _polygon_d(pts), length, 2 * half)
+    d = _from_d("brush", _polygon_d(pts), length, 2 * half)
+    d.meta["guides"] = (0.1, 0.6)  # the blunt start and the tapering tip keep their shape
+    return d
 
 
 def _rope():
