@@ -6,8 +6,8 @@
 The scene's view map is built and the style module (the default style unless ``--style``)
 run once; the drawing is then rendered to PNG and to SVG with plain marks and again with
 every stroke's ``mark`` set to the skeletal ``--definition`` (what ``SkeletalStrokeShader``
-sets). Prints the medians of ``--runs`` of each, and the skeletal / plain ratio per format
-(issue 6's target: at most 3).
+sets), plain and skeletal calls interleaved. Prints the medians of ``--runs`` of each, and
+the skeletal / plain ratio per format (issue 6's target: at most 3).
 """
 
 from __future__ import annotations
@@ -25,15 +25,18 @@ from linework.style.runner import run_style_modules
 from linework.viewmap.build import build_viewmap
 
 
-def median_time(fn, runs):
-    """Median wall time of ``runs`` calls of ``fn`` (after one warm-up call)."""
-    fn()
-    times = []
-    for _ in range(runs):
-        t0 = time.perf_counter()
+def median_times(fns, runs):
+    """Median wall time of ``runs`` calls of each of ``fns``, interleaved (after a warm-up
+    call of each), so that a machine's changing load falls on all of them alike."""
+    for fn in fns:
         fn()
-        times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    times = [[] for _ in fns]
+    for _ in range(runs):
+        for fn, out in zip(fns, times, strict=True):
+            t0 = time.perf_counter()
+            fn()
+            out.append(time.perf_counter() - t0)
+    return [statistics.median(t) for t in times]
 
 
 def main(argv=None):
@@ -64,8 +67,8 @@ def main(argv=None):
           f"{plain.width}x{plain.height}; mark {mark}")  # fmt: skip
     print(f"{'':10}{'plain':>10}{'skeletal':>10}{'ratio':>8}")
     for name, fn in (("PNG", render_png), ("SVG", drawing_to_svg)):
-        t_plain = median_time(lambda fn=fn: fn(plain), args.runs)
-        t_skel = median_time(lambda fn=fn: fn(skeletal), args.runs)
+        t_plain, t_skel = median_times([lambda fn=fn: fn(plain), lambda fn=fn: fn(skeletal)],
+                                       args.runs)  # fmt: skip
         print(f"{name:10}{t_plain * 1e3:>8.1f}ms{t_skel * 1e3:>8.1f}ms{t_skel / t_plain:>7.2f}x")
 
 

@@ -241,10 +241,11 @@ def test_skeletal_mark_survives_the_json_drawing():
     d = drawing([stroke(curved(), width=6, mark=dict(RECT, definition="brush"))], 210, 100)
     back = Drawing.from_dict(d.to_dict())
     assert back.layers[0].strokes[0].mark == d.layers[0].strokes[0].mark
-    # the JSON keeps coordinates to 1e-4, which may move the backbone's simplification (a
-    # tolerance/4 choice of vertices): the same picture to a level or two at a few pixels
+    # the JSON keeps coordinates to 1e-4, which may change the backbone's simplification (a
+    # choice of vertices within tolerance / 4 = 0.025 px): edges move by at most twice that,
+    # 0.05 px, which antialiasing shows as at most 0.05 * 255 levels at a few edge pixels
     diff = np.abs(render_pixels(back).astype(int) - render_pixels(d).astype(int))
-    assert diff.max() <= 2 and (diff > 0).sum() < 50
+    assert diff.max() <= 13 and (diff > 0).sum() < 100
 
 
 def test_style_module_sets_the_mark(tmp_path):

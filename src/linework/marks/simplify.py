@@ -13,7 +13,9 @@ backbone point ``P_k`` and the two rib tips ``P_k ± r_k N_k``. On the chord fro
 ``R`` the blend ``(1 - σ) N_a + σ N_b`` scaled to a unit normal component, as the map tilts its
 ribs between the joints (at a free end, the chord's own normal). The error is the largest of
 the three distances. So a wide mark keeps more vertices than a thin one on the same curve:
-along a bend, its tips would otherwise slide along the stroke.
+along a bend, its tips would otherwise slide along the stroke. At a free end the map's rib is
+the end chord's normal: the vertex next to the end stays where that would move the end's
+tips by more than ``eps``.
 """
 
 from __future__ import annotations
@@ -21,6 +23,7 @@ from __future__ import annotations
 import numpy as np
 
 MAX_LEVELS = 200  # a spiral splits one vertex per level; beyond this, keep what is left
+BLOCK = 64  # every BLOCK-th vertex is kept: the recursion then goes a few levels deep only
 
 
 def vertex_normals(points, offsets, closed):
@@ -62,8 +65,8 @@ def vertex_normals(points, offsets, closed):
         return np.where(norm[:, None] > 1e-9, mean / norm[:, None], fallback)
 
 
-def simplify(points, reach, offsets, eps, closed=None):
-    """Which vertices of many polylines to keep (see the module docstring).
+def _dp(points, reach, offsets, eps, closed):
+    """Douglas–Peucker on the map's points (see :func:`simplify`).
 
     Parameters
     ----------
@@ -83,23 +86,31 @@ def simplify(points, reach, offsets, eps, closed=None):
     ndarray of shape (V,), bool
         The first and last vertex of every polyline are kept.
     """
-    points = np.asarray(points, float)
-    reach = np.asarray(reach, float)
-    offsets = np.asarray(offsets, np.int64)
-    closed = np.zeros(len(offsets) - 1, bool) if closed is None else np.asarray(closed, bool)
     normal = vertex_normals(points, offsets, closed)
     s = np.zeros(len(points))
     if len(points) > 1:
         s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
     keep = np.zeros(len(points), bool)
+    if len(points) == 0:
+        return keep
     nonempty = offsets[1:] > offsets[:-1]
     starts, ends = offsets[:-1][nonempty], offsets[1:][nonempty] - 1
     keep[starts] = True
     keep[ends] = True
+    # start from blocks of BLOCK vertices (a few more vertices kept on long straight runs)
+    size = ends - starts
+    nblk = np.maximum(1, -(-size // BLOCK))
+    blk = np.repeat(np.arange(len(starts)), nblk)
+    step = np.arange(len(blk)) - np.repeat(np.cumsum(nblk) - nblk, nblk)
+    cut = starts[blk] + step * BLOCK
+    keep[cut] = True
     free_start = np.zeros(len(points), bool)
     free_end = np.zeros(len(points), bool)
     free_start[starts[~closed[nonempty]]] = True
     free_end[ends[~closed[nonempty]]] = True
+    starts, ends = cut, np.r_[cut[1:], 0]
+    last_blk = np.r_[blk[1:] != blk[:-1], True]
+    ends[last_blk] = offsets[1:][nonempty] - 1
     for _level in range(MAX_LEVELS):
         cnt = ends - starts - 1
         live = cnt > 0
@@ -131,18 +142,107 @@ def simplify(points, reach, offsets, eps, closed=None):
         err = np.maximum(err, np.hypot(*(c + tip - p - own).T))
         err = np.maximum(err, np.hypot(*(c - tip - p + own).T))
         worst = np.maximum.reduceat(err, first)
-        split = worst > eps
+        # at a free end the map's end rib is the chord's normal: its tip must stay near the
+        # end vertex's own (else keep the vertex next to the end, making the chord its own)
+        ncs = nc[first]
+        head = free_start[starts] & (
+            reach[starts] * np.hypot(*(ncs - normal[starts]).T) > eps)
+        tail = free_end[ends] & (reach[ends] * np.hypot(*(ncs - normal[ends]).T) > eps)
+        split = (worst > eps) | head | tail
         if not split.any():
             return keep
-        # the farthest vertex of each interval (the first one at its maximum)
+        # the farthest vertex of each interval (the first one at its maximum), or the one
+        # next to a free end whose rib is off
         at_max = np.flatnonzero(err == worst[iv])
         lead = at_max[np.r_[True, iv[at_max[1:]] != iv[at_max[:-1]]]]
-        mid = idx[lead][split]
+        mid = idx[lead]
+        mid = np.where(tail, ends - 1, mid)
+        mid = np.where(head, starts + 1, mid)[split]
         keep[mid] = True
         starts = np.r_[starts[split], mid]
         ends = np.r_[mid, ends[split]]
     keep[np.concatenate([np.arange(a, b) for a, b in zip(starts, ends, strict=True)]
                         + [np.zeros(0, np.int64)])] = True  # fmt: skip
+    return keep
+
+
+def simplify(points, reach, offsets, eps, closed=None):
+    """Which vertices of many polylines to keep (see the module docstring).
+
+    Parameters
+    ----------
+    points : ndarray of shape (V, 2)
+        The polylines one after the other.
+    reach : ndarray of shape (V,)
+        How far the mark reaches across at each vertex (0: the backbone alone).
+    offsets : ndarray of shape (P + 1,), int
+        Polyline ``k`` is ``points[offsets[k]:offsets[k + 1]]``.
+    eps : float
+        Largest error of a dropped vertex's points.
+    closed : ndarray of shape (P,), bool, optional
+        Closed polylines (first point repeated last).
+
+    Returns
+    -------
+    ndarray of shape (V,), bool
+        The first and last vertex of every polyline are kept.
+    """
+    points = np.asarray(points, float)
+    reach = np.asarray(reach, float)
+    offsets = np.asarray(offsets, np.int64)
+    closed = np.zeros(len(offsets) - 1, bool) if closed is None else np.asarray(closed, bool)
+    keep = _dp(points, reach, offsets, eps, closed)
+    if len(points):
+        _true_ribs(points, reach, offsets, closed, keep, eps)
+    return keep
+
+
+def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
+    """Keep more vertices where the map's rib at a kept vertex (the bisector of its two
+    chords, or a free end's chord normal) would move its tips by more than ``eps`` from the
+    vertex's own normal: next to a long chord meeting a short one on a bend (in place)."""
+    normal = vertex_normals(points, offsets, closed)
+    v = len(points)
+    run = np.repeat(np.arange(len(offsets) - 1), np.diff(offsets))
+    first, last = offsets[:-1], offsets[1:] - 1
+    for _round in range(rounds):
+        k = np.flatnonzero(keep)
+        rk = run[k]
+        same_next = np.r_[rk[1:] == rk[:-1], False]
+        # the chord leaving each kept vertex (to the next kept one of its polyline)
+        d = np.zeros((len(k), 2))
+        d[same_next] = points[k[1:][same_next[:-1]]] - points[k[:-1][same_next[:-1]]]
+        ln = np.hypot(d[:, 0], d[:, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            n_out = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1)
+                             / ln[:, None], 0.0)  # fmt: skip
+        n_in = np.zeros_like(n_out)
+        n_in[1:] = np.where(same_next[:-1, None], n_out[:-1], 0.0)
+        # a loop's seam: its last chord comes in, its first goes out
+        pos_first = np.searchsorted(k, first)
+        pos_last = np.searchsorted(k, last)
+        loop = np.flatnonzero(closed & (last > first))
+        n_in[pos_first[loop]] = n_out[pos_last[loop] - 1]
+        n_out[pos_last[loop]] = n_out[pos_first[loop]]
+        mean = n_in + n_out
+        norm = np.hypot(mean[:, 0], mean[:, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rib = np.where(norm[:, None] > 1e-9, mean / norm[:, None], normal[k])
+        err = reach[k] * np.hypot(*(rib - normal[k]).T)
+        bad = np.flatnonzero(err > eps)
+        if len(bad) == 0:
+            return keep
+        # the middle vertex of the longer chord beside it (a chord with no vertex between is
+        # the original segment: nothing to add on that side)
+        prev_k = np.where(bad > 0, k[np.maximum(bad - 1, 0)], k[bad])
+        prev_k = np.where(np.r_[False, same_next[:-1]][bad], prev_k, k[bad])
+        next_k = np.where(same_next[bad], k[np.minimum(bad + 1, len(k) - 1)], k[bad])
+        gap_in, gap_out = k[bad] - prev_k, next_k - k[bad]
+        add = np.where(gap_out >= gap_in, k[bad] + gap_out // 2, k[bad] - gap_in // 2)
+        add = add[np.maximum(gap_in, gap_out) > 1]
+        if len(add) == 0:
+            return keep
+        keep[np.clip(add, 0, v - 1)] = True
     return keep
 
 

@@ -58,8 +58,14 @@ class Run:
 
     @property
     def arclength(self):
-        """Arc length at the vertices, shape (M,)."""
-        return np.r_[0.0, np.cumsum(np.hypot(*np.diff(self.points, axis=0).T))]
+        """Arc length at the vertices, shape (M,) (computed once: do not move the points)."""
+        got = self.__dict__.get("_arclength")
+        if got is None:
+            d = np.diff(self.points, axis=0)
+            got = np.zeros(len(self.points))
+            np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=got[1:])
+            self.__dict__["_arclength"] = got
+        return got
 
 
 @dataclass
@@ -94,7 +100,8 @@ def _unit(v):
 
 def _turn(a, b):
     """Unsigned turning angle from direction ``a`` to direction ``b``."""
-    return abs(math.atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1]))
+    a0, a1, b0, b1 = float(a[0]), float(a[1]), float(b[0]), float(b[1])
+    return abs(math.atan2(a0 * b1 - a1 * b0, a0 * b0 + a1 * b1))
 
 
 def connector(end, leave, start, arrive, piece):
@@ -117,16 +124,25 @@ def connector(end, leave, start, arrive, piece):
     """
     p1 = end + piece * leave
     q1 = start - piece * arrive
+    # the direct route first, in plain floats (most junctions take it)
+    dx, dy = float(q1[0] - p1[0]), float(q1[1] - p1[1])
+    dist = math.hypot(dx, dy)
+    if dist >= piece * (1 - 1e-9):
+        d = (dx / dist, dy / dist)
+        if _turn(leave, d) <= MAX_TURN and _turn(d, arrive) <= MAX_TURN:
+            return np.array([p1, q1])
     left_a = np.array([-leave[1], leave[0]])
     left_b = np.array([-arrive[1], arrive[0]])
-    options = [[]]
-    for sa in (1.0, -1.0):
-        options.append([p1 + piece * sa * left_a])
-    for sb in (1.0, -1.0):
-        options.append([q1 - piece * sb * left_b])
-    for sa in (1.0, -1.0):
+    options = []
+    for far in (1.0, 2.0, 4.0):  # side steps of one, two, four pieces
+        step = far * piece
+        for sa in (1.0, -1.0):
+            options.append([p1 + step * sa * left_a])
         for sb in (1.0, -1.0):
-            options.append([p1 + piece * sa * left_a, q1 - piece * sb * left_b])
+            options.append([q1 - step * sb * left_b])
+        for sa in (1.0, -1.0):
+            for sb in (1.0, -1.0):
+                options.append([p1 + step * sa * left_a, q1 - step * sb * left_b])
     for mid in options:
         pts = np.array([end, p1, *mid, q1, start])
         seg = np.diff(pts, axis=0)

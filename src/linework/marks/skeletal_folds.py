@@ -233,23 +233,26 @@ def _convex_excess(g0, g1, behind):
     return np.where(over > 0, 1.5 * over, 0.0)
 
 
-def _fans(g, side, scale):
-    """Points whose hull holds every segment's ribs on one side, shape (N, 5, 2).
+def _fans(g, idx, side, scale):
+    """Points whose hull holds the ribs of segments ``idx`` on one side, shape (M, 5, 2).
 
     ``side`` is +1 (left) or -1 (right); ``scale`` 1 for the ribs, 2 for the rays cast to
     twice their reach (see the module docstring).
     """
-    g0, g1, gmax, front, behind = g["depth"]["l" if side > 0 else "r"]
+    g0, g1, gmax, front, behind = (d[idx] for d in g["depth"]["l" if side > 0 else "r"])
     g0, g1, gmax = scale * g0, scale * g1, scale * gmax
-    a, b = g["a"], g["b"]
-    r0, r1 = side * g["r0"], side * g["r1"]
+    a, b = g["a"][idx], g["b"][idx]
+    r0, r1 = side * g["r0"][idx], side * g["r1"][idx]
     # on the concave side the ribs converge: the straight edge between the end depths bounds
     # them while they stay short of their common point; past it the largest depth does (with
     # the common point itself); on the convex side the edge pushed out where needed
     concave = np.isfinite(front)
     short = concave & (gmax <= front)
     past = concave & ~short
-    push = np.where(concave, 0.0, _convex_excess(g0, g1, behind))
+    push = np.zeros(len(idx))
+    some = np.flatnonzero(~concave & (g0 != g1))  # equal end depths: the edge is exact
+    if len(some):
+        push[some] = _convex_excess(g0[some], g1[some], behind[some])
     d0 = np.where(past, gmax, g0 + push)[:, None]
     d1 = np.where(past, gmax, g1 + push)[:, None]
     centre = np.where(past[:, None], a + np.where(past, front, 0.0)[:, None] * r0, a)
@@ -269,8 +272,12 @@ def _candidates(g):
 
     reach = g["reach2"]
     nseg = len(reach)
-    h = max(float(np.median(reach)), 1e-9)
-    usual = float(np.quantile(reach, 0.95))
+    srt = np.sort(reach)
+    # sample spacing: the usual reach, or half the usual segment where segments are long (a
+    # simplified backbone): fewer samples, and the pairs they give stay few
+    h = max(float(srt[nseg // 2]), 0.5 * float(np.partition(g["len"], nseg // 2)[nseg // 2]),
+            1e-9)  # fmt: skip
+    usual = float(srt[min(nseg - 1, int(0.95 * nseg))])
     r = h + 2.0 * usual
     r_wide = h + usual + float(reach.max())
     # near along the run: segments j > i + 1 starting within r of i's end
@@ -348,14 +355,27 @@ def needs_fold_avoidance(runs, extents):
     dist = _segment_distance(g["a"][i], g["b"][i], g["a"][j], g["b"][j])
     near = dist <= g["reach2"][i] + g["reach2"][j]
     i, j, neighbours, dist = i[near], j[near], neighbours[near], dist[near]
-    bad = np.zeros(len(i), bool)
+    everyone = np.arange(len(g["len"]))
+    fans = {(side, k): _fans(g, everyone, side, k) for side in (1.0, -1.0) for k in (1.0, 2.0)}
+    tests_x, tests_y, tests_p, tests_q, tests_row = [], [], [], [], []
+
+    def test(rows, x, y, p, q):
+        tests_x.append(x)
+        tests_y.append(y)
+        tests_p.append(p)
+        tests_q.append(q)
+        tests_row.append(rows)
+
+    def seg_points(y):
+        # a segment as a point set of the fans' size (its end repeated)
+        return np.stack([g["a"][y], g["b"][y], g["b"][y], g["b"][y], g["b"][y]], axis=1)
+
     # stage 2: fans of segments that are not neighbours
     sel = np.flatnonzero(~neighbours & (dist <= g["reach1"][i] + g["reach1"][j]))
     x, y = i[sel], j[sel]
-    fans = {(side, k): _fans(g, side, k) for side in (1.0, -1.0) for k in (1.0, 2.0)}
     for si in (1.0, -1.0):
         for sj in (1.0, -1.0):
-            bad[sel] |= _overlap(g, x, y, fans[si, 1.0][x], fans[sj, 1.0][y], eps)
+            test(sel, x, y, fans[si, 1.0][x], fans[sj, 1.0][y])
     # stage 1: doubled fans against segments far enough along the run
     ds = g["s0"][j] + g["len"][j] - g["s0"][i]
     loop = g["closed"][i]
@@ -368,20 +388,22 @@ def needs_fold_avoidance(runs, extents):
     for x_of, y_of in ((i, j), (j, i)):
         sel = np.flatnonzero(cast & (dist <= g["reach2"][x_of]))
         x, y = x_of[sel], y_of[sel]
-        seg_y = np.stack([g["a"][y], g["b"][y]], axis=1)
         for side in (1.0, -1.0):
-            bad[sel] |= _overlap(g, x, y, fans[side, 2.0][x], seg_y, eps)
+            test(sel, x, y, fans[side, 2.0][x], seg_points(y))
     # stage 1 for neighbours: only the doubled fan's part beyond the centre of curvature
     for x_of, y_of in ((i, j), (j, i)):
         for side in (1.0, -1.0):
             _, _, gmax, hcc, _ = (d[x_of] for d in g["depth"]["l" if side > 0 else "r"])
             sel = np.flatnonzero(neighbours & (2.0 * gmax > hcc))
-            if len(sel) == 0:
-                continue
             x, y = x_of[sel], y_of[sel]
-            tri = fans[side, 2.0][x][:, 2:]  # the far corners and the centre of curvature
-            seg_y = np.stack([g["a"][y], g["b"][y]], axis=1)
-            bad[sel] |= _overlap(g, x, y, tri, seg_y, eps)
+            # the far corners and the centre of curvature (the first two repeated)
+            tri = fans[side, 2.0][x][:, [2, 3, 4, 4, 4]]
+            test(sel, x, y, tri, seg_points(y))
+    rows = np.concatenate(tests_row)
+    hit = _overlap(g, np.concatenate(tests_x), np.concatenate(tests_y),
+                   np.concatenate(tests_p), np.concatenate(tests_q), eps)
+    bad = np.zeros(len(i), bool)
+    bad[rows[hit]] = True
     flag[np.unique(g["run"][i[bad]])] = True
     return flag
 

@@ -284,48 +284,133 @@ class _RunWork:
     result: tuple = None
 
 
+def _all_runs(strokes):
+    """Every visible run of every stroke as the mark's backbone, all at once.
+
+    Returns
+    -------
+    points : ndarray of shape (V, 2)
+        The runs' backbones (shifted between right and left, repeated points dropped; a loop
+        ends exactly where it starts), one after the other.
+    width, color, alpha : ndarray of shape (V,), (V, 3), (V,)
+    offsets : ndarray of shape (R + 1,), int
+    owner : ndarray of shape (R,), int
+        Stroke of each run.
+    closed : ndarray of shape (R,), bool
+    """
+    from linework.marks.simplify import vertex_normals
+
+    n = np.array([len(s.points) for s in strokes], np.int64)
+    if n.sum() == 0:
+        z = np.zeros(0)
+        return (np.zeros((0, 2)), z, np.zeros((0, 3)), z, np.zeros(1, np.int64),
+                np.zeros(0, np.int64), np.zeros(0, bool))
+    pts = np.concatenate([np.asarray(s.points, float).reshape(-1, 2) for s in strokes])
+    th = np.maximum(np.concatenate([np.asarray(s.thickness, float).reshape(-1, 2)
+                                    for s in strokes]), 0.0)  # fmt: skip
+    col = np.clip(np.concatenate([np.asarray(s.color, float).reshape(-1, 3) for s in strokes]),
+                  0, 1)  # fmt: skip
+    alp = np.clip(np.concatenate([np.asarray(s.alpha, float).reshape(-1) for s in strokes]), 0, 1)
+    vis = np.concatenate([np.asarray(s.visible, bool).reshape(-1) for s in strokes])
+    stroke_of = np.repeat(np.arange(len(strokes)), n)
+    # a run starts at a visible vertex after an invisible one or at a stroke's first vertex
+    new_stroke = np.r_[True, stroke_of[1:] != stroke_of[:-1]]
+    start = vis & (new_stroke | ~np.r_[False, vis[:-1]])
+    run_of = np.cumsum(start) - 1
+
+    def drop_repeats(keep_mask):
+        same = np.zeros(len(pts_k), bool)
+        same[1:] = np.all(pts_k[1:] == pts_k[:-1], axis=1) & (run_k[1:] == run_k[:-1])
+        return keep_mask & ~same
+
+    sel = np.flatnonzero(vis)
+    pts_k, th_k, run_k = pts[sel], th[sel], run_of[sel]
+    ok = drop_repeats(np.ones(len(sel), bool))
+    sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
+    shift = 0.5 * (th_k[:, 1] - th_k[:, 0])
+    if np.any(np.abs(shift) > 1e-9):
+        offs = np.searchsorted(run_k, np.arange(run_k[-1] + 2)) if len(run_k) else [0]
+        normal = vertex_normals(pts_k, offs, np.zeros(len(offs) - 1, bool))
+        pts_k = pts_k + shift[:, None] * normal
+        ok = drop_repeats(np.ones(len(sel), bool))
+        sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
+    # runs of at least two vertices
+    ids, first, count = np.unique(run_k, return_index=True, return_counts=True)
+    long_enough = count >= 2
+    rows = np.repeat(long_enough, count)
+    sel, pts_k, th_k, run_k = sel[rows], pts_k[rows], th_k[rows], run_k[rows]
+    count = count[long_enough]
+    offsets = np.r_[0, np.cumsum(count)].astype(np.int64)
+    owner = stroke_of[sel[offsets[:-1]]]
+    # a run that ends where it starts is a loop: its ends made one point
+    seg = np.hypot(*np.diff(pts_k, axis=0).T) if len(pts_k) > 1 else np.zeros(0)
+    cum = np.r_[0.0, np.cumsum(seg)]
+    length = cum[offsets[1:] - 1] - cum[offsets[:-1]]
+    gap = np.hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
+    closed = (count > 3) & (gap < 1e-6 * np.maximum(length, 1.0))
+    pts_k[offsets[1:][closed] - 1] = pts_k[offsets[:-1][closed]]
+    width = np.maximum(th_k.sum(axis=1), _MIN_WIDTH)
+    return pts_k, width, col[sel], alp[sel], offsets, owner, closed
+
+
+_SETTINGS = {}
+
+
+def _settings(mark, where):
+    """:func:`check_mark`, remembered for marks seen before (a style gives many strokes one)."""
+    if not isinstance(mark.get("definition"), str):  # a definition itself: cheap to check
+        return check_mark(mark, where)
+    try:
+        key = repr(sorted(mark.items()))
+    except TypeError:  # keys that do not sort: check every time
+        return check_mark(mark, where)
+    got = _SETTINGS.get(key)
+    if got is None or not _fresh(mark):
+        got = check_mark(mark, where)
+        if len(_SETTINGS) > 256:
+            _SETTINGS.clear()
+        _SETTINGS[key] = got
+    return got
+
+
+def _fresh(mark):
+    """Whether a definition file named by the mark is unchanged since it was resolved."""
+    from linework.skeletal.library import is_cached
+
+    return is_cached(mark["definition"])
+
+
 def _prepare(strokes, wheres, tolerance):
     """Settings per stroke and the runs to draw, simplified, with their pictures fitted."""
     from linework.marks.simplify import simplify
 
-    settings, found = [], []
-    for k, (s, where) in enumerate(zip(strokes, wheres, strict=True)):
-        st = check_mark(s.mark, where)
-        settings.append(st)
-        color = np.clip(np.asarray(s.color, float), 0, 1)
-        alpha = np.clip(np.asarray(s.alpha, float), 0, 1)
-        for lo, hi in visible_runs(np.asarray(s.visible, bool)):
-            got = _backbone(s.points[lo:hi], s.thickness[lo:hi])
-            if got is None:
-                continue
-            pts, width, idx = got
-            s_full = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
-            closed = len(pts) > 3 and np.hypot(*(pts[-1] - pts[0])) < 1e-6 * max(s_full[-1], 1)
-            if closed:
-                pts = pts.copy()
-                pts[-1] = pts[0]
-            found.append((k, pts, width, closed, color[lo:hi][idx], alpha[lo:hi][idx], s_full))
-    if not found:
+    settings = [_settings(s.mark, where) for s, where in zip(strokes, wheres, strict=True)]
+    pts, width, color, alpha, offsets, owner, closed = _all_runs(strokes)
+    if len(owner) == 0:
         return settings, []
     # the backbones within a share of the tolerance: fewer joints to map, same picture
-    sizes = np.array([len(f[1]) for f in found])
-    offsets = np.r_[0, np.cumsum(sizes)]
-    reach = np.concatenate([f[2] * max(settings[f[0]].definition.extent()) for f in found])
-    keep = simplify(np.concatenate([f[1] for f in found]), reach, offsets,
-                    SIMPLIFY_SHARE * tolerance, np.array([f[3] for f in found]))
+    ext = np.array([max(st.definition.extent()) for st in settings])
+    sizes = np.diff(offsets)
+    keep = simplify(pts, width * np.repeat(ext[owner], sizes), offsets,
+                    SIMPLIFY_SHARE * tolerance, closed)
+    seg = np.r_[0.0, np.hypot(*np.diff(pts, axis=0).T)]
     work = []
-    for m, (k, pts, width, closed, color, alpha, s_full) in enumerate(found):
-        kept = keep[offsets[m] : offsets[m + 1]]
-        if closed and kept.sum() < 4:
-            kept = np.ones(len(pts), bool)
+    for m in range(len(owner)):
+        lo, hi = offsets[m], offsets[m + 1]
+        k = int(owner[m])
+        kept = keep[lo:hi]
+        if closed[m] and kept.sum() < 4:
+            kept = np.ones(hi - lo, bool)
         st = settings[k]
-        run = Run(pts[kept], width[kept], closed)
-        w = _RunWork(k, run, st, color, alpha, s_full, kept, pts, width)
+        p, wd = pts[lo:hi], width[lo:hi]
+        s_full = np.cumsum(seg[lo:hi]) - seg[lo]
+        run = Run(p[kept], wd[kept], bool(closed[m]))
+        w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd)
         # fitted along the run's own length (tiles and guides at its arc lengths), then scaled
         # onto the simplified backbone, which is a hair shorter
         w.ctrl, w.is_line, w.sub, w.copies = place(
             template(st.definition, st.guides), st.fit, float(s_full[-1]),
-            float(np.mean(width)), st.repeat, st.gap, st.remainder)
+            float(np.mean(wd)), st.repeat, st.gap, st.remainder)
         w.ctrl[..., 0] *= float(run.arclength[-1]) / float(s_full[-1])
         work.append(w)
     return settings, work

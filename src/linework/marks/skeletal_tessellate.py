@@ -13,10 +13,14 @@ their backbones allow (always polylines, drawn at an output tolerance):
    meet there). Between those, on one backbone segment, the map of a chord is smooth and bends
    one way: a parabola (the rib tilt is linear along a segment) or, on the convex side of a
    round joint, an arc that meets the straight part tangentially.
-3. **Midpoint test.** Every interval's midpoint is mapped, and the interval halved until the
+3. **Midpoint test.** Every interval's midpoint is mapped, and the interval split until the
    midpoint is within a third of the tolerance of the chord and the two half-chords do not
    turn back on each other, as ``deform_segments`` does. For a curve that bends one way the
-   chord's error is a concave function along it, at most twice its midpoint value.
+   chord's error is a concave function along it, at most twice its midpoint value. A failing
+   interval is split at once into ``n`` parts, ``n`` from the midpoint's error (a chord's
+   error falls as ``1/n²``; twice as many, as the arcs of round joints are swept unevenly in
+   ``u``), each part's midpoint mapped with the new vertices: one map evaluation per round,
+   and seldom more than two rounds.
 
 What the general tool does beyond this: a priori splits every quarter of the picture's reach
 along the path, there to catch kinks that a midpoint could step over on curved paths and
@@ -164,8 +168,6 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     pts_key = np.r_[key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])]
     order = np.lexsort((pts_key, pts_sub))
     pts_sv, pts_sub, pts_key = pts_sv[order], pts_sub[order], pts_key[order]
-    xy = smap.map_uv(pts_sv[:, 0] / length, pts_sv[:, 1])
-
     # intervals between consecutive points of a sub-path (a closed one's last back to first)
     start = np.searchsorted(pts_sub, np.arange(nsub))
     stop = np.r_[start[1:], len(pts_sub)]
@@ -176,34 +178,62 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     has = ~is_last | np.asarray(closed, bool)[pts_sub]
     ia = np.flatnonzero(has)
     ib = nxt[ia]
+    # the points and every interval's midpoint, mapped together
+    m_sv = 0.5 * (pts_sv[ia] + pts_sv[ib])
+    both = smap.map_uv(np.r_[pts_sv[:, 0], m_sv[:, 0]] / length, np.r_[pts_sv[:, 1], m_sv[:, 1]])
+    xy, m_xy = both[: len(pts_sv)], both[len(pts_sv) :]
     a_sv, b_sv = pts_sv[ia], pts_sv[ib]
     a_xy, b_xy = xy[ia], xy[ib]
     a_key = pts_key[ia]
     b_key = np.where(is_last[ia], a_key + 1.0, pts_key[ib])
     a_sub = pts_sub[ia]
     new_sv, new_xy, new_sub, new_key = [pts_sv], [xy], [pts_sub], [pts_key]
-    for _depth in range(MAX_DEPTH):
-        if len(a_sv) == 0:
-            break
-        m_sv = 0.5 * (a_sv + b_sv)
-        m_xy = smap.map_uv(m_sv[:, 0] / length, m_sv[:, 1])
+    for _round in range(MAX_DEPTH):
         err = _chord_error(m_xy, a_xy, b_xy)
         h0 = m_xy - a_xy
         h1 = b_xy - m_xy
         turn_ok = np.einsum("ij,ij->i", h0, h1) >= 0.7 * np.hypot(*h0.T) * np.hypot(*h1.T)
         short = np.hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
-        bad = (err > tolerance / 3.0) | ~(turn_ok | short)
-        if not bad.any():
+        bad = np.flatnonzero((err > tolerance / 3.0) | ~(turn_ok | short))
+        if len(bad) == 0:
             break
-        m_key = 0.5 * (a_key[bad] + b_key[bad])
-        new_sv.append(m_sv[bad])
-        new_xy.append(m_xy[bad])
-        new_sub.append(a_sub[bad])
-        new_key.append(m_key)
-        a_sv, b_sv = np.vstack([a_sv[bad], m_sv[bad]]), np.vstack([m_sv[bad], b_sv[bad]])
-        a_xy, b_xy = np.vstack([a_xy[bad], m_xy[bad]]), np.vstack([m_xy[bad], b_xy[bad]])
-        a_key, b_key = np.r_[a_key[bad], m_key], np.r_[m_key, b_key[bad]]
-        a_sub = np.r_[a_sub[bad], a_sub[bad]]
+        # split each failing interval into n parts at once: the chord error of a smooth arc
+        # falls as 1/n^2 (a turn-back, seen only as a bend, into 4); the parts' midpoints are
+        # mapped with the new vertices, so that the next round tests the parts straight away
+        # (twice that: near round joints the image sweeps an arc unevenly in u)
+        n = np.where(turn_ok[bad], np.ceil(2.0 * np.sqrt(err[bad] / (tolerance / 4.0))), 4.0)
+        n = np.clip(n, 2, 64).astype(np.int64)
+        size = 2 * n - 1  # points per failing interval: at f = t / (2 n), t = 1 .. 2n - 1
+        gs = np.cumsum(size) - size
+        k = np.repeat(np.arange(len(bad)), size)
+        t = np.arange(len(k)) - gs[k] + 1
+        f = t / (2.0 * n[k])
+        src = bad[k]
+        q_sv = a_sv[src] + f[:, None] * (b_sv[src] - a_sv[src])
+        q_xy = smap.map_uv(q_sv[:, 0] / length, q_sv[:, 1])
+        q_key = a_key[src] + f * (b_key[src] - a_key[src])
+        vert = t % 2 == 0  # f = j / n: the new vertices; odd t: the parts' midpoints
+        new_sv.append(q_sv[vert])
+        new_xy.append(q_xy[vert])
+        new_sub.append(a_sub[src[vert]])
+        new_key.append(q_key[vert])
+        # part p of a failing interval runs from f = p / n to (p + 1) / n; its midpoint is
+        # point 2p of the interval's group, its ends points 2p - 1 and 2p + 1 (or the ends)
+        part_of = np.repeat(np.arange(len(bad)), n)
+        p = np.arange(len(part_of)) - (np.cumsum(n) - n)[part_of]
+        nn = n[part_of]
+        base = gs[part_of] + 2 * p
+        top = len(q_xy) - 1
+        ob = bad[part_of]
+        a_xy = np.where((p == 0)[:, None], a_xy[ob], q_xy[np.clip(base - 1, 0, top)])
+        b_xy = np.where((p == nn - 1)[:, None], b_xy[ob], q_xy[np.clip(base + 1, 0, top)])
+        m_xy = q_xy[base]
+        f0, f1 = p / nn, (p + 1) / nn
+        a_sv, b_sv = (a_sv[ob] + f0[:, None] * (b_sv[ob] - a_sv[ob]),
+                      a_sv[ob] + f1[:, None] * (b_sv[ob] - a_sv[ob]))
+        a_key, b_key = a_key[ob] + f0 * (b_key[ob] - a_key[ob]), a_key[ob] + f1 * (b_key[ob]
+                                                                                  - a_key[ob])
+        a_sub = a_sub[ob]
     if len(new_sv) > 1:
         pts_sv = np.vstack(new_sv)
         xy = np.vstack(new_xy)

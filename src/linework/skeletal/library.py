@@ -183,4 +183,17 @@ def resolve(definition):
     return cached
 
 
-__all__ = ["NAMES", "builtin", "resolve"]
+def is_cached(definition):
+    """Whether :func:`resolve` would give ``definition`` from its cache without reading: a
+    library name, or a definition file unchanged since it was last read."""
+    key = str(definition)
+    if key in _BUILDERS or key in _CACHE or ("starter", key) in _CACHE:
+        return True
+    try:
+        stamp = os.stat(key).st_mtime_ns
+    except OSError:
+        return False
+    return ("file", key, stamp) in _CACHE
+
+
+__all__ = ["NAMES", "builtin", "is_cached", "resolve"]
