@@ -48,7 +48,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from linework.errors import LineworkError, RenderError
-from linework.marks.outline import dedupe, stroke_outline, visible_runs
+from linework.marks.outline import dedupe, stroke_outline
 from linework.marks.skeletal_chain import Run, chain_runs, single_chain
 from linework.marks.skeletal_colour import COLORIZE, colorize, key_colour, parse_colour
 from linework.marks.skeletal_fit import FITS, check_fit, place, template
