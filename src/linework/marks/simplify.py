@@ -15,7 +15,9 @@ ribs between the joints (at a free end, the chord's own normal). The error is th
 the three distances. So a wide mark keeps more vertices than a thin one on the same curve:
 along a bend, its tips would otherwise slide along the stroke. At a free end the map's rib is
 the end chord's normal: the vertex next to the end stays where that would move the end's
-tips by more than ``eps``.
+tips by more than ``eps``. The vertices around segments that the map compresses (a turn
+tight for the mark's reach) are all kept: the compression spreads into the neighbouring
+pieces over their whole length (:func:`compressed`).
 """
 
 from __future__ import annotations
@@ -87,6 +89,7 @@ def _dp(points, reach, offsets, eps, closed):
         The first and last vertex of every polyline are kept.
     """
     normal = vertex_normals(points, offsets, closed)
+    own = reach[:, None] * normal
     s = np.zeros(len(points))
     if len(points) > 1:
         s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
@@ -120,34 +123,36 @@ def _dp(points, reach, offsets, eps, closed):
         first = np.cumsum(cnt) - cnt
         iv = np.repeat(np.arange(len(starts)), cnt)
         idx = starts[iv] + 1 + np.arange(len(iv)) - first[iv]
-        ia, ib = starts[iv], ends[iv]
-        a, b, p = points[ia], points[ib], points[idx]
-        d = b - a
+        # per interval: its chord, its normal and its end ribs (a free end's is the chord's)
+        a = points[starts]
+        d = points[ends] - a
         ln = np.hypot(d[:, 0], d[:, 1])
-        span = s[ib] - s[ia]
         with np.errstate(divide="ignore", invalid="ignore"):
-            sig = np.where(span > 0, (s[idx] - s[ia]) / span, 0.0)
-            nc = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None],
-                          normal[idx])  # fmt: skip
-        na = np.where(free_start[ia][:, None], nc, normal[ia])
-        nb = np.where(free_end[ib][:, None], nc, normal[ib])
-        rib = (1.0 - sig)[:, None] * na + sig[:, None] * nb
-        comp = np.einsum("ij,ij->i", rib, nc)
-        rib = rib / np.where(np.abs(comp) > 1e-9, comp, 1.0)[:, None]
-        c = a + sig[:, None] * d
-        r = (1.0 - sig) * reach[ia] + sig * reach[ib]
-        tip = r[:, None] * rib
-        own = reach[idx][:, None] * normal[idx]
-        err = np.hypot(*(c - p).T)
-        err = np.maximum(err, np.hypot(*(c + tip - p - own).T))
-        err = np.maximum(err, np.hypot(*(c - tip - p + own).T))
+            nc = np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None]
+        nc = np.where(ln[:, None] > 0, nc, normal[starts])
+        na = np.where(free_start[starts][:, None], nc, normal[starts])
+        dn = np.where(free_end[ends][:, None], nc, normal[ends]) - na
+        s0 = s[starts]
+        span = s[ends] - s0
+        inv = np.divide(1.0, span, out=np.zeros_like(span), where=span > 0)
+        r0 = reach[starts]
+        dr = reach[ends] - r0
+        # per dropped vertex: where the map puts its three points, against where they are
+        sig = (s[idx] - s0[iv]) * inv[iv]
+        rib = na[iv] + sig[:, None] * dn[iv]
+        ncv = nc[iv]
+        comp = rib[:, 0] * ncv[:, 0] + rib[:, 1] * ncv[:, 1]
+        scale = (r0[iv] + sig * dr[iv]) / np.where(np.abs(comp) > 1e-9, comp, 1.0)
+        e0 = a[iv] + sig[:, None] * d[iv] - points[idx]  # the backbone point
+        e1 = scale[:, None] * rib - own[idx]  # the tips, from there: c ± e1 - (p ± own)
+        # the worse tip: |e0 ± e1|^2 = |e0|^2 + |e1|^2 ± 2 e0.e1
+        err = np.sqrt(np.einsum("ij,ij->i", e0, e0) + np.einsum("ij,ij->i", e1, e1)
+                      + 2.0 * np.abs(np.einsum("ij,ij->i", e0, e1)))  # fmt: skip
         worst = np.maximum.reduceat(err, first)
         # at a free end the map's end rib is the chord's normal: its tip must stay near the
         # end vertex's own (else keep the vertex next to the end, making the chord its own)
-        ncs = nc[first]
-        head = free_start[starts] & (
-            reach[starts] * np.hypot(*(ncs - normal[starts]).T) > eps)
-        tail = free_end[ends] & (reach[ends] * np.hypot(*(ncs - normal[ends]).T) > eps)
+        head = free_start[starts] & (r0 * np.hypot(*(nc - normal[starts]).T) > eps)
+        tail = free_end[ends] & (reach[ends] * np.hypot(*(nc - normal[ends]).T) > eps)
         split = (worst > eps) | head | tail
         if not split.any():
             return keep
@@ -164,6 +169,46 @@ def _dp(points, reach, offsets, eps, closed):
     keep[np.concatenate([np.arange(a, b) for a, b in zip(starts, ends, strict=True)]
                         + [np.zeros(0, np.int64)])] = True  # fmt: skip
     return keep
+
+
+def compressed(points, reach, offsets, closed):
+    """Vertices next to a segment that the map compresses, to keep (shape (V,), bool).
+
+    On a segment whose effective curvature ``κ = (tan(θa/2) + tan(θb/2)) / ℓ`` (the turns at
+    its two ends) exceeds ``1 / reach``, the map compresses the concave side, and the joint
+    factors carry that compression into the two neighbouring pieces, blended along their
+    whole length: dropping a vertex there, even one on a straight line, would lengthen the
+    blend. So the segment's ends and their neighbours stay.
+    """
+    points = np.asarray(points, float)
+    offsets = np.asarray(offsets, np.int64)
+    v = len(points)
+    out = np.zeros(v, bool)
+    if v < 2:
+        return out
+    d = np.diff(points, axis=0)
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    ln = np.hypot(d[:, 0], d[:, 1])
+    # turn at each vertex between its segments (0 at ends and across polylines)
+    turn = np.zeros(v)
+    turn[1:-1] = np.angle(np.exp(1j * (ang[1:] - ang[:-1])))
+    first, last = offsets[:-1], offsets[1:] - 1
+    turn[first] = 0.0
+    turn[last] = 0.0
+    loop = np.asarray(closed, bool) & (last - first >= 3)
+    seam = np.angle(np.exp(1j * (ang[first[loop]] - ang[last[loop] - 1])))
+    turn[first[loop]] = seam
+    turn[last[loop]] = seam
+    half = np.abs(np.tan(0.5 * np.clip(turn, -np.pi + 1e-6, np.pi - 1e-6)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kappa = (half[:-1] + half[1:]) / ln  # an upper bound of |κ_eff| per segment
+    r = np.maximum(reach[:-1], reach[1:])
+    hot = np.flatnonzero(np.nan_to_num(kappa) * r > 1.0)
+    # not across polylines (the pseudo segment from one polyline's end to the next start)
+    hot = hot[~np.isin(hot, last)]
+    for k in (-1, 0, 1, 2):
+        out[np.clip(hot + k, 0, v - 1)] = True
+    return out
 
 
 def simplify(points, reach, offsets, eps, closed=None):
@@ -193,6 +238,7 @@ def simplify(points, reach, offsets, eps, closed=None):
     closed = np.zeros(len(offsets) - 1, bool) if closed is None else np.asarray(closed, bool)
     keep = _dp(points, reach, offsets, eps, closed)
     if len(points):
+        keep |= compressed(points, reach, offsets, closed)
         _true_ribs(points, reach, offsets, closed, keep, eps)
     return keep
 

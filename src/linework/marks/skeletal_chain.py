@@ -122,38 +122,56 @@ def connector(end, leave, start, arrive, piece):
         The corners strictly between ``end`` and ``start`` (at least the two on the
         tangents); None when no route of the allowed shape was found.
     """
-    p1 = end + piece * leave
-    q1 = start - piece * arrive
-    # the direct route first, in plain floats (most junctions take it)
-    dx, dy = float(q1[0] - p1[0]), float(q1[1] - p1[1])
-    dist = math.hypot(dx, dy)
-    if dist >= piece * (1 - 1e-9):
-        d = (dx / dist, dy / dist)
-        if _turn(leave, d) <= MAX_TURN and _turn(d, arrive) <= MAX_TURN:
-            return np.array([p1, q1])
-    left_a = np.array([-leave[1], leave[0]])
-    left_b = np.array([-arrive[1], arrive[0]])
-    options = []
+    # plain floats: a handful of 2-d points, where numpy's per-call cost would dominate
+    ex, ey, sx, sy = float(end[0]), float(end[1]), float(start[0]), float(start[1])
+    ax, ay, bx, by = float(leave[0]), float(leave[1]), float(arrive[0]), float(arrive[1])
+    p1 = (ex + piece * ax, ey + piece * ay)
+    q1 = (sx - piece * bx, sy - piece * by)
+    options = [[]]
     for far in (1.0, 2.0, 4.0):  # side steps of one, two, four pieces
-        step = far * piece
-        for sa in (1.0, -1.0):
-            options.append([p1 + step * sa * left_a])
-        for sb in (1.0, -1.0):
-            options.append([q1 - step * sb * left_b])
-        for sa in (1.0, -1.0):
-            for sb in (1.0, -1.0):
-                options.append([p1 + step * sa * left_a, q1 - step * sb * left_b])
+        st = far * piece
+        side_a = [(p1[0] - sa * st * ay, p1[1] + sa * st * ax) for sa in (1.0, -1.0)]
+        side_b = [(q1[0] + sb * st * by, q1[1] - sb * st * bx) for sb in (1.0, -1.0)]
+        options += [[w] for w in side_a] + [[w] for w in side_b]
+        options += [[w1, w2] for w1 in side_a for w2 in side_b]
     for mid in options:
-        pts = np.array([end, p1, *mid, q1, start])
-        seg = np.diff(pts, axis=0)
-        length = np.hypot(seg[:, 0], seg[:, 1])
-        if length.min() < piece * (1 - 1e-9):
-            continue
-        d = seg / length[:, None]
-        # the first and last pieces are along the tangents by construction
-        if all(_turn(d[i], d[i + 1]) <= MAX_TURN for i in range(len(d) - 1)):
-            return pts[1:-1]
+        pts = [(ex, ey), p1, *mid, q1, (sx, sy)]
+        dirs = []
+        for (x0, y0), (x1, y1) in zip(pts[:-1], pts[1:], strict=True):
+            ln = math.hypot(x1 - x0, y1 - y0)
+            if ln < piece * (1 - 1e-9):
+                break
+            dirs.append(((x1 - x0) / ln, (y1 - y0) / ln))
+        else:
+            if all(_turn(u, v) <= MAX_TURN for u, v in zip(dirs[:-1], dirs[1:], strict=True)):
+                return np.array(pts[1:-1])
     return None
+
+
+def _direct_routes(verts, reach):
+    """The two corners of the direct connector from each run to the next, or None where the
+    direct route turns too much or is too short (all junctions at once)."""
+    if len(verts) < 2:
+        return []
+    end = np.array([v[-1] for v, _ in verts[:-1]])
+    before = np.array([v[-2] for v, _ in verts[:-1]])
+    start = np.array([v[0] for v, _ in verts[1:]])
+    after = np.array([v[1] for v, _ in verts[1:]])
+    leave, arrive = _unit(end - before), _unit(after - start)
+    piece = CONNECTOR_REACH * np.maximum(reach[:-1], reach[1:]) + 1.0
+    p1 = end + piece[:, None] * leave
+    q1 = start - piece[:, None] * arrive
+    d = q1 - p1
+    dist = np.hypot(d[:, 0], d[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = d / dist[:, None]
+
+    def turn(x, y):
+        return np.abs(np.arctan2(x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0], np.sum(x * y, axis=1)))
+
+    ok = (dist >= piece * (1 - 1e-9)) & (turn(leave, u) <= MAX_TURN) & (turn(u, arrive)
+                                                                      <= MAX_TURN)
+    return [np.array([p1[k], q1[k]]) if ok[k] else None for k in range(len(ok))]
 
 
 def _run_vertices(run):
@@ -197,14 +215,18 @@ def chain_runs(runs, reach):
         chains.append((Chain(pts, np.column_stack([s[has], w[has]]), s[first], s[last] - s[first]),
                        list(members)))
 
+    verts_all = [_run_vertices(run) for run in runs]
+    direct = _direct_routes(verts_all, reach)
     prev = None
     for k, run in enumerate(runs):
-        verts, lead = _run_vertices(run)
+        verts, lead = verts_all[k]
         if prev is not None:
             pverts, preach = prev
             piece = CONNECTOR_REACH * max(preach, float(reach[k])) + 1.0
-            glue = connector(pverts[-1], _unit(pverts[-1] - pverts[-2]), verts[0],
-                             _unit(verts[1] - verts[0]), piece)
+            glue = direct[k - 1]
+            if glue is None:
+                glue = connector(pverts[-1], _unit(pverts[-1] - pverts[-2]), verts[0],
+                                 _unit(verts[1] - verts[0]), piece)
             if glue is None:
                 flush()
                 parts, widths, members, first, last = [], [], [], [], []

@@ -59,6 +59,10 @@ class Template:
         Whether a sub-path closes: a filled one always does (a fill closes its outline).
     definition : StrokeDefinition
     guides : (float, float) or None
+    extent : (float, float)
+        The picture's extent left and right (``StrokeDefinition.extent``).
+    item_subs : list of ndarray
+        The sub-paths of each picture item.
     """
 
     ctrl: np.ndarray
@@ -69,6 +73,8 @@ class Template:
     sub_closed: np.ndarray
     definition: object
     guides: tuple | None = None
+    extent: tuple = (0.5, 0.5)
+    item_subs: list = None
 
 
 def _split_cubic(c, ts):
@@ -151,8 +157,10 @@ def template(definition, guides=None):
         x = ctrl[..., 0]
         mid = 0.125 * (x[:, 0] + x[:, 3]) + 0.375 * (x[:, 1] + x[:, 2])  # u at t = 1/2
         zone = np.where(mid < guides[0], 0, np.where(mid > guides[1], 2, 1))
-    out = Template(ctrl, lines, sub.astype(np.int64), zone, np.array(sub_item, np.int64),
-                   np.array(sub_closed, bool), definition, guides)  # fmt: skip
+    sub_item = np.array(sub_item, np.int64)
+    out = Template(ctrl, lines, sub.astype(np.int64), zone, sub_item,
+                   np.array(sub_closed, bool), definition, guides, definition.extent(),
+                   [np.flatnonzero(sub_item == k) for k in range(len(definition.items))])
     _CACHE[key] = out
     if len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)

@@ -135,29 +135,27 @@ def _segment_distance(a0, a1, b0, b1):
 
 def _segments(runs, extents):
     """Per-segment geometry of all runs, concatenated (see the module docstring)."""
-    a, b, run_of, index, count, closed, s0, wa, wb, shift = [], [], [], [], [], [], [], [], [], []
-    x = 0.0
-    for k, run in enumerate(runs):
-        p = run.points
-        m = len(p) - 1
-        a.append(p[:-1])
-        b.append(p[1:])
-        run_of.append(np.full(m, k))
-        index.append(np.arange(m))
-        count.append(np.full(m, m))
-        closed.append(np.full(m, run.closed))
-        s0.append(run.arclength[:-1])
-        wa.append(run.width[:-1])
-        wb.append(run.width[1:])
-        shift.append(np.full(m, x))
-        x += float(np.ptp(p[:, 0])) + 1.0
-    g = {"a": np.concatenate(a), "b": np.concatenate(b), "run": np.concatenate(run_of),
-         "i": np.concatenate(index), "m": np.concatenate(count),
-         "closed": np.concatenate(closed), "s0": np.concatenate(s0),
-         "shift": np.concatenate(shift)}  # fmt: skip
-    wa, wb = np.concatenate(wa), np.concatenate(wb)
+    pts = np.concatenate([r.points for r in runs])
+    wid = np.concatenate([r.width for r in runs])
+    nv = np.array([len(r.points) for r in runs], np.int64)
+    vstart = np.cumsum(nv) - nv
+    m = nv - 1  # segments per run
+    run_of = np.repeat(np.arange(len(runs)), m)
+    seg_first = np.cumsum(m) - m
+    index = np.arange(m.sum()) - seg_first[run_of]
+    va = vstart[run_of] + index  # each segment's first vertex
+    a, b = pts[va], pts[va + 1]
+    seg_len = np.hypot(*(b - a).T)
+    s0 = np.cumsum(seg_len) - seg_len
+    s0 -= s0[seg_first][run_of]
+    # the runs shifted apart in x (for the k-d search): each past the previous one's extent
+    span = np.array([float(np.ptp(r.points[:, 0])) + 1.0 for r in runs])
+    g = {"a": a, "b": b, "run": run_of, "i": index, "m": m[run_of],
+         "closed": np.array([r.closed for r in runs], bool)[run_of], "s0": s0,
+         "shift": (np.cumsum(span) - span)[run_of]}  # fmt: skip
+    wa, wb = wid[va], wid[va + 1]
     e = g["b"] - g["a"]
-    g["len"] = np.hypot(e[:, 0], e[:, 1])
+    g["len"] = seg_len
     t = e / g["len"][:, None]
     nrm = np.stack([-t[:, 1], t[:, 0]], axis=1)
     # the turn from each segment to the next one of its run (a loop's last to its first)
@@ -380,7 +378,8 @@ def needs_fold_avoidance(runs, extents):
     ds = g["s0"][j] + g["len"][j] - g["s0"][i]
     loop = g["closed"][i]
     if loop.any():
-        runlen = np.array([r.arclength[-1] for r in runs])[g["run"][i]]
+        runlen = (g["s0"] + g["len"])[np.cumsum(np.bincount(g["run"], minlength=len(runs)))
+                                      - 1][g["run"][i]]
         # round a loop the other way: from the start of j through the seam to the end of i
         other = runlen - g["s0"][j] + g["s0"][i] + g["len"][i]
         ds = np.where(loop, np.minimum(ds, other), ds)

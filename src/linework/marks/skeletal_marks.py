@@ -277,6 +277,7 @@ class _RunWork:
     kept: np.ndarray  # (M,) bool: the vertices of the simplified backbone
     points_full: np.ndarray = None  # (M, 2) the backbone before simplification
     width_full: np.ndarray = None  # (M,)
+    tpl: object = None  # the definition's Template
     ctrl: np.ndarray = None
     is_line: np.ndarray = None
     sub: np.ndarray = None
@@ -388,8 +389,9 @@ def _prepare(strokes, wheres, tolerance):
     pts, width, color, alpha, offsets, owner, closed = _all_runs(strokes)
     if len(owner) == 0:
         return settings, []
+    tpls = [template(st.definition, st.guides) for st in settings]
     # the backbones within a share of the tolerance: fewer joints to map, same picture
-    ext = np.array([max(st.definition.extent()) for st in settings])
+    ext = np.array([max(t.extent) for t in tpls])
     sizes = np.diff(offsets)
     keep = simplify(pts, width * np.repeat(ext[owner], sizes), offsets,
                     SIMPLIFY_SHARE * tolerance, closed)
@@ -405,12 +407,13 @@ def _prepare(strokes, wheres, tolerance):
         p, wd = pts[lo:hi], width[lo:hi]
         s_full = np.cumsum(seg[lo:hi]) - seg[lo]
         run = Run(p[kept], wd[kept], bool(closed[m]))
-        w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd)
+        w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd,
+                     tpls[k])  # fmt: skip
         # fitted along the run's own length (tiles and guides at its arc lengths), then scaled
         # onto the simplified backbone, which is a hair shorter
         w.ctrl, w.is_line, w.sub, w.copies = place(
-            template(st.definition, st.guides), st.fit, float(s_full[-1]),
-            float(np.mean(wd)), st.repeat, st.gap, st.remainder)
+            w.tpl, st.fit, float(s_full[-1]), float(np.mean(wd)), st.repeat, st.gap,
+            st.remainder)  # fmt: skip
         w.ctrl[..., 0] *= float(run.arclength[-1]) / float(s_full[-1])
         work.append(w)
     return settings, work
@@ -443,8 +446,8 @@ def _deform_chain(chain, members, work, extent, folds, tolerance):
         ctrl.append(c)
         lines.append(w.is_line)
         sub.append(w.sub + base)
-        tpl_closed = template(w.settings.definition, w.settings.guides).sub_closed
-        closed.append(np.tile(tpl_closed, w.copies))
+        tpl_closed = w.tpl.sub_closed
+        closed.append(np.tile(tpl_closed, w.copies) if w.copies > 1 else tpl_closed)
         across.append(np.full(len(c), float(w.run.width.max())))
         base += len(tpl_closed) * w.copies
     xy, along, offsets = deform_polygons(smap, np.concatenate(ctrl), np.concatenate(lines),
@@ -453,8 +456,7 @@ def _deform_chain(chain, members, work, extent, folds, tolerance):
     base = 0
     for j, k in enumerate(members):
         w = work[k]
-        n = len(np.tile(template(w.settings.definition, w.settings.guides).sub_closed,
-                        w.copies))
+        n = len(w.tpl.sub_closed) * w.copies
         offs = offsets[base : base + n + 1]
         lo, hi = offs[0], offs[-1]
         w.result = (xy[lo:hi], along[lo:hi] - chain.start[j], offs - lo)
@@ -467,7 +469,7 @@ def _deform_all(work, tolerance, wheres):
 
     groups = {}
     for k, w in enumerate(work):
-        groups.setdefault(w.settings.definition.extent(), []).append(k)
+        groups.setdefault(w.tpl.extent, []).append(k)
     for extent, members in groups.items():
         runs = [work[k].run for k in members]
         ext = np.tile(np.asarray(extent, float), (len(runs), 1))
@@ -496,7 +498,7 @@ def _fills_of_run(w, tolerance):
     """MarkFills of one run's deformed picture, in the picture's order."""
     st = w.settings
     definition = st.definition
-    tpl = template(definition, st.guides)
+    tpl = w.tpl
     xy, along, offs = w.result
     nsub = len(tpl.sub_item)
     uniform = (np.ptp(w.color, axis=0).max() < 0.5 / 255) and (np.ptp(w.alpha) < 0.5 / 1000)
@@ -507,8 +509,8 @@ def _fills_of_run(w, tolerance):
     mean_alpha = float(w.alpha[0] if uniform else w.alpha.mean())
     out = []
     for item_index, item in enumerate(definition.items):
-        subs = [c * nsub + i for c in range(w.copies)
-                for i in np.flatnonzero(tpl.sub_item == item_index)]  # fmt: skip
+        mine = tpl.item_subs[item_index]
+        subs = mine if w.copies == 1 else (np.arange(w.copies)[:, None] * nsub + mine).ravel()
         polys = [(xy[offs[i] : offs[i + 1]], along[offs[i] : offs[i + 1]]) for i in subs]
         if item.stroke_width > 0 and item.stroke and item.cosmetic:
             # a cosmetic stroke: constant width, in the run's mean colour
@@ -528,16 +530,43 @@ def _fills_of_run(w, tolerance):
         polys = [(p, a) for p, a in polys if len(p) >= 3]
         if not polys:
             continue
-        picture = parse_colour(item.fill)
-        fill = MarkFill([p for p, _ in polys],
-                        colorize(picture, mean_rgb, st.colorize, st.key)[0],
+        picture = _parsed(item.fill)
+        fill = MarkFill([p for p, _ in polys], _colorize_one(picture, mean_rgb[0], st),
                         mean_alpha * item.opacity, item.fill_rule, [a for _, a in polys])
         if not uniform:
-            reach = w.width_full * max(definition.extent())
+            reach = w.width_full * max(tpl.extent)
             fill.shade = Shade(s_mark, colorize(picture, w.color, st.colorize, st.key),
                                w.alpha * item.opacity, w.points_full, reach)
         out.append(fill)
     return out
+
+
+_COLOURS = {}
+
+
+def _parsed(colour):
+    """:func:`parse_colour`, remembered (a picture's few colours, for every stroke)."""
+    got = _COLOURS.get(colour)
+    if got is None:
+        got = _COLOURS[colour] = parse_colour(colour)
+        if len(_COLOURS) > 1024:
+            _COLOURS.clear()
+    return got
+
+
+_TINTED = {}
+
+
+def _colorize_one(picture, rgb, st):
+    """:func:`colorize` of one picture colour for one stroke colour, remembered."""
+    key = (tuple(picture.tolist()), tuple(rgb.tolist()), st.colorize,
+           None if st.key is None else tuple(st.key.tolist()))  # fmt: skip
+    got = _TINTED.get(key)
+    if got is None:
+        got = _TINTED[key] = colorize(picture, rgb[None], st.colorize, st.key)[0]
+        if len(_TINTED) > 4096:
+            _TINTED.clear()
+    return got
 
 
 def vector_pieces(fill):
