@@ -122,6 +122,21 @@ def test_batch_marks_match_the_exact_map_of_each_stroke():
         assert mark_fills(s)[0].polygons[0].shape == fill.polygons[0].shape  # alone: the same
 
 
+def test_simplified_corner_keeps_the_map():
+    """A straight run sampled every 2 px into a sharp corner after a short segment: the map
+    compresses the short segment's inner side, and the joint factors carry that into the
+    straight run next to it, over that piece's length. The simplified backbone keeps the
+    vertices there, so the mark stays within the tolerance of the exact map."""
+    line = np.column_stack([np.linspace(0, 60, 31), np.zeros(31)])
+    corner = np.array([[61.4, 0.0], [61.4 + 20 * np.cos(1.4), 20 * np.sin(1.4)]])
+    pts = np.vstack([line, corner]) + 20
+    s = stroke(pts, width=4.0, mark=dict(TAPER, definition="rectangle"))
+    (fill,) = mark_fills(s)
+    ref = apply_stroke(builtin("rectangle"), Path.polyline(pts), width=4.0, joint="round",
+                       tolerance=0.005)[0].polylines[0]  # fmt: skip
+    assert hausdorff(fill.polygons[0], ref) <= 0.1
+
+
 # -- the fold test -------------------------------------------------------------------------------
 
 
@@ -259,8 +274,9 @@ def test_simplify_keeps_the_map_points_within_eps():
             mine = m.map_uv(s / path.length, np.full(len(p), v))
             want = p + sign * reach * n
             # dropped vertices within eps of the chords, the ribs at kept vertices (bisectors
-            # of the new chords) within eps of their own: twice eps at most
-            assert np.abs(mine - want).max() <= 2 * 0.02, (reach, v)
+            # of the new chords) within eps of their own: twice eps, and a little for the
+            # ribs' scaling to a unit normal component in between
+            assert np.abs(mine - want).max() <= 2.5 * 0.02, (reach, v)
         assert keep.sum() < (len(p) // 3 if reach < 5 else len(p))
     # wider marks keep more vertices on the same curve
     few = simplify(p, np.zeros(len(p)), [0, len(p)], 0.02).sum()

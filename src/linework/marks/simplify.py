@@ -25,7 +25,7 @@ from __future__ import annotations
 import numpy as np
 
 MAX_LEVELS = 200  # a spiral splits one vertex per level; beyond this, keep what is left
-BLOCK = 64  # every BLOCK-th vertex is kept: the recursion then goes a few levels deep only
+BLOCK = 8  # every BLOCK-th vertex is kept: the recursion then goes a few levels deep only
 
 
 def vertex_normals(points, offsets, closed):
@@ -236,10 +236,36 @@ def simplify(points, reach, offsets, eps, closed=None):
     reach = np.asarray(reach, float)
     offsets = np.asarray(offsets, np.int64)
     closed = np.zeros(len(offsets) - 1, bool) if closed is None else np.asarray(closed, bool)
-    keep = _dp(points, reach, offsets, eps, closed)
-    if len(points):
-        keep |= compressed(points, reach, offsets, closed)
-        _true_ribs(points, reach, offsets, closed, keep, eps)
+    if len(points) == 0:
+        return np.zeros(0, bool)
+    forced = compressed(points, reach, offsets, closed)
+    # vertices on a straight line between their neighbours (to rounding), with the reach
+    # linear there, go first: on such a stretch every map point moves linearly, so its
+    # error is at most its ends' (a view map's straight edges are mostly such vertices)
+    inner = np.ones(len(points), bool)
+    inner[offsets[:-1]] = False
+    inner[np.maximum(offsets[1:] - 1, 0)] = False
+    d = np.diff(points, axis=0)
+    cross = np.zeros(len(points))
+    dot = np.ones(len(points))
+    cross[1:-1] = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
+    dot[1:-1] = d[:-1, 0] * d[1:, 0] + d[:-1, 1] * d[1:, 1]
+    ln = np.zeros(len(points))
+    ln[1:-1] = np.hypot(*d[:-1].T) * np.hypot(*d[1:].T)
+    straight = (np.abs(cross) <= 1e-12 * ln) & (dot > 0)
+    lin = np.zeros(len(points), bool)
+    seg = np.hypot(*d.T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = seg[:-1] / (seg[:-1] + seg[1:])
+        lin[1:-1] = np.abs(reach[:-2] + f * (reach[2:] - reach[:-2]) - reach[1:-1]) <= 1e-12 * (
+            1.0 + np.abs(reach[1:-1]))
+    drop = inner & straight & lin & ~forced
+    rest = np.flatnonzero(~drop)
+    sub_offsets = np.searchsorted(rest, offsets)
+    keep = np.zeros(len(points), bool)
+    keep[rest] = _dp(points[rest], reach[rest], sub_offsets, eps, closed)
+    keep |= forced
+    _true_ribs(points, reach, offsets, closed, keep, eps)
     return keep
 
 

@@ -271,13 +271,14 @@ def _candidates(g):
     reach = g["reach2"]
     nseg = len(reach)
     srt = np.sort(reach)
-    # sample spacing: the usual reach, or half the usual segment where segments are long (a
-    # simplified backbone): fewer samples, and the pairs they give stay few
-    h = max(float(srt[nseg // 2]), 0.5 * float(np.partition(g["len"], nseg // 2)[nseg // 2]),
-            1e-9)  # fmt: skip
-    usual = float(srt[min(nseg - 1, int(0.95 * nseg))])
+    # the reach searched for by all (a few segments beside sharp turns may reach farther:
+    # they search with their own radius), and the sample spacing: twice that, or half the
+    # usual segment where segments are long (a simplified backbone); larger spacings give
+    # fewer samples and, with the radius grown to match, fewer pairs
+    usual = min(float(srt[-1]), 3.0 * float(srt[min(nseg - 1, int(0.95 * nseg))]))
+    h = max(2.0 * usual, 0.5 * float(np.partition(g["len"], nseg // 2)[nseg // 2]), 1e-9)
     r = h + 2.0 * usual
-    r_wide = h + usual + float(reach.max())
+    r_wide = h + usual + float(srt[-1])
     # near along the run: segments j > i + 1 starting within r of i's end
     s_glob = g["s0"] + g["run"] * (float(np.sum(g["len"])) + 4.0 * r_wide)
     end = s_glob + g["len"]
