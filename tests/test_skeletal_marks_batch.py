@@ -137,6 +137,42 @@ def test_simplified_corner_keeps_the_map():
     assert hausdorff(fill.polygons[0], ref) <= 0.1
 
 
+@pytest.mark.parametrize("closed", [False, True])
+@pytest.mark.parametrize("step, width", [(2.0, 7.0), (10.0, 4.0)],
+                         ids=["compressed-corners", "tilted-corners"])
+def test_simplified_polygon_keeps_the_map(closed, step, width):
+    """A polygon's straight sides sampled evenly (as a view map samples straight edges): the
+    ribs tilt only on the pieces next to its corners (and, on short ones, the map compresses
+    the inner side), so the simplified backbone must keep a vertex next to each corner. The
+    map of the simplified backbone, at the same arc lengths, stays within twice the
+    simplification's eps of the original's everywhere."""
+    corners = np.array([[0, 0], [120, -20], [150, 60], [30, 90], [0, 0]], float) + 50
+    sides = [np.linspace(a, b, int(np.ceil(np.hypot(*(b - a)) / step)) + 1)[:-1]
+             for a, b in zip(corners[:-1], corners[1:], strict=True)]
+    pts = np.vstack(sides + [corners[-1:]])
+    if not closed:
+        pts = pts[:-3]
+    s = stroke(pts, width=width, mark={"type": "skeletal", "definition": "rectangle"})
+    (fill,) = mark_fills(s)
+    from linework.marks.skeletal_marks import _prepare
+
+    (w,) = _prepare([s], ["s"], 0.1)[1]
+    assert w.run.closed == closed and w.kept.sum() < len(pts) // 2
+    own = SkeletalMap(Path.polyline(pts, closed=closed), width=width, joint="round",
+                      nonlocal_folds=False)  # fmt: skip
+    simple = SkeletalMap(Path.polyline(w.run.points, closed=closed), width=width,
+                         joint="round", nonlocal_folds=False)  # fmt: skip
+    u = np.linspace(0, own.length, 5001)
+    su = np.interp(u, w.s_full[w.kept], w.run.arclength)
+    for v in (-0.5, 0.0, 0.5):
+        a = simple.map_uv(su / simple.length, np.full_like(u, v))
+        b = own.map_uv(u / own.length, np.full_like(u, v))
+        assert np.hypot(*(a - b).T).max() <= 2 * 0.025, v
+    ref = apply_stroke(builtin("rectangle"), Path.polyline(pts, closed=closed), width=width,
+                       joint="round", tolerance=0.005)[0].polylines[0]  # fmt: skip
+    assert hausdorff(fill.polygons[0], ref) <= 0.1
+
+
 # -- the fold test -------------------------------------------------------------------------------
 
 

@@ -30,6 +30,11 @@ layer is composited with the medium's blend mode.
 
 Hairlines: a run whose width is under one output pixel is widened to one pixel and its alpha
 scaled by its width, so it stays visible and antialiased and keeps its amount of ink.
+
+Skeletal marks (``skeletal_marks.py``): all of a drawing's are made together first, their
+fills turned into skia paths from one serialised buffer; a mark of several fills is one layer
+blended with its medium. A fill whose colour varies along the mark is a colour mesh along the
+run masked by the fill's path (PNG), or pieces of one colour (PDF).
 """
 
 from __future__ import annotations

@@ -240,8 +240,10 @@ def simplify(points, reach, offsets, eps, closed=None):
         return np.zeros(0, bool)
     forced = compressed(points, reach, offsets, closed)
     # vertices on a straight line between their neighbours (to rounding), with the reach
-    # linear there, go first: on such a stretch every map point moves linearly, so its
-    # error is at most its ends' (a view map's straight edges are mostly such vertices)
+    # linear there, go first, but the first and last of each straight run stay: the map's
+    # ribs tilt only on the pieces next to a joint, so between those two the map of the
+    # merged piece is the map of the pieces it replaces (a view map's straight edges are
+    # mostly such vertices)
     inner = np.ones(len(points), bool)
     inner[offsets[:-1]] = False
     inner[np.maximum(offsets[1:] - 1, 0)] = False
@@ -259,7 +261,8 @@ def simplify(points, reach, offsets, eps, closed=None):
         f = seg[:-1] / (seg[:-1] + seg[1:])
         lin[1:-1] = np.abs(reach[:-2] + f * (reach[2:] - reach[:-2]) - reach[1:-1]) <= 1e-12 * (
             1.0 + np.abs(reach[1:-1]))
-    drop = inner & straight & lin & ~forced
+    flat = inner & straight & lin
+    drop = flat & np.r_[False, flat[:-1]] & np.r_[flat[1:], False] & ~forced
     rest = np.flatnonzero(~drop)
     sub_offsets = np.searchsorted(rest, offsets)
     keep = np.zeros(len(points), bool)

@@ -409,12 +409,14 @@ def _prepare(strokes, wheres, tolerance):
         run = Run(p[kept], wd[kept], bool(closed[m]))
         w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd,
                      tpls[k])  # fmt: skip
-        # fitted along the run's own length (tiles and guides at its arc lengths), then scaled
-        # onto the simplified backbone, which is a hair shorter
+        # fitted along the run's own length (tiles and guides at its arc lengths), then
+        # carried onto the simplified backbone through its kept vertices (it is a hair
+        # shorter where the sampling's jitter went: a picture point stays beside the point of
+        # the stroke it was fitted to, within a hair's change of scale along a chord)
         w.ctrl, w.is_line, w.sub, w.copies = place(
             w.tpl, st.fit, float(s_full[-1]), float(np.mean(wd)), st.repeat, st.gap,
             st.remainder)  # fmt: skip
-        w.ctrl[..., 0] *= float(run.arclength[-1]) / float(s_full[-1])
+        w.ctrl[..., 0] = np.interp(w.ctrl[..., 0], s_full[kept], run.arclength)
         work.append(w)
     return settings, work
 

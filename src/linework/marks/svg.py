@@ -6,7 +6,9 @@ colour or alpha varies is a group of pieces, one per run of segments of one colo
 colour, alpha to 1/1000), each piece ending in a round cap under the next one so that no seam
 shows. The media use CSS ``mix-blend-mode`` (HUMID multiply, DRY darken, OPAQUE normal) on the
 stroke, which also isolates a stroke's pieces from each other. Stroke textures are not drawn
-in SVG (the stroke keeps its colour and alpha).
+in SVG (the stroke keeps its colour and alpha). A stroke with a skeletal mark is its deformed
+picture's filled paths (all of a drawing's marks made together), a group when it has several,
+a fill whose colour varies along the mark cut into pieces of one colour along the ribs.
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
 ``stroke-width`` (the mean width) and the mean colour; within each layer, lines drawn with the
