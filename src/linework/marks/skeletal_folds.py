@@ -365,9 +365,11 @@ def needs_fold_avoidance(runs, extents):
         tests_q.append(q)
         tests_row.append(rows)
 
+    # every segment as a point set of the fans' size (its end repeated)
+    as_set = np.stack([g["a"], g["b"], g["b"], g["b"], g["b"]], axis=1)
+
     def seg_points(y):
-        # a segment as a point set of the fans' size (its end repeated)
-        return np.stack([g["a"][y], g["b"][y], g["b"][y], g["b"][y], g["b"][y]], axis=1)
+        return as_set[y]
 
     # stage 2: fans of segments that are not neighbours
     sel = np.flatnonzero(~neighbours & (dist <= g["reach1"][i] + g["reach1"][j]))
