@@ -10,8 +10,11 @@ shows. The media use CSS ``mix-blend-mode`` (HUMID multiply, DRY darken, OPAQUE 
 stroke, which also isolates a stroke's pieces from each other. A textured stroke is drawn the
 same way with a soft mask over it: a ``<mask>`` holding an ``<image>`` of the texture's alpha
 laid along the stroke (``texture_masks.py``: the raster renderer's own mesh, by default at one
-pixel per drawing pixel, PNG in a data URI); its outline stays a
-vector path in its colour(s), so that an illustrator can still edit or recolour it.
+pixel per drawing pixel, PNG in a data URI); its outline stays a vector path in its colour(s),
+so that an illustrator can still edit or recolour it. A stroke with a skeletal mark is its
+deformed picture's filled paths (all of a drawing's marks made together), a group when it has
+several, a fill whose colour varies along the mark cut into pieces of one colour along the
+ribs.
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
 ``stroke-width`` (the mean width) and the mean colour, without its texture; within each
@@ -28,7 +31,7 @@ import numpy as np
 
 from linework.marks.outline import outlines, visible_runs
 from linework.marks.raster import TOLERANCE, _check_kinds, _check_shapes, check_stroke
-from linework.marks.skeletal_marks import is_skeletal, mark_fills
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal, vector_pieces
 
 BLEND_CSS = {"opaque": None, "humid": "multiply", "dry": "darken"}
 _FORMATS = {}
@@ -189,9 +192,11 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
             np.array(end_caps, object),
         )
         poly[:, 1] = h - poly[:, 1]
+    marks = _skeletal_fills(drawing)
     # The whole document is one format string, filled by one % with every coordinate: the
     # formatting then runs in C, not once per stroke. Literal text has its % doubled.
     out = [_esc(line) for line in _header(drawing)]
+    coords = []  # coordinate arrays in document order (with skeletal marks)
     kept = np.zeros(len(items), bool)
     k = 0
     n_masks = 0
@@ -200,8 +205,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
         out.extend(_esc(line) for line in _shapes_svg(layer, h, li))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
-                out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
-                                                                      f"stroke {si}"))
+                out.extend(_skeletal_svg(marks[li, si], s.medium, h, coords))
                 continue
             subs = []
             while k < len(items) and items[k][:2] == (li, si):
@@ -209,6 +213,8 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
                 if n >= 3:
                     subs.append((items[k], "M" + _fmt(n) + "Z"))
                     kept[k] = True
+                    if marks:  # interleaved with skeletal marks: in document order
+                        coords.append(poly[poff[k] : poff[k + 1]])
                 k += 1
             if not subs:
                 continue
@@ -235,15 +241,65 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
     out.extend(_esc(line) for line in paper_layer)
     out.append("</svg>")
     template = "\n".join(out) + "\n"
-    if not kept.any():
+    if not marks:  # the plain strokes' outlines only: already in document order
+        if not kept.any():
+            return template % ()
+        return template % tuple(poly[np.repeat(kept, np.diff(poff))].reshape(-1).tolist())
+    if not coords:
         return template % ()
-    rows = np.repeat(kept, np.diff(poff))
-    return template % tuple(poly[rows].reshape(-1).tolist())
+    return template % tuple(np.concatenate(coords).reshape(-1).tolist())
 
 
-def _skeletal_svg(stroke, height, where):
-    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths."""
-    return _fills_svg(mark_fills(stroke, TOLERANCE, where), height, stroke.medium)
+def _skeletal_fills(drawing):
+    """The fills of every skeletal mark of a drawing, made together: {(layer, stroke): fills}."""
+    keys, strokes, wheres = [], [], []
+    for li, layer in enumerate(drawing.layers):
+        for si, s in enumerate(layer.strokes):
+            if is_skeletal(s):
+                keys.append((li, si))
+                strokes.append(s)
+                wheres.append(f"layer {layer.name!r}, stroke {si}")
+    if not strokes:
+        return {}
+    return dict(zip(keys, drawing_mark_fills(strokes, TOLERANCE, wheres), strict=True))
+
+
+def _skeletal_svg(fills, medium, height, coords):
+    """SVG lines (format strings) of a skeletal mark's fills; their coordinates go to
+    ``coords``, y flipped.
+
+    One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
+    so that the picture's parts cover each other and the medium acts on the whole mark. A fill
+    whose colour varies along the mark is a group of pieces of one colour
+    (``skeletal_marks.vector_pieces``), carrying their common opacity.
+    """
+
+    def path(f):
+        d = []
+        for poly in f.polygons:
+            xy = np.asarray(poly, float).copy()
+            xy[:, 1] = height - xy[:, 1]
+            coords.append(xy)
+            d.append("M" + _fmt(len(xy)) + "Z")
+        opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
+        rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
+        return f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}'
+
+    lines = []
+    for f in fills:
+        if f.shade is None:
+            lines.append(path(f) + "/>")
+            continue
+        pieces, group_alpha = vector_pieces(f)
+        lines.append(f'<g opacity="{group_alpha:.3f}">' if group_alpha < 1 else "<g>")
+        lines.extend(path(p) + "/>" for p in pieces)
+        lines.append("</g>")
+    blend = _blend_attr(medium)
+    if len(lines) == 1:
+        return [lines[0][:-2] + f"{blend}/>"]
+    if not lines:
+        return []
+    return [f"<g{blend}>", *lines, "</g>"]
 
 
 def _fills_svg(fills, height, medium):

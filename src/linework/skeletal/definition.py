@@ -43,6 +43,9 @@ from linework.skeletal.substroke import SELF, Recursion, SubStroke
 FORMAT = "linework.skeletal-definition"
 VERSION = 2  # 2: item ids, sub-strokes, mode, anchoring, recursion, images, gradients
 MODES = ("deferred", "flattened")
+# what a definition file keeps of ``meta``: the marks' guides (``[g0, g1]``, the parts of the
+# picture before g0 and after g1 keep their shape) and key colour (for hue shift)
+_JSON_META = ("guides", "key_color")
 
 
 @dataclass
@@ -406,6 +409,8 @@ class StrokeDefinition:
             "length": self.length,
             "thickness": self.thickness,
             "items": items,
+            **({"meta": {k: v for k, v in self.meta.items() if k in _JSON_META}}
+               if any(k in self.meta for k in _JSON_META) else {}),
         }
         if self.substrokes:
             out["substrokes"] = [s.to_json() for s in self.substrokes]
@@ -464,9 +469,13 @@ class StrokeDefinition:
         recursion = None
         if data.get("recursion") is not None:
             recursion = Recursion.from_json(data["recursion"])
+        meta = data.get("meta", {})
+        if not isinstance(meta, dict):
+            raise DocumentError("definition 'meta' must be an object")
         out = cls(items, float(data["length"]), float(data["thickness"]),
                   name=str(data.get("name", "stroke")), substrokes=substrokes,
-                  anchoring=anchoring, mode=data.get("mode", "deferred"), recursion=recursion)
+                  anchoring=anchoring, mode=data.get("mode", "deferred"), recursion=recursion,
+                  meta={k: v for k, v in meta.items() if k in _JSON_META})
         out.check_recursion()  # bad input is caught on loading, not at the first render
         return out
 
