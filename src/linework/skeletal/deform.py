@@ -42,12 +42,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from linework.errors import DocumentError
+from linework.skeletal.deform_lines import deform_lines, line_tables
 from linework.skeletal.path import Path
 
 JOINTS = ("mitre", "bevel", "round")
 _MAX_TURN = math.pi - 1e-6  # a full reversal has no bisector; stop just short of it
 _MAX_DENSE = 200_000  # most ribs sampled for the crossing resolution
 _MAX_PAIRS = 4_000_000  # most rib pairs tested at once; beyond, sampling is coarsened
+_MAX_CACHED = 8  # maps' tables kept per path (see SkeletalMap._cache_key)
 
 
 def _profile(value, name):
@@ -67,6 +69,13 @@ def _profile(value, name):
     order = np.argsort(knots[:, 0], kind="stable")
     ku, kv = knots[order, 0], knots[order, 1]
     return lambda u: np.interp(u, ku, kv)
+
+
+def _sides(right, left):
+    """Interleave per-segment values of the right and left side as ``2 k + side``."""
+    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
+    out[0::2], out[1::2] = right, left
+    return out
 
 
 @dataclass
@@ -93,8 +102,11 @@ def _joints(path, joint, miter_limit):
     if path.closed:
         prev = np.append(prev, n - 1)
         nxt = np.append(nxt, 0)
-    ta, tb = te[prev], ts[nxt]
-    turn = np.arctan2(ta[:, 0] * tb[:, 1] - ta[:, 1] * tb[:, 0], np.sum(ta * tb, axis=1))
+        ta, tb = te[prev], ts[nxt]
+    else:
+        ta, tb = te[:-1], ts[1:]
+    turn = np.arctan2(ta[:, 0] * tb[:, 1] - ta[:, 1] * tb[:, 0],
+                      ta[:, 0] * tb[:, 0] + ta[:, 1] * tb[:, 1])
     turn = np.clip(turn, -_MAX_TURN, _MAX_TURN)
     half = np.tan(0.5 * turn)
     na = np.stack([-ta[:, 1], ta[:, 0]], axis=1)
@@ -114,9 +126,9 @@ def _joints(path, joint, miter_limit):
     base = JOINTS.index(joint)
     kind = np.full(len(prev), base)
     # SVG's rule: the mitre length over the width is 1 / cos(θ/2) = |mitre vector|
-    too_long = np.linalg.norm(mitre, axis=1) > miter_limit * (1.0 + 1e-12)
+    too_long = np.hypot(mitre[:, 0], mitre[:, 1]) > miter_limit * (1.0 + 1e-12)
     kind[(kind == 0) & too_long] = 1
-    point = verts[nxt] if len(nxt) else np.zeros((0, 2))
+    point = (verts[nxt] if path.closed else verts[1:-1]) if len(nxt) else np.zeros((0, 2))
     s = path.piece_start[nxt] if len(nxt) else np.zeros(0)
     return _Joints(tau0, tau1, start_joint, end_joint, point, s, turn, na, nb, mitre, kind)
 
@@ -177,16 +189,49 @@ class SkeletalMap:
         self._width = _profile(self.width, "width")
         self._shear = _profile(self.shear, "shear")
         self._twist = _profile(self.twist, "twist")
+        self._const = None
+        if all(hasattr(f, "constant") for f in (self._width, self._shear, self._twist)):
+            self._const = (self._width.constant * math.cos(self._twist.constant),
+                           math.tan(self._shear.constant))
         self._ext = (max(0.5, float(self.extent[0])), max(0.5, float(self.extent[1])))
         self.length = self.path.length
+        # the tables depend on the path and the parameters only: an application along a
+        # path that already has a map with the same parameters shares its tables
+        cache = getattr(self.path, "_map_cache", None)
+        key = None if cache is None else self._cache_key()
+        if key is not None and key in cache:
+            self._shared = cache[key]
+            (self._j, self._geo, self._f, self._cap,
+             self._fast) = (self._shared[n] for n in ("j", "geo", "f", "cap", "fast"))
+            return
+        self._shared = {"lines": None, "breaks": None}
         self._j = _joints(self.path, self.joint, float(self.miter_limit))
+        self._geo = self._polyline_geometry()
         self._end_factors()
         self._fast = None
-        self._breaks = None
         self._cap = None
         if self.nonlocal_folds:
             self._cap = self._nonlocal_caps()
-        self._fast = self._polyline_tables()
+        self._fast = self._polyline_tables(self._geo)
+        if key is not None:
+            self._shared.update(j=self._j, geo=self._geo, f=self._f, cap=self._cap,
+                                fast=self._fast)
+            if len(cache) >= _MAX_CACHED:
+                cache.pop(next(iter(cache)))
+            cache[key] = self._shared
+
+    def _cache_key(self):
+        """Hashable parameters of the map's tables, ``None`` where a profile is a callable."""
+        prof = []
+        for value in (self.width, self.shear, self.twist):
+            if callable(value):
+                return None
+            if np.isscalar(value):
+                prof.append(float(value))
+            else:
+                prof.append(tuple(map(tuple, np.asarray(value, dtype=np.float64).tolist())))
+        return (*prof, self.reverse, self.joint, float(self.miter_limit), self._ext,
+                self.nonlocal_folds, float(self.fold_step))
 
     # -- the pre-map: picture (u, v) -> arc length and lateral offset ---------------------------
 
@@ -194,9 +239,18 @@ class SkeletalMap:
         """Arc length ``s`` on the path, offset ``d`` (left positive) and the signed width."""
         u = np.asarray(u, dtype=np.float64)
         v = np.asarray(v, dtype=np.float64)
-        w = self._width(u) * np.cos(self._twist(u))
-        d = v * w
-        s = u * self.length + d * np.tan(self._shear(u))
+        if self._const is not None:
+            # constant profiles: scalars, no per-point trigonometry
+            wc, tan_shear = self._const
+            w = np.broadcast_to(wc, u.shape)
+            d = v * wc
+            s = u * self.length
+            if tan_shear != 0.0:
+                s = s + d * tan_shear
+        else:
+            w = self._width(u) * np.cos(self._twist(u))
+            d = v * w
+            s = u * self.length + d * np.tan(self._shear(u))
         if self.reverse:
             s = self.length - s
             d = -d
@@ -320,9 +374,9 @@ class SkeletalMap:
         path = self.path
         n = len(path.kinds)
         idx = np.arange(n)
-        ends = []
+        ends = [] if self._geo is None else self._polyline_end_factors()
         ts, te = path.end_tangents()
-        for sig in (0.0, 1.0):
+        for sig in (0.0, 1.0) if self._geo is None else ():
             sg = np.full(n, sig)
             pp, d1, d2 = path.evaluate(idx, sg)
             t = ts if sig == 0.0 else te
@@ -349,6 +403,42 @@ class SkeletalMap:
             f1[prev] = shared / a1[prev]
             f0[nxt] = shared / a0[nxt]
             self._f[name] = (np.minimum(f0, 1.0), np.minimum(f1, 1.0))
+
+    def _polyline_end_factors(self):
+        """:meth:`_raw_factors` at both ends of every polyline segment, from its constants.
+
+        Returns
+        -------
+        list of two (m_left, m_right) pairs, at σ = 0 and σ = 1, of shape (P,) each
+        """
+        g = self._geo
+        j = self._j
+        npc = len(g["ell"])
+        has = []
+        for jid in (j.start_joint, j.end_joint):
+            ok = jid >= 0
+            ok[ok] = j.kind[jid[ok]] > 0
+            has.append(ok)
+        ends = []
+        for sig in (0, 1):
+            # the segment's own joint at this end, and the other one where its wedge
+            # reaches across the whole segment (nowhere else can it act at this end)
+            own = np.flatnonzero(has[sig])
+            reach = g["wedge1"] if sig == 0 else g["wedge0"]
+            other = np.flatnonzero(has[1 - sig] & (reach >= 1.0))
+            k = np.concatenate([own, other])
+            end = np.repeat(np.array([sig, 1 - sig]), [len(own), len(other)])
+            ql = np.ones(npc)
+            qr = np.ones(npc)
+            if len(k):
+                q = self._outline_lines(2 * k + end, (sig - end) * g["ell"][k],
+                                        g["tau0"][k] + sig * g["dtau"][k])
+                left = g["outl"][8, 2 * k + end] > 0
+                # the smaller factor of the two joints, as _raw_factors takes it
+                np.minimum.at(ql, k[left], q[left])
+                np.minimum.at(qr, k[~left], q[~left])
+            ends.append((g["cl"] * ql, g["cr"] * qr))
+        return ends
 
     def factors(self, s, need=None):
         """Lateral factors, rib directions and effective curvature at arc lengths ``s``.
@@ -401,6 +491,8 @@ class SkeletalMap:
         from scipy.spatial import cKDTree
 
         path = self.path
+        if self._geo is not None and self._polyline_far_from_itself():
+            return None
         sub_s = path._sub_cum
         curved = path.kinds[path._sub_piece] != 0
         inner = sub_s[:-1, None] + np.diff(sub_s)[:, None] * np.array([0.25, 0.5, 0.75])
@@ -551,13 +643,51 @@ class SkeletalMap:
             np.minimum(ratio, np.minimum(fwd, bwd), out=ratio)
         return rib_s, ratio_l, ratio_r
 
+    def _polyline_far_from_itself(self):
+        """Whether :meth:`_nonlocal_caps` would find nothing to adjust on this polyline.
+
+        The same two tests that start it, from per-segment constants and without sampling
+        any rib: no bend tight for the width (``|κ_eff| D > 1/2`` on some segment) and no
+        pair of path chunks near each other but far apart along the path, searched with a
+        radius at least as large as the one :meth:`_nonlocal_caps` uses (every rib reaches
+        at most ``D √(1 + τ²)``, the lateral factors being at most 1). A polyline that is far
+        from itself then costs one neighbour query of its coarse chunks.
+        """
+        g = self._geo
+        path = self.path
+        dmax = abs(self._width.constant * math.cos(self._twist.constant)) * max(self._ext)
+        if not dmax > 0:
+            return True
+        keff = g["keff"]
+        if np.any(keff * g["dl"] > 0.5) or np.any(-keff * g["dr"] > 0.5):
+            return False
+        from scipy.spatial import cKDTree
+
+        taum = float(np.max(np.abs(np.concatenate([self._j.tau0, self._j.tau1]))))
+        radius = (2.0 * max(g["dl"], g["dr"]) * math.sqrt(1.0 + taum * taum)
+                  + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
+        step = 0.5 * dmax
+        cs = np.linspace(0.0, path.length, int(math.ceil(path.length / step)) + 1)
+        cp = path.position(cs)
+        cpairs = cKDTree(cp).query_pairs(radius + step, output_type="ndarray")
+        if len(cpairs) == 0:
+            return True
+        dist = np.linalg.norm(cp[cpairs[:, 0]] - cp[cpairs[:, 1]], axis=1)
+        dsc = np.abs(cs[cpairs[:, 0]] - cs[cpairs[:, 1]])
+        if path.closed:
+            dsc = np.minimum(dsc, path.length - dsc)
+        return not np.any(dsc > np.maximum(2.0 * dmax, 2.0 * dist - 3.0 * step))
+
     # -- the map -------------------------------------------------------------------------------
 
-    def _polyline_tables(self):
-        """Per-segment constants for polylines of constant width: the same map, cheaper.
+    def _polyline_geometry(self):
+        """Per-segment constants for polylines of constant width (the end factors aside).
 
         On a line segment the curvature is 0 and ``κ_eff`` is constant, so the compression
-        is one number per segment and side; only the joint outlines and the caps vary.
+        is one number per segment and side; only the joint outlines and the caps vary. The
+        constants are kept as separate contiguous columns (one ``take`` each is far cheaper
+        than gathering rows of a table) and side-dependent ones interleaved as ``2 k + side``
+        (side 1 on the left). ``None`` for other paths.
         """
         path = self.path
         if not path.all_lines or not all(hasattr(f, "constant")
@@ -569,78 +699,210 @@ class SkeletalMap:
         e = c[:, 3] - c[:, 0]
         t = e / path.piece_length[:, None]
         n = np.stack([-t[:, 1], t[:, 0]], axis=1)
-        keff = -(j.tau1 - j.tau0) / path.piece_length
+        dtau = j.tau1 - j.tau0
+        keff = -dtau / path.piece_length
         w = self._width.constant * math.cos(self._twist.constant)
         dl, dr = self._extents(np.array([w]))
         dl, dr = float(dl[0]), float(dr[0])
         with np.errstate(divide="ignore", invalid="ignore"):
             cl = np.where(keff * dl > 1.0, 1.0 / (keff * dl), 1.0)
             cr = np.where(-keff * dr > 1.0, -1.0 / (keff * dr), 1.0)
-        fl0, fl1 = self._f["l"]
-        fr0, fr1 = self._f["r"]
         # how far from each joint (as a fraction of the segment) a ray's full-width point
         # can fall in the joint's wedge: tip·T = σℓ ± D τ, so only where σℓ < D max|τ|
         reach = max(dl, dr) * np.maximum(np.abs(j.tau0), np.abs(j.tau1)) / path.piece_length
         wedge0 = np.where(j.start_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
         wedge1 = np.where(j.end_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
-        lf0 = np.stack([np.log(fr0), np.log(fl0)], axis=1)
-        lf1 = np.stack([np.log(fr1), np.log(fl1)], axis=1)
-        table = np.column_stack([
-            path.piece_start, 1.0 / path.piece_length, a, e, t, n, j.tau0, j.tau1 - j.tau0,
-            cr, lf0[:, 0], lf1[:, 0], cl, lf0[:, 1], lf1[:, 1],
-        ])
+
+        # only the convex side of a bevel or round joint has an outline: elsewhere the
+        # wedge test is skipped outright (-1: no σ is that close)
+        def convex(jid, side):
+            ok = jid >= 0
+            if len(j.kind) == 0:
+                return ok
+            jj = np.where(ok, jid, 0)
+            return ok & (j.kind[jj] > 0) & (-np.sign(j.turn[jj]) == side)
+
+        w0 = _sides(np.where(convex(j.start_joint, -1), wedge0, -1.0),
+                    np.where(convex(j.start_joint, 1), wedge0, -1.0))
+        w1 = _sides(np.where(convex(j.end_joint, -1), wedge1, -1.0),
+                    np.where(convex(j.end_joint, 1), wedge1, -1.0))
+        # the joint outlines in each segment's frame (T, N), per segment end (0 start, 1 end):
+        # a point at distance ξ from the joint along T, rib N + τT, convex side σ = ±1,
+        # extent D has its rib's tip at (ξ + σDτ) T + σD N; see _outline_lines
+        # columns 2 k + end (0 start, 1 end) of one table, one row per quantity
+        outl = np.zeros((10, 2 * len(t)))
+        if len(j.kind):
+            tx, ty, nx, ny = t[:, 0], t[:, 1], n[:, 0], n[:, 1]
+            for end, jid in enumerate((j.start_joint, j.end_joint)):
+                jj = np.maximum(jid, 0)
+                nax, nay = j.na[:, 0].take(jj), j.na[:, 1].take(jj)
+                nbx, nby = j.nb[:, 0].take(jj), j.nb[:, 1].take(jj)
+                mx, my = j.mitre[:, 0].take(jj), j.mitre[:, 1].take(jj)
+                inv = 1.0 / np.sqrt(mx * mx + my * my)
+                bx, by = mx * inv, my * inv  # the bisector's unit vector
+                sgn = -np.sign(j.turn.take(jj))
+                o = outl[:, end::2]
+                o[0] = tx * nay - ty * nax  # T × N_a
+                o[1] = nx * nay - ny * nax  # N × N_a
+                o[2] = tx * nby - ty * nbx  # T × N_b
+                o[3] = nx * nby - ny * nbx  # N × N_b
+                o[4] = nax * bx + nay * by
+                o[5] = tx * bx + ty * by
+                o[6] = nx * bx + ny * by
+                o[7] = j.kind.take(jj) == 2
+                o[8] = sgn
+                o[9] = np.where(sgn > 0, dl, dr)
         return {
-            "table": table,
-            "wedge0": wedge0, "wedge1": wedge1,
-            "a": a, "e": e, "t": t, "n": n, "tau0": j.tau0, "dtau": j.tau1 - j.tau0,
-            "c": np.stack([cr, cl], axis=1),
-            "lf0": np.stack([np.log(fr0), np.log(fl0)], axis=1),
-            "lf1": np.stack([np.log(fr1), np.log(fl1)], axis=1),
-            "dl": dl, "dr": dr, "outline": bool(np.any(j.kind > 0)),
+            "ps": path.piece_start, "inv": 1.0 / path.piece_length,
+            "ax": a[:, 0].copy(), "ay": a[:, 1].copy(), "ex": e[:, 0].copy(),
+            "ey": e[:, 1].copy(), "tx": t[:, 0].copy(), "ty": t[:, 1].copy(),
+            "nx": n[:, 0].copy(), "ny": n[:, 1].copy(), "tau0": j.tau0, "dtau": dtau,
+            "keff": keff, "cl": cl, "cr": cr, "c": _sides(cr, cl),
+            "w0": w0, "w1": w1, "wedge0": wedge0, "wedge1": wedge1,
+            "dl": dl, "dr": dr, "outline": bool(np.any(w0 >= 0) or np.any(w1 >= 0)),
+            "outl": outl, "ell": path.piece_length,
         }
 
-    def _map_lines(self, s, d):
-        """:meth:`map_uv` after the pre-map, for polylines of constant width."""
+    def _polyline_tables(self, geo):
+        """:meth:`_polyline_geometry` completed by the end factors: the fast map's tables."""
+        if geo is None:
+            return None
+        fl0, fl1 = self._f["l"]
+        fr0, fr1 = self._f["r"]
+        lf0 = _sides(np.log(fr0), np.log(fl0))
+        lf1 = _sides(np.log(fr1), np.log(fl1))
+        geo.update({
+            # m = c f0^(1-σ) f1^σ = m0 exp(β σ)
+            "m0": geo["c"] * np.exp(lf0), "beta": lf1 - lf0, "lf0": lf0, "lf1": lf1,
+            "any_beta": bool(np.any(lf1 != lf0)),
+        })
+        return geo
+
+    def _outline_lines(self, row, xi, tau):
+        """:meth:`_outline`'s factor on polyline segments, for points on the convex side.
+
+        The same geometry in the segment's frame: the point lies at ``ξ`` along ``T`` from
+        the joint, its ray ``σ(N + τT)`` reaches the tip ``(ξ + σDτ) T + σD N``.
+
+        Parameters
+        ----------
+        row : ndarray of shape (M,), int
+            ``2 k + end``: segment ``k``'s start (``end`` 0) or end joint.
+        xi, tau : ndarray of shape (M,)
+            Signed distance from the joint along ``T`` and rib tilt of each point (all on
+            the convex side).
+
+        Returns
+        -------
+        ndarray of shape (M,)
+            The factor ``q`` (1 outside the joint's wedge).
+        """
+        o = self._geo["outl"].take(row, axis=1)
+        sg, dd = o[8], o[9]
+        al = xi + sg * dd * tau
+        be = sg * dd
+        # past the incoming normal's foot and before the outgoing one's
+        wedge = ((al * o[2] + be * o[3]) < 0) & ((al * o[0] + be * o[1]) > 0)
+        q = np.ones(len(row))
+        sel = np.flatnonzero(wedge)
+        if len(sel) == 0:
+            return q
+        if len(sel) < len(row):
+            o, xi, tau, sg, dd = o[:, sel], xi[sel], tau[sel], sg[sel], dd[sel]
+        rnd = o[7] > 0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            # round: |ξT + λσ(N + τT)| = D, the larger root
+            a = 1.0 + tau * tau
+            b = 2.0 * sg * xi * tau
+            disc = b * b - 4.0 * a * (xi * xi - dd * dd)
+            okr = rnd & (disc >= 0)
+            lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
+            # bevel: the chord between the feet, across the bisector
+            den = o[6] + tau * o[5]
+            okb = ~rnd & (den > 0)
+            lam = np.where(okb, (dd * o[4] - sg * xi * o[5]) / den, lam)
+            qs = np.where(np.isfinite(lam) & (lam > 0), lam / dd, 1.0)
+        q[sel] = np.clip(qs, 1e-300, 1.0)
+        return q
+
+    def _line_tables(self):
+        """Tables of the closed-form subdivision of picture lines (built on first use)."""
+        if self._shared["lines"] is None:
+            self._shared["lines"] = line_tables(self)
+        return self._shared["lines"]
+
+    def _map_lines(self, s, d, k=None):
+        """:meth:`map_uv` after the pre-map, for polylines of constant width.
+
+        ``k`` (the segment of each query, as the path's knot index finds it) may be given
+        by callers that know it already. Returns an ndarray of shape (M, 2).
+        """
+        x, y = self._map_lines_xy(s, d, k)
+        out = np.empty((len(x), 2))
+        out[:, 0] = x
+        out[:, 1] = y
+        return out
+
+    def _map_lines_xy(self, s, d, k=None):
+        """:meth:`_map_lines` as two coordinate arrays of shape (M,)."""
+        px, py, rx, ry, k, sigma, tau, ext = self._line_frame(s, k)
+        g = d * self._line_factor(k, sigma, tau, ext, d > 0, s)
+        rx *= g
+        ry *= g
+        return px + rx, py + ry
+
+    def _line_frame(self, s, k=None):
+        """Point ``p`` and rib ``r`` on a polyline at arc lengths ``s`` (straight beyond the
+        ends), with the segment ``k``, its parameter ``σ``, the tilt ``τ`` and the distance
+        ``ext`` beyond the path's ends, all of shape (M,)."""
         f = self._fast
         path = self.path
         sc = np.clip(s, 0.0, path.length)
-        k = np.searchsorted(path.piece_start, sc, side="right") - 1
-        np.clip(k, 0, len(path.kinds) - 1, out=k)
-        # one gather of every per-segment constant (fancy indexing dominates the cost)
-        g = f["table"][k]
-        sigma = (sc - g[:, 0]) * g[:, 1]
+        if k is None:
+            k = path.knot_index().counts(sc)[0] - 1
+            np.clip(k, 0, len(path.kinds) - 1, out=k)
+        sigma = (sc - f["ps"].take(k)) * f["inv"].take(k)
         np.clip(sigma, 0.0, 1.0, out=sigma)
-        t = g[:, 6:8]
-        p = g[:, 2:4] + sigma[:, None] * g[:, 4:6]
+        tx, ty = f["tx"].take(k), f["ty"].take(k)
+        px = f["ax"].take(k) + sigma * f["ex"].take(k)
+        py = f["ay"].take(k) + sigma * f["ey"].take(k)
+        tau = f["tau0"].take(k) + sigma * f["dtau"].take(k)
         ext = s - sc
-        tau = g[:, 10] + sigma * g[:, 11]
         if np.any(ext != 0):
-            p += ext[:, None] * t
+            px += ext * tx
+            py += ext * ty
             tau[ext != 0] = 0.0
-        r = g[:, 8:10] + tau[:, None] * t
-        left = d > 0
-        # columns 12-17: c, log f0, log f1 for the right side, then for the left
-        cm = np.where(left[:, None], g[:, 15:18], g[:, 12:15])
-        m = cm[:, 0] * np.exp(cm[:, 1] * (1.0 - sigma) + cm[:, 2] * sigma)
-        side = left.astype(np.intp)
+        rx = f["nx"].take(k) + tau * tx
+        ry = f["ny"].take(k) + tau * ty
+        return px, py, rx, ry, k, sigma, tau, ext
+
+    def _line_factor(self, k, sigma, tau, ext, left, s):
+        """The lateral factor ``m`` on the ``left`` (bool, shape (M,)) or right side."""
+        f = self._fast
+        ks = 2 * k + left
+        m = f["m0"].take(ks)
+        if f["any_beta"]:
+            beta = f["beta"].take(ks)
+            nz = np.flatnonzero(beta)
+            if len(nz):
+                m[nz] *= np.exp(beta[nz] * sigma[nz])
         if f["outline"]:
-            j = self._j
-            for jid_of, near in ((j.start_joint, sigma <= f["wedge0"][k]),
-                                 (j.end_joint, (1.0 - sigma) <= f["wedge1"][k])):
-                sub = np.flatnonzero(near)
-                if len(sub) == 0:
-                    continue
-                ks = k[sub]
-                ql = np.ones(len(sub))
-                qr = np.ones(len(sub))
-                need = np.where(side[sub] == 1, 1.0, -1.0)
-                self._outline(jid_of[ks], p[sub], r[sub], np.full(len(sub), f["dl"]),
-                              np.full(len(sub), f["dr"]), ql, qr, need)
-                m[sub] *= np.where(side[sub] == 1, ql, qr)
+            s0 = np.flatnonzero(sigma <= f["w0"].take(ks))
+            s1 = np.flatnonzero((1.0 - sigma) <= f["w1"].take(ks))
+            if len(s0) or len(s1):
+                # both joints at once (a point near both takes both factors)
+                sub = np.concatenate([s0, s1])
+                end = np.repeat(np.array([0, 1]), [len(s0), len(s1)])
+                ksub = k[sub]
+                # distance from the joint along T (beyond a closed path's ends too)
+                xi = (sigma[sub] - end) * f["ell"].take(ksub) + ext[sub]
+                q = self._outline_lines(2 * ksub + end, xi, tau[sub])
+                m[s0] *= q[: len(s0)]
+                m[s1] *= q[len(s0):]
         if self._cap is not None:
             cs, cl, cr = self._cap
-            m *= np.where(side == 1, np.interp(s, cs, cl), np.interp(s, cs, cr))
-        return p + (d * m)[:, None] * r
+            m *= np.where(left, np.interp(s, cs, cl), np.interp(s, cs, cr))
+        return m
 
     def map_uv(self, u, v):
         """Map parametric picture coordinates to the plane.
@@ -685,7 +947,7 @@ class SkeletalMap:
         and an interval that turns far could fool a midpoint test. Where the non-local
         adjustment is active, its samples (kinks of the piecewise linear factors) too.
         """
-        if self._breaks is None:
+        if self._shared["breaks"] is None:
             path = self.path
             s = [self._j.s, path.piece_start[1:]]
             curved = np.flatnonzero(path.kinds[path._sub_piece] != 0)
@@ -707,8 +969,8 @@ class SkeletalMap:
                 act[1:] |= act[:-1].copy()
                 act[:-1] |= act[1:].copy()
                 s.append(cs[act])
-            self._breaks = np.unique(np.concatenate(s))
-        s = self._breaks
+            self._shared["breaks"] = np.unique(np.concatenate(s))
+        s = self._shared["breaks"]
         u = s / self.length
         if self.reverse:
             u = 1.0 - u
@@ -810,6 +1072,33 @@ def deform_segments(smap, ctrl, is_line, tolerance=0.1, max_depth=24):
     """
     ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
     k = len(ctrl)
+    line_seg = np.asarray(is_line, bool).reshape(-1)
+    if (k == 0 or smap._fast is None or not hasattr(smap._shear, "constant")
+            or not np.any(line_seg)):
+        return _deform_adaptive(smap, ctrl, line_seg, tolerance, max_depth)
+    # lines on a polyline of constant width and shear: closed-form chord errors
+    if np.all(line_seg):
+        return deform_lines(smap, ctrl, tolerance, max_depth, _deform_adaptive)
+    lines = np.flatnonzero(line_seg)
+    curves = np.flatnonzero(~line_seg)
+    ls, lt, lx, le = deform_lines(smap, ctrl[lines], tolerance, max_depth, _deform_adaptive)
+    cs, ct, cx, ce = _deform_adaptive(smap, ctrl[curves], line_seg[curves], tolerance,
+                                      max_depth)
+    seg = np.concatenate([lines[ls], curves[cs]])
+    # both parts are ordered by (segment, t) and hold different segments: a stable sort by
+    # segment merges them
+    order = np.argsort(seg, kind="stable")
+    end = np.empty((k, 2))
+    end[lines] = le
+    end[curves] = ce
+    return (seg[order], np.concatenate([lt, ct])[order], np.concatenate([lx, cx])[order],
+            end)
+
+
+def _deform_adaptive(smap, ctrl, is_line, tolerance, max_depth):
+    """:func:`deform_segments` by midpoint tests: any path, any picture segment."""
+    ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
+    k = len(ctrl)
     if k == 0:
         z = np.zeros(0)
         return z.astype(int), z, np.zeros((0, 2)), np.zeros((0, 2))
@@ -890,6 +1179,11 @@ def deform_segments(smap, ctrl, is_line, tolerance=0.1, max_depth=24):
     ts = np.concatenate(t0)
     order = np.lexsort((ts, seg))
     seg, ts = seg[order], ts[order]
+    # knots from different sources may coincide: keep one (no zero-length chords)
+    dup = np.zeros(len(seg), bool)
+    dup[1:] = (seg[1:] == seg[:-1]) & (ts[1:] == ts[:-1])
+    if np.any(dup):
+        seg, ts = seg[~dup], ts[~dup]
     # each interval runs from (seg, ts[i]) to the next knot of the same segment, or t = 1
     nxt_t = np.ones_like(ts)
     same = seg[1:] == seg[:-1]
