@@ -55,6 +55,7 @@ from linework.style.elements import (
     ViewShape,
     _shape_id,
     _SVertexSequence,
+    graph,
 )
 from linework.style.vector import Vector
 from linework.viewmap import nature as N
@@ -281,6 +282,27 @@ class _Geom:
             return out
         return np.array([list(o.point_3d) for o in self._objects(k)], float).reshape(-1, 3)
 
+    def natures(self, k):
+        """Freestyle's vertex Nature of points ``k``, ndarray of int64 of shape (len(k),).
+
+        A point at an SVertex has S_VERTEX and the natures of the ViewVertex there, if any; a
+        point strictly inside an FEdge (or outside any view map) is a plain POINT.
+        """
+        k = np.asarray(k, np.int64)
+        if self.vm is None:
+            return np.zeros(len(k), np.int64)
+        if self.kind == "generic":
+            return np.array([int(self.seq.item(int(i)).nature) for i in k], np.int64)
+        if self.kind == "sv":
+            sv = self.seq.ids[k]
+        else:
+            a, b, t = self.abt(k)
+            sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+            sv = np.where(a >= 0, sv, -1)
+        vv = np.where(sv >= 0, graph(self.vm).vv_of_sv[np.maximum(sv, 0)], -1)
+        extra = np.where(vv >= 0, np.asarray(self.vm.vv_nature, np.int64)[np.maximum(vv, 0)], 0)
+        return np.where(sv >= 0, N.S_VERTEX, N.POINT) | extra
+
     def abscissa(self):
         """Curvilinear abscissa of every point, ndarray of shape (n,)."""
         if self.n == 0:
@@ -475,6 +497,67 @@ def integrate(func, it, it_end=None, integration_type=IntegrationType.MEAN):
     if unsigned and kind != IntegrationType.VARIANCE:
         return int(out)
     return float(out)
+
+
+def _reduce_runs(values, counts, kind):
+    """:func:`_reduce` over consecutive runs of scalar values at once.
+
+    Parameters
+    ----------
+    values : ndarray of shape (sum(counts),)
+    counts : ndarray of shape (m,)
+        Run lengths, each at least 1.
+    kind : int
+        An IntegrationType.
+
+    Returns
+    -------
+    ndarray of shape (m,)
+    """
+    starts = np.r_[0, np.cumsum(counts)[:-1]].astype(np.int64)
+    if kind == IntegrationType.FIRST:
+        return values[starts]
+    if kind == IntegrationType.LAST:
+        return values[starts + counts - 1]
+    if kind == IntegrationType.MIN:
+        return np.minimum.reduceat(values, starts)
+    if kind == IntegrationType.MAX:
+        return np.maximum.reduceat(values, starts)
+    mean = np.add.reduceat(values, starts) / counts
+    if kind == IntegrationType.VARIANCE:
+        return np.add.reduceat((values - np.repeat(mean, counts)) ** 2, starts) / counts
+    return mean
+
+
+def _integrate_viewedges(func0d, vm, idx, integration_type):
+    """A pointwise 0D function integrated over the SVertices of many ViewEdges at once.
+
+    A ViewEdge's points are its SVertices whatever the sampling (as for one ViewEdge, see
+    ``ViewEdge.points_begin``), so this equals :func:`integrate` on each, for functions whose
+    value at a point depends on that point alone.
+
+    Parameters
+    ----------
+    func0d : _ArrayF0D
+    vm : ViewMap
+    idx : ndarray of shape (m,)
+        ViewEdge indices.
+    integration_type : IntegrationType
+
+    Returns
+    -------
+    ndarray of shape (m,)
+    """
+    idx = np.asarray(idx, np.int64)
+    if len(idx) == 0:
+        return np.zeros(0)
+    off = vm.polyline_offsets
+    counts = off[idx + 1] - off[idx]
+    first = np.r_[0, np.cumsum(counts)[:-1]]
+    flat = np.repeat(off[idx] - first, counts) + np.arange(int(counts.sum()))
+    seq = _SVertexSequence(vm, vm.polyline_svertices[flat])
+    values = np.asarray(func0d._values(_Geom(seq), np.arange(len(flat))), float)
+    return _reduce_runs(values, counts, int(integration_type))
 
 
 def _vertices(inter, who):
@@ -714,9 +797,12 @@ class Curvature2DAngleF0D(_ArrayF0D, UnaryFunction0DDouble):
         return np.where(ok, np.arccos(cos), 0.0)
 
 
-def _tangents(g, k):
+def _tangents(g, k, fedges=None):
     """Freestyle's per-point directions: (incoming, outgoing) segment vectors (unnormalised),
-    from the FEdges where there are some, from the points otherwise."""
+    from the FEdges where there are some, from the points otherwise.
+
+    ``fedges`` is ``g.fedges_at(k)`` when the caller has it already (it depends only on where
+    the points lie on the view map, not on where a shader has moved them)."""
     n = g.n
     k = np.asarray(k, np.int64)
     d1 = np.zeros((len(k), 2))
@@ -732,7 +818,7 @@ def _tangents(g, k):
     d2[interior] = (pn - pk)[interior]
     vm = g.vm
     if vm is not None and vm.n_fedges:
-        fe1, fe2 = g.fedges_at(k)
+        fe1, fe2 = g.fedges_at(k) if fedges is None else fedges
         p2 = vm.sv_point2d[:, :2]
         fv = vm.fe_vertices
 
@@ -756,8 +842,8 @@ class Normal2DF0D(_ArrayF0D, UnaryFunction0DVec2f):
 
     _box = staticmethod(_as_vector)
 
-    def _values(self, g, k):
-        d1, d2 = _tangents(g, k)
+    def _values(self, g, k, fedges=None):
+        d1, d2 = _tangents(g, k, fedges)
         n = np.stack([d1[:, 1], -d1[:, 0]], axis=1) + np.stack([d2[:, 1], -d2[:, 0]], axis=1)
         return _unit(n)
 
@@ -1140,10 +1226,19 @@ class MaterialF0D(UnaryFunction0DMaterial):
         g = _Geom.of(it, self.name)
         if it.is_end:
             raise StyleError(f"{self.name}: the iterator is at its end, there is no point there")
-        fe1, _ = g.fedges_at(np.array([it._k], np.int64))
-        if fe1[0] < 0:
-            return Material()
-        return _material_of_fedge(g.vm, fe1[0], "left")
+        return self._materials(g, np.array([it._k], np.int64))[0]
+
+    @staticmethod
+    def _materials(g, k):
+        """The materials at points ``k`` of the geometry ``g``, a list of len(k).
+
+        Each distinct FEdge's material is looked up once: a stroke runs over few of them.
+        """
+        fe1, _ = g.fedges_at(k)
+        distinct, inverse = np.unique(fe1, return_inverse=True)
+        table = [Material() if f < 0 else _material_of_fedge(g.vm, f, "left")
+                 for f in distinct.tolist()]  # fmt: skip
+        return [table[i] for i in inverse.ravel().tolist()]
 
 
 class CurveMaterialF0D(UnaryFunction0DMaterial):
@@ -1446,6 +1541,10 @@ class GetCompleteViewMapDensityF1D(UnaryFunction1DDouble):
     def __call__(self, inter):
         return _over_points(self._func, inter, self._sampling, self.integration_type, self.name)
 
+    def _viewedge_values(self, vm, idx):
+        """The function on ViewEdges ``idx`` at once, ndarray of shape (len(idx),)."""
+        return _integrate_viewedges(self._func, vm, idx, self.integration_type)
+
 
 class GetDirectionalViewMapDensityF1D(UnaryFunction1DDouble):
     """The density of one directional view map along a 1D element.
@@ -1466,6 +1565,10 @@ class GetDirectionalViewMapDensityF1D(UnaryFunction1DDouble):
 
     def __call__(self, inter):
         return _over_points(self._func, inter, self._sampling, self.integration_type, self.name)
+
+    def _viewedge_values(self, vm, idx):
+        """The function on ViewEdges ``idx`` at once, ndarray of shape (len(idx),)."""
+        return _integrate_viewedges(self._func, vm, idx, self.integration_type)
 
 
 class GetViewMapGradientNormF1D(UnaryFunction1DDouble):

@@ -130,11 +130,22 @@ def _viewedge_reduce(vm, idx, per_svertex, kind):
 # --- unary 0D predicates -----------------------------------------------------------------
 
 
+def _parameter(g, k):
+    """The normalised curvilinear abscissa u of points ``k`` (``Interface0DIterator.u``)."""
+    s = g.abscissa()
+    if not len(s) or s[-1] == 0:
+        return np.zeros(len(k))
+    return s[k] / s[-1]
+
+
 class TrueUP0D(UnaryPredicate0D):
     """Always true."""
 
     def __call__(self, it):
         return True
+
+    def _holds(self, g, k):
+        return np.ones(len(k), bool)
 
 
 class FalseUP0D(UnaryPredicate0D):
@@ -142,6 +153,9 @@ class FalseUP0D(UnaryPredicate0D):
 
     def __call__(self, it):
         return False
+
+    def _holds(self, g, k):
+        return np.zeros(len(k), bool)
 
 
 class pyHigherCurvature2DAngleUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -153,6 +167,9 @@ class pyHigherCurvature2DAngleUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's 
 
     def __call__(self, inter):
         return bool(self.func(inter) > self._a)
+
+    def _holds(self, g, k):
+        return np.asarray(self.func._values(g, k), float) > self._a
 
 
 class pyUEqualsUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -168,6 +185,10 @@ class pyUEqualsUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
         u = self._func(inter)
         return bool(self._u - self._w < u < self._u + self._w)
 
+    def _holds(self, g, k):
+        u = np.asarray(self._func._values(g, k), float)
+        return (self._u - self._w < u) & (u < self._u + self._w)
+
 
 class pyVertexNatureUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
     """The point's nature has one of the bits of ``nature``."""
@@ -177,6 +198,10 @@ class pyVertexNatureUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
 
     def __call__(self, inter):
         return bool(int(inter.object.nature) & self._nature)
+
+    def _holds(self, g, k):
+        """The predicate at points ``k`` of the geometry ``g`` at once, bool (len(k),)."""
+        return (g.natures(k) & self._nature) != 0
 
 
 class pyBackTVertexUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -190,6 +215,12 @@ class pyBackTVertexUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
             return False
         return bool(self._getQI(iter) != 0)
 
+    def _holds(self, g, k):
+        out = (g.natures(k) & N.T_VERTEX) != 0
+        if out.any():
+            out[out] = np.asarray(self._getQI._values(g, k[out])) != 0
+        return out
+
 
 class pyParameterUP0DGoodOne(UnaryPredicate0D):  # noqa: N801 - Blender's name
     """The point's parameter u lies in [pmin, pmax]."""
@@ -200,6 +231,10 @@ class pyParameterUP0DGoodOne(UnaryPredicate0D):  # noqa: N801 - Blender's name
 
     def __call__(self, inter):
         return bool(self._m <= inter.u <= self._M)
+
+    def _holds(self, g, k):
+        u = _parameter(g, k)
+        return (self._m <= u) & (u <= self._M)
 
 
 class pyParameterUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
@@ -214,6 +249,15 @@ class pyParameterUP0D(UnaryPredicate0D):  # noqa: N801 - Blender's name
         if not self._m <= inter.u <= self._M:
             return False
         return bool(self._func(inter) > 0.1)
+
+    def _holds(self, g, k):
+        """The predicate at points ``k`` of the geometry ``g`` at once, bool (len(k),)."""
+        u = _parameter(g, k)
+        inside = (self._m <= u) & (u <= self._M)
+        out = np.zeros(len(k), bool)
+        if inside.any():
+            out[inside] = np.asarray(self._func._values(g, k[inside]), float) > 0.1
+        return out
 
 
 # --- unary 1D predicates: logic ----------------------------------------------------------
@@ -642,6 +686,9 @@ class pyLowDirectionalViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blen
     def __call__(self, inter):
         return bool(self._func(inter) < self._threshold)
 
+    def _evaluate_viewedges(self, ctx, idx):
+        return self._func._viewedge_values(ctx.viewmap, idx) < self._threshold
+
 
 class pyHighSteerableViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
     """The steerable view-map density along the element exceeds ``threshold``."""
@@ -666,6 +713,9 @@ class pyHighDirectionalViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Ble
     def __call__(self, inter):
         return bool(self._func(inter) > self._threshold)
 
+    def _evaluate_viewedges(self, ctx, idx):
+        return self._func._viewedge_values(ctx.viewmap, idx) > self._threshold
+
 
 class pyHighViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
     """The complete view-map density along the element exceeds ``threshold``."""
@@ -676,6 +726,9 @@ class pyHighViewMapDensityUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
 
     def __call__(self, inter):
         return bool(self._func(inter) > self._threshold)
+
+    def _evaluate_viewedges(self, ctx, idx):
+        return self._func._viewedge_values(ctx.viewmap, idx) > self._threshold
 
 
 class pyDensityFunctorUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
@@ -915,6 +968,21 @@ class pyClosedCurveUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
 # --- binary 1D predicates --------------------------------------------------------------------
 
 
+class _GreaterValueBP1D(BinaryPredicate1D):
+    """``inter1`` comes first when its value (``_value``) is greater than ``inter2``'s.
+
+    Sorting knows these predicates: it evaluates ``_value`` once per element and sorts by it
+    (stable, so ties keep their order, as a comparison sort with this predicate does) instead
+    of evaluating the predicate twice per comparison.
+    """
+
+    def _value(self, inter):
+        raise NotImplementedError
+
+    def __call__(self, inter1, inter2):
+        return bool(self._value(inter1) > self._value(inter2))
+
+
 class TrueBP1D(BinaryPredicate1D):
     """Always true."""
 
@@ -961,7 +1029,7 @@ class NotBP1D(BinaryPredicate1D):
         return not self.predicate(i1, i2)
 
 
-class Length2DBP1D(BinaryPredicate1D):
+class Length2DBP1D(_GreaterValueBP1D):
     """``inter1`` is longer (in 2D) than ``inter2``: as a sort predicate, the longest first.
 
     Blender's documentation says "less than", but Blender 5.0 answers "greater than" (its
@@ -969,8 +1037,8 @@ class Length2DBP1D(BinaryPredicate1D):
     draw in Blender's order.
     """
 
-    def __call__(self, inter1, inter2):
-        return bool(inter1.length_2d > inter2.length_2d)
+    def _value(self, inter):
+        return inter.length_2d
 
 
 class SameShapeIdBP1D(BinaryPredicate1D):
@@ -981,7 +1049,7 @@ class SameShapeIdBP1D(BinaryPredicate1D):
         return any(s.id in ids for s in GetShapeF1D()(inter2))
 
 
-class ViewMapGradientNormBP1D(BinaryPredicate1D):
+class ViewMapGradientNormBP1D(_GreaterValueBP1D):
     """The view-map gradient norm (:class:`GetViewMapGradientNormF1D`) is higher along
     ``inter1`` than along ``inter2``.
 
@@ -995,8 +1063,8 @@ class ViewMapGradientNormBP1D(BinaryPredicate1D):
     def __init__(self, level, integration_type=IntegrationType.MEAN, sampling=2.0):
         self._func = GetViewMapGradientNormF1D(level, integration_type, sampling)
 
-    def __call__(self, inter1, inter2):
-        return bool(self._func(inter1) > self._func(inter2))
+    def _value(self, inter):
+        return self._func(inter)
 
 
 def _end_materials(inter):
@@ -1017,51 +1085,51 @@ class MaterialBP1D(BinaryPredicate1D):
         return len(set(_end_materials(i1)) | set(_end_materials(i2))) < 2
 
 
-class pyZBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyZBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater Z 3D coordinate (:class:`GetZF1D`) than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetZF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self.func(i1) > self.func(i2))
+    def _value(self, inter):
+        return self.func(inter)
 
 
-class pyProjectedXBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyProjectedXBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater projected X than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedXF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self.func(i1) > self.func(i2))
+    def _value(self, inter):
+        return self.func(inter)
 
 
-class pyProjectedYBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyProjectedYBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater projected Y than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedYF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self.func(i1) > self.func(i2))
+    def _value(self, inter):
+        return self.func(inter)
 
 
-class pyZDiscontinuityBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyZDiscontinuityBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` has a greater depth discontinuity (:class:`ZDiscontinuityF1D`) than ``i2``."""
 
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self._GetZDiscontinuity = ZDiscontinuityF1D(iType)
 
-    def __call__(self, i1, i2):
-        return bool(self._GetZDiscontinuity(i1) > self._GetZDiscontinuity(i2))
+    def _value(self, inter):
+        return self._GetZDiscontinuity(inter)
 
 
-class pyLengthBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name
+class pyLengthBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     """``i1`` is longer (in 2D) than ``i2``."""
 
-    def __call__(self, i1, i2):
-        return bool(i1.length_2d > i2.length_2d)
+    def _value(self, inter):
+        return inter.length_2d
 
 
 class pySilhouetteFirstBP1D(BinaryPredicate1D):  # noqa: N801 - Blender's name

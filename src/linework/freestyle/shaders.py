@@ -143,6 +143,33 @@ def _projected_z(stroke):
     return za + stroke._t * (zb - za)
 
 
+def _segment_fedges(stroke):
+    """The FEdge joining each vertex of a stroke to the next, -1 for none, shape (n - 1,).
+
+    As ``StrokeVertex.get_fedge``: the SVertices each vertex lies between (first, then
+    second) are tried in pairs, the first FEdge found wins.
+    """
+    from linework.freestyle.functions import _lookup
+
+    a, b = np.asarray(stroke._a, np.int64), np.asarray(stroke._b, np.int64)
+    out = np.full(max(len(a) - 1, 0), -1, np.int64)
+    if len(out) == 0:
+        return out
+    look = _lookup(stroke._vm)
+    for u, v in ((a[:-1], a[1:]), (a[:-1], b[1:]), (b[:-1], a[1:]), (b[:-1], b[1:])):
+        miss = out < 0
+        if not miss.any():
+            break
+        out[miss] = look.find(u[miss], v[miss])
+    return out
+
+
+def _view_vertex_mask(stroke):
+    """Which vertices of a stroke sit on a ViewVertex, shape (n,) bool."""
+    g = _functions._Geom(stroke._vertex_sequence())
+    return (g.natures(np.arange(len(stroke))) & int(Nature.VIEW_VERTEX)) != 0
+
+
 def _nature_at(stroke, k):
     """The Nature of vertex ``k`` (0 for a stroke outside any view map)."""
     if stroke._vm is None or stroke._a[k] < 0:
@@ -736,6 +763,21 @@ class SmoothingShader(StrokeShader):
         if n < 3 or self._iterations == 0:
             return
         closed = n >= 4 and np.linalg.norm(p[0] - p[-1]) < 1e-6
+        if not self._one_by_one(closed):
+            # the same arithmetic as a batch: smoothing many iterations amplifies rounding
+            self.shade_many([stroke])
+            return
+        self._sweep(stroke, closed)
+
+    def _one_by_one(self, closed):
+        """Whether a stroke needs the vertex-by-vertex sweep rather than the batched filter:
+        closed strokes (their seam), the edge-stopping variant and strong point diffusion."""
+        return closed or self._ap != 0.0 or not 0.0 <= self._fp < 0.5
+
+    def _sweep(self, stroke, closed):
+        """Smooth one stroke vertex by vertex (:meth:`_iteration`), as Freestyle's loop."""
+        p = stroke.points
+        n = len(p)
         q = p.copy()
         for _ in range(self._iterations):
             self._iteration(q, closed, normal_moves=n > 4)
@@ -743,13 +785,14 @@ class SmoothingShader(StrokeShader):
         stroke.update_length()
 
     def shade_many(self, strokes):
-        """Smooth many open strokes together, their vertices concatenated, with the same
-        arithmetic as :meth:`shade` (closed strokes, strong point diffusion and the
-        edge-stopping variant go one by one).
+        """Smooth many open strokes together, their vertices concatenated (closed strokes,
+        strong point diffusion and the edge-stopping variant go one by one, :meth:`_sweep`).
 
         The one-after-the-other sweep is the recurrence y_i = fp y_(i-1) + c_i along each
-        stroke; its terms fade as fp^k, so it is summed over the K previous vertices of the
-        same stroke where fp^K is below double precision.
+        stroke, a first-order linear filter. The strokes are laid out with K empty slots
+        between them, where fp^K is below double precision, and one filter runs over all.
+        A stroke smoothed alone takes this same path (:meth:`shade`): hundreds of
+        curvature-flow iterations amplify any difference in rounding.
         """
         fp = self._fp
         batch, rest = [], []
@@ -759,10 +802,10 @@ class SmoothingShader(StrokeShader):
             if n < 3 or self._iterations == 0:
                 continue
             closed = n >= 4 and np.linalg.norm(p[0] - p[-1]) < 1e-6
-            single = closed or self._ap != 0.0 or not 0.0 <= fp < 0.5
-            (rest if single else batch).append(st)
-        for st in rest:
-            self.shade(st)
+            (rest if self._one_by_one(closed) else batch).append((st, closed))
+        for st, closed in rest:
+            self._sweep(st, closed)
+        batch = [st for st, _ in batch]
         if not batch:
             return
         lengths = np.array([len(st) for st in batch], np.int64)
@@ -782,44 +825,50 @@ class SmoothingShader(StrokeShader):
         starts_next = np.zeros(len(idx), bool)
         starts_next[np.searchsorted(idx, starts + 1)] = True  # first moving vertex of a stroke
         horizon = int(np.ceil(np.log(1e-17) / np.log(fp))) if fp > 0 else 0
-        shifts = [
-            (k, fp**k, np.concatenate([np.zeros(k, bool), run[k:] == run[:-k]]))
-            for k in range(1, min(horizon, len(idx) - 1) + 1)
-        ]
+        # the strokes' moving vertices laid out with ``horizon`` empty slots between strokes:
+        # one linear filter over the whole layout then sums each stroke's recurrence, what
+        # leaks from the stroke before having faded below double precision
+        pos = idx + run * horizon
+        padded = np.zeros((int(pos[-1]) + 1 if len(pos) else 0, 2))
+        from scipy.signal import lfilter  # imported on first use: it costs half a second
+
         prev_i, next_i = idx - 1, idx + 1
         first_of = starts[np.searchsorted(starts, idx, side="right") - 1]
+        padded = padded[:, 0].astype(complex)
+        # 2D points as complex numbers: a difference, a length and a turn by 90° are one
+        # operation each, which matters over hundreds of iterations
+        z = q[:, 0] + 1j * q[:, 1]
+        k = np.zeros(n_all)
+        fc, fcd, an, ac = self._fc, self._fcd, self._an, self._ac
         for _ in range(self._iterations):
-            ba = q[prev_i] - q[idx]
-            bc = q[next_i] - q[idx]
-            lba = np.sqrt((ba**2).sum(-1))
-            lbc = np.sqrt((bc**2).sum(-1))
-            uba = ba / np.where(lba > 0, lba, 1.0)[:, None]
-            ubc = bc / np.where(lbc > 0, lbc, 1.0)[:, None]
-            d = ubc - uba
-            perp = np.stack([-d[:, 1], d[:, 0]], axis=-1)
-            lp = np.sqrt((perp**2).sum(-1))
-            normal = perp / np.where(lp > 0, lp, 1.0)[:, None]
-            bend = ((uba + ubc) * normal).sum(-1)
+            edge = z[1:] - z[:-1]  # every edge, those between strokes unused
+            length = np.abs(edge)
+            unit = edge / np.where(length > 0, length, 1.0)
+            lba, lbc = length[prev_i], length[idx]
+            uba, ubc = -unit[prev_i], unit[idx]
+            perp = 1j * (ubc - uba)
+            lp = np.abs(perp)
+            normal = perp / np.where(lp > 0, lp, 1.0)
+            bend = ((uba + ubc) * normal.conjugate()).real
             den = 0.5 * lba + lbc
             k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
-            k = np.empty(n_all)
             k[idx] = k_in
             # the ends take their neighbours' curvature
             k[starts] = k[starts + 1]
             k[ends - 1] = k[ends - 2]
-            m = q[idx].copy()
-            kc = k_in
-            dc1, dc2 = kc - k[prev_i], kc - k[next_i]
-            move = self._fc * kc * _stop(kc, self._an) + self._fcd * (
-                _stop(dc1, self._ac) * dc1 + _stop(dc2, self._ac) * dc2
+            dc1, dc2 = k_in - k[prev_i], k_in - k[next_i]
+            move = fc * k_in * _stop(k_in, an) + fcd * (
+                _stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2
             )
-            m += np.where(moves_normal, move, 0.0)[:, None] * normal
-            c = (1.0 - 2.0 * fp) * m + fp * q[next_i]
-            c[starts_next] += fp * q[first_of[starts_next]]
-            y = c.copy()
-            for shift, weight, same in shifts:
-                y[shift:] += weight * np.where(same[shift:, None], c[:-shift], 0.0)
-            q[idx] = y
+            m = z[idx] + np.where(moves_normal, move, 0.0) * normal
+            c = (1.0 - 2.0 * fp) * m + fp * z[next_i]
+            c[starts_next] += fp * z[first_of[starts_next]]
+            if fp > 0:
+                padded[pos] = c
+                z[idx] = lfilter([1.0], [1.0, -fp], padded)[pos]
+            else:
+                z[idx] = c
+        q = np.stack([z.real, z.imag], axis=-1)
         out = p0 + self._carricature * (q - p0)
         for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
             st.points[:] = out[lo:hi]
@@ -943,6 +992,32 @@ class SpatialNoiseShader(StrokeShader):
         normal = _perp(_unit(d))
         stroke.points[:] = p + (self._amount * bruit)[:, None] * normal
         stroke.update_length()
+
+    def shade_many(self, strokes):
+        """:meth:`shade` on many strokes at once: one turbulence over all their vertices.
+
+        The random offsets are drawn in the strokes' order, as one by one.
+        """
+        batch = [st for st in strokes if len(st) >= 2]
+        if not batch:
+            return
+        size = _ValueNoise.SIZE
+        lengths = np.array([len(st) for st in batch], np.int64)
+        starts = np.r_[0, np.cumsum(lengths)[:-1]]
+        offset = np.array([(st.length_2d * size) % size for st in batch])
+        if self._pure_random:
+            offset = offset + _rng().uniform(0.0, size, len(batch))
+        s = np.concatenate([st._abscissa() for st in batch])
+        x = (s / self._scale if self._scale != 0 else np.zeros(len(s))) + np.repeat(offset, lengths)
+        bruit = self._noise.turbulence(x, self._octaves, self._smooth)
+        p = np.concatenate([st.points for st in batch])
+        d = np.empty_like(p)
+        d[1:] = p[1:] - p[:-1]
+        d[starts] = p[starts + 1] - p[starts]  # a stroke's first vertex uses its next edge
+        moved = p + (self._amount * bruit)[:, None] * _perp(_unit(d))
+        for st, lo, n in zip(batch, starts.tolist(), lengths.tolist(), strict=True):
+            st.points[:] = moved[lo : lo + n]
+            st.update_length()
 
 
 # --- Freestyle's C++ shaders: thickness -------------------------------------------------------
@@ -1245,34 +1320,53 @@ class SkeletalStrokeShader(StrokeShader):
     A linework addition. The stroke's mark becomes the definition's picture, deformed along
     the stroke's backbone with round joints and fold avoidance; its width follows the
     stroke's thickness (right + left, centred between them) and its fills take the stroke's
-    colour and alpha (``linework.marks.skeletal_marks`` describes the mark backend).
+    colour and alpha along its length (``linework.marks.skeletal_marks`` describes the mark
+    backend, ``skeletal_fit`` the fits and ``skeletal_colour`` the colourisations).
 
     Parameters
     ----------
     definition : str or os.PathLike
-        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``; see
-        ``linework.skeletal.library``) or a definition JSON file
-        (``StrokeDefinition.save``).
-    fit : {"stretch", "repeat"}
-        ``stretch``: the picture over the whole stroke; ``repeat``: a copy every ``repeat``
-        pixels, the last one stretched to end with the stroke.
-    colorize : {"tints", "none"}
+        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``, or
+        a name of the starter library; see ``linework.skeletal.library``) or a definition
+        JSON file (``StrokeDefinition.save``).
+    fit : {"stretch", "guides", "repeat"}
+        ``stretch``: the picture over the whole stroke; ``guides``: only the part between
+        the two guides stretches, the ends keep their shape (in proportion to the width);
+        ``repeat``: a copy every ``repeat`` pixels.
+    colorize : {"tints", "none", "tints_and_shades", "hue_shift"}
         ``tints``: the picture's black becomes the stroke's colour and its greys tints of it;
+        ``tints_and_shades``: black and white stay, mid grey becomes the stroke's colour;
+        ``hue_shift``: the key colour becomes the stroke's colour, the others turn with it;
         ``none``: the picture's own colours.
     repeat : float, optional
         Tile length in pixels for ``fit="repeat"`` (default: the definition's own length).
+    gap : float
+        Pixels between tiles.
+    remainder : {"stretch", "space"}
+        What takes the length left over by whole tiles: the last tile (``stretch``) or the
+        gaps (``space``).
+    guides : (float, float), optional
+        ``(g0, g1)`` in ``u`` (0 to 1 along the definition), ``g0 < g1``, for
+        ``fit="guides"``; default: the definition's own (``meta["guides"]``).
+    key_color : str or (float, float, float), optional
+        The picture colour that ``hue_shift`` maps to the stroke's colour (default: the
+        definition's ``meta["key_color"]``, else its largest fill's colour).
 
     Raises
     ------
     StyleError
-        An unknown definition name, a file that does not load, an unknown fit or colouring,
-        or a repeat length that is not positive.
+        An unknown definition name, a file that does not load, an unknown fit, remainder or
+        colouring, a repeat length that is not positive, a negative gap, guides that are not
+        ``0 <= g0 < g1 <= 1`` or a definition without guides for ``fit="guides"``.
     """
 
-    def __init__(self, definition, fit="stretch", colorize="tints", repeat=None):
+    def __init__(self, definition, fit="stretch", colorize="tints", repeat=None, gap=0.0,
+                 remainder="stretch", guides=None, key_color=None):
         import os
 
         from linework.errors import LineworkError
+        from linework.marks.skeletal_colour import parse_colour
+        from linework.marks.skeletal_fit import REMAINDERS, check_guides
         from linework.marks.skeletal_marks import COLORIZE, FITS
         from linework.skeletal.library import resolve
 
@@ -1295,6 +1389,35 @@ class SkeletalStrokeShader(StrokeShader):
             if not tile > 0:
                 raise StyleError(f"{name}: repeat must be a positive length, got {repeat!r}")
             self._mark["repeat"] = float(tile)
+            space = _num(name, "gap", gap)
+            if space < 0:
+                raise StyleError(f"{name}: gap must not be negative, got {gap!r}")
+            if remainder not in REMAINDERS:
+                raise StyleError(f"{name}: unknown remainder {remainder!r} "
+                                 f"({', '.join(REMAINDERS)})")  # fmt: skip
+            if space or remainder != "stretch":
+                self._mark.update(gap=space, remainder=remainder)
+        if fit == "guides":
+            given = guides if guides is not None else loaded.meta.get("guides")
+            if given is None:
+                raise StyleError(f"{name}: fit 'guides' needs guides: definition "
+                                 f"{definition!r} has none")  # fmt: skip
+            try:
+                g0, g1 = check_guides(given, name)
+            except LineworkError as exc:
+                raise StyleError(str(exc)) from None
+            if guides is not None:
+                self._mark["guides"] = [g0, g1]
+        if key_color is not None:
+            if isinstance(key_color, str):
+                self._mark["key_color"] = key_color
+            else:
+                try:
+                    rgb = parse_colour(key_color)
+                except (TypeError, ValueError):
+                    raise StyleError(f"{name}: key_color must be a colour name or three "
+                                     f"numbers, got {key_color!r}") from None
+                self._mark["key_color"] = [float(c) for c in rgb]
 
     def shade(self, stroke):
         stroke.mark = dict(self._mark)
@@ -1603,15 +1726,13 @@ class pyMaterialColorShader(StrokeShader):  # noqa: N801
 
     def __init__(self, threshold=50):
         self._threshold = _num(self.name, "threshold", threshold)
-        self._func = None
 
     def shade(self, stroke):
         if not len(stroke):
             return
-        if self._func is None:
-            self._func = MaterialF0D()
-        it = Interface0DIterator(stroke)
-        rgb = np.array([as_array(self._func(it).diffuse)[:3] for _ in it])
+        g = _functions._Geom(stroke._vertex_sequence())
+        materials = MaterialF0D._materials(g, np.arange(len(stroke)))
+        rgb = np.array([as_array(m.diffuse)[:3] for m in materials])
         stroke.color_array[:] = self._adjust(rgb)
 
     def _adjust(self, rgb):
@@ -1764,13 +1885,55 @@ class pyDiffusion2Shader(StrokeShader):  # noqa: N801
         self._iterations = _int(self.name, "nbIter", nbIter)
 
     def shade(self, stroke):
-        p = stroke.points
-        if len(p) < 3:
+        self.shade_many([stroke])
+
+    def shade_many(self, strokes):
+        """Diffuse many strokes at once (all vertices of all strokes move together).
+
+        The normal of a vertex that lies on an FEdge is that FEdge's (see
+        :class:`Normal2DF0D`), which moving the vertex does not change: it is computed once.
+        Strokes with vertices off the view map, whose normals follow the moved points, go
+        one by one.
+        """
+        normal = Normal2DF0D()
+        batch, normals = [], []
+        for st in strokes:
+            n = len(st)
+            if n < 3 or self._iterations <= 1:
+                continue
+            g = _functions._Geom(st._vertex_sequence())  # reads the moving points live
+            k = np.arange(n)
+            fedges = g.fedges_at(k)
+            if (fedges[0] >= 0).all():
+                batch.append(st)
+                normals.append(normal._values(g, k, fedges))
+            else:
+                self._one_by_one(st, g, k, fedges)
+        if not batch:
             return
+        lengths = np.array([len(st) for st in batch], np.int64)
+        starts = np.r_[0, np.cumsum(lengths)[:-1]]
+        local = np.arange(int(lengths.sum())) - np.repeat(starts, lengths)
+        # Curvature2DAngleF0D's neighbours: an end takes its neighbour's angle
+        centre = np.repeat(starts, lengths) + np.clip(local, 1, np.repeat(lengths - 2, lengths))
+        z = np.concatenate([st.points[:, 0] + 1j * st.points[:, 1] for st in batch])
+        n_all = np.concatenate(normals)
+        step = self._lambda * (n_all[:, 0] + 1j * n_all[:, 1])
+        for _ in range(1, self._iterations):
+            d1, d2 = z[centre] - z[centre - 1], z[centre + 1] - z[centre]
+            l1, l2 = np.abs(d1), np.abs(d2)
+            ok = (l1 > 0) & (l2 > 0)
+            cos = (d1 * d2.conjugate()).real / np.where(ok, l1 * l2, 1.0)
+            z = z + step * np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
+        for st, lo, n in zip(batch, starts.tolist(), lengths.tolist(), strict=True):
+            st.points[:] = np.stack([z[lo : lo + n].real, z[lo : lo + n].imag], axis=1)
+            st.update_length()
+
+    def _one_by_one(self, stroke, g, k, fedges):
         normal, curvature = Normal2DF0D(), Curvature2DAngleF0D()
         for _ in range(1, self._iterations):
             # all vertices at once (Blender moves them one after the other)
-            move = _along(normal, stroke) * (self._lambda * _along(curvature, stroke))[:, None]
+            move = normal._values(g, k, fedges) * (self._lambda * curvature._values(g, k))[:, None]
             stroke.points[:] = stroke.points + move
             stroke.update_length()
 
@@ -1812,19 +1975,22 @@ class pyHLRShader(StrokeShader):  # noqa: N801
 
     def shade(self, stroke):
         n = len(stroke)
-        if n < 4 or stroke._vm is None:
+        vm = stroke._vm
+        if n < 4 or vm is None:
             return
-        vertices = list(stroke)
-        visible = None
-        view_vertex = int(Nature.VIEW_VERTEX)
-        for k in range(n - 1):
-            v1 = vertices[k]
-            if visible is None or _nature_at(stroke, k) & view_vertex:
-                fe = v1.get_fedge(vertices[k + 1])
-                if fe is not None:
-                    visible = fe.viewedge.qi == 0
-            if visible is not None:
-                stroke.visible_array[k] = visible
+        fedge = _segment_fedges(stroke)
+        found = np.flatnonzero(fedge >= 0)
+        if len(found) == 0:
+            return
+        # visibility is read where a view vertex starts a segment on an FEdge, and at the
+        # first segment that has one; it holds from there to the next such segment
+        k = np.arange(n - 1)
+        update = (_view_vertex_mask(stroke)[:-1] & (fedge >= 0)) | (k == found[0])
+        update[: found[0]] = False
+        last = np.maximum.accumulate(np.where(update, k, -1))
+        qi0 = vm.ve_qi[vm.fe_viewedge[np.maximum(fedge, 0)]] == 0
+        held = last >= 0
+        stroke.visible_array[k[held]] = qi0[last[held]]
 
 
 class pySinusDisplacementShader(StrokeShader):  # noqa: N801

@@ -30,6 +30,11 @@ layer is composited with the medium's blend mode.
 
 Hairlines: a run whose width is under one output pixel is widened to one pixel and its alpha
 scaled by its width, so it stays visible and antialiased and keeps its amount of ink.
+
+Skeletal marks (``skeletal_marks.py``): all of a drawing's are made together first, their
+fills turned into skia paths from one serialised buffer; a mark of several fills is one layer
+blended with its medium. A fill whose colour varies along the mark is a colour mesh along the
+run masked by the fill's path (PNG), or pieces of one colour (PDF).
 """
 
 from __future__ import annotations
@@ -40,7 +45,7 @@ import numpy as np
 
 from linework.errors import RenderError
 from linework.marks.outline import CAPS, outlines, stroke_mesh, visible_runs
-from linework.marks.skeletal_marks import is_skeletal, mark_fills
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal, vector_pieces
 
 MEDIA = ("opaque", "humid", "dry")
 TOLERANCE = 0.1  # output pixels between round joins and their polygons
@@ -304,19 +309,34 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         An unknown medium, cap or texture, an unreadable texture file, a malformed stroke.
     """
     skia = _skia()
+    if any(getattr(la, "shapes", None) or getattr(la, "labels", None) for la in drawing.layers):
+        return _draw_layers(canvas, drawing, scale, inverted, tolerance)
     pieces = _Pieces(drawing, scale)
     if len(pieces.owner) == 0:
         return
     for s in pieces.strokes:  # fail before drawing anything
         if s.texture:
             _texture_image(s.texture)
-    caps = np.array([getattr(pieces.strokes[k], "cap", "butt") for k in pieces.owner], object)
-    poly, poff = outlines(pieces.points, pieces.thickness, pieces.offsets, caps, tolerance)
     height = drawing.height * scale
+    skeletal = np.array([is_skeletal(s) for s in pieces.strokes], bool)
+    marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted)
+    # the strip outlines of the other strokes, all at once; a skeletal stroke's pieces get
+    # empty outlines, so that every piece keeps its place in the arrays
+    plain = ~skeletal[pieces.owner]
+    caps = np.array([getattr(pieces.strokes[k], "cap", "butt") for k in pieces.owner], object)
+    sizes_in = np.diff(pieces.offsets)
+    poly = np.zeros((0, 2))
+    sizes = np.zeros(len(plain), np.int64)
+    if plain.any():
+        rows = np.repeat(plain, sizes_in)
+        offs_in = np.r_[0, np.cumsum(sizes_in[plain])]
+        poly, poff_in = outlines(pieces.points[rows], pieces.thickness[rows], offs_in,
+                                 caps[plain], tolerance)  # fmt: skip
+        sizes[plain] = np.diff(poff_in)
+    poff = np.r_[0, np.cumsum(sizes)]
     poly = poly.astype(np.float32)
     poly[:, 1] = height - poly[:, 1]
     pts32 = poly.tobytes()
-    sizes = np.diff(poff)
     nonempty = sizes >= 3
     # verbs: move, line ..., close per polygon; polygons of one stroke follow each other
     vsizes = np.where(nonempty, sizes + 1, 0)
@@ -337,12 +357,12 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
     paint = skia.Paint(AntiAlias=True)
     for a, b, k, ok in zip(starts.tolist(), ends.tolist(), owner[starts].tolist(),
                            has_any.tolist(), strict=True):  # fmt: skip
-        if not ok:
-            continue
         stroke = pieces.strokes[k]
-        if is_skeletal(stroke):  # the deformed picture instead of the strip
-            _draw_skeletal(canvas, stroke, _blend(stroke.medium, inverted), scale, height,
-                           tolerance, inverted, _where(drawing, k))  # fmt: skip
+        if skeletal[k]:  # the deformed picture instead of the strip
+            _draw_skeletal(canvas, marks.get(k, []), _blend(stroke.medium, inverted), inverted,
+                           scale, height, tolerance)  # fmt: skip
+            continue
+        if not ok:
             continue
         path = _path_from_polygons(pts32, verbs, poff[a], poff[b], voff[a], voff[b])
         blend = _blend(stroke.medium, inverted)
@@ -353,7 +373,7 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
             paint.setBlendMode(blend)
             canvas.drawPath(path, paint)
             continue
-        if not inverted:  # vector output: pieces of one colour, no texture (see pdf.py)
+        if not inverted:  # vector output: pieces of one colour, texture as a mask (pdf.py)
             _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance)
             continue
         factor = np.repeat(pieces.alpha_factor[a:b], np.diff(offs[a : b + 1]))
@@ -361,22 +381,257 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
 
 
-def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, where):
+FILL_RULES = ("nonzero", "evenodd")
+
+
+def check_shape(shape, where="shape"):
+    """Raise :class:`RenderError` for a :class:`~linework.marks.drawing.DrawingShape` the back
+    ends cannot draw (an unknown medium or fill rule, malformed or non-finite arrays).
+
+    Parameters
+    ----------
+    shape : DrawingShape or DrawingPicture
+    where : str
+        Names the shape in the message.
+    """
+    if hasattr(shape, "triangles"):
+        return check_picture(shape, where)
+    if shape.medium not in MEDIA:
+        raise RenderError(f"{where}: unknown medium {shape.medium!r} (expected {', '.join(MEDIA)})")
+    if shape.fill_rule not in FILL_RULES:
+        raise RenderError(f"{where}: unknown fill rule {shape.fill_rule!r} "
+                          f"(expected {', '.join(FILL_RULES)})")  # fmt: skip
+    rgb = np.asarray(shape.rgb, float)
+    if rgb.shape != (3,) or not np.all(np.isfinite(rgb)):
+        raise RenderError(f"{where}: color must be 3 finite numbers, got {shape.rgb!r}")
+    for name in ("alpha", "line_width"):
+        v = float(getattr(shape, name))
+        if not (np.isfinite(v) and v >= 0):
+            raise RenderError(f"{where}: {name} must be a finite number >= 0, got {v!r}")
+    for i, poly in enumerate(shape.polygons):
+        xy = np.asarray(poly, float)
+        if xy.ndim != 2 or xy.shape[1:] != (2,):
+            raise RenderError(f"{where}: polygon {i} has shape {xy.shape}, expected (K, 2)")
+        if not np.all(np.isfinite(xy)):
+            raise RenderError(f"{where}: polygon {i}: non-finite points (NaN or infinity)")
+    if shape.closed is not None and len(shape.closed) != len(shape.polygons):
+        raise RenderError(f"{where}: {len(shape.closed)} closed flags for "
+                          f"{len(shape.polygons)} polylines")  # fmt: skip
+
+
+def check_picture(picture, where="picture"):
+    """Raise :class:`RenderError` for a :class:`~linework.marks.drawing.DrawingPicture` the
+    back ends cannot draw (unknown medium, fill rule or sampling; malformed arrays; triangles
+    naming no vertex; neither an image with texel coordinates nor vertex colours)."""
+    from linework.marks.picture_meshes import SAMPLINGS
+
+    if picture.medium not in MEDIA:
+        raise RenderError(f"{where}: unknown medium {picture.medium!r} "
+                          f"(expected {', '.join(MEDIA)})")  # fmt: skip
+    if picture.fill_rule not in FILL_RULES:
+        raise RenderError(f"{where}: unknown fill rule {picture.fill_rule!r} "
+                          f"(expected {', '.join(FILL_RULES)})")  # fmt: skip
+    if picture.sampling not in SAMPLINGS:
+        raise RenderError(f"{where}: unknown sampling {picture.sampling!r} "
+                          f"(expected {', '.join(SAMPLINGS)})")  # fmt: skip
+    a = float(picture.alpha)
+    if not (np.isfinite(a) and 0 <= a):
+        raise RenderError(f"{where}: alpha must be a finite number >= 0, got {a!r}")
+    pos = np.asarray(picture.positions, float)
+    if pos.ndim != 2 or pos.shape[1:] != (2,) or not np.all(np.isfinite(pos)):
+        raise RenderError(f"{where}: positions must be finite, of shape (N, 2)")
+    tri = np.asarray(picture.triangles)
+    if (tri.ndim != 2 or tri.shape[1:] != (3,) or not np.issubdtype(tri.dtype, np.integer)
+            or (tri.size and (tri.min() < 0 or tri.max() >= len(pos)))):
+        raise RenderError(f"{where}: triangles must be (T, 3) indices into the "
+                          f"{len(pos)} positions")  # fmt: skip
+    if picture.image is not None:
+        img = np.asarray(picture.image)
+        if img.ndim != 3 or img.shape[2] != 4 or img.dtype != np.uint8 or 0 in img.shape:
+            raise RenderError(f"{where}: image must be (H, W, 4) uint8 RGBA pixels")
+        per_vertex, name, cols = picture.tex, "tex", 2
+    else:
+        per_vertex, name, cols = picture.colors, "colors", 4
+    v = None if per_vertex is None else np.asarray(per_vertex, float)
+    if v is None or v.shape != (len(pos), cols) or not np.all(np.isfinite(v)):
+        raise RenderError(f"{where}: {name} must be finite, of shape ({len(pos)}, {cols})")
+    for i, poly in enumerate(picture.outline):
+        xy = np.asarray(poly, float)
+        if xy.ndim != 2 or xy.shape[1:] != (2,) or not np.all(np.isfinite(xy)):
+            raise RenderError(f"{where}: outline polygon {i} must be finite, of shape (K, 2)")
+
+
+def _draw_layers(canvas, drawing, scale, inverted, tolerance):
+    """A drawing whose layers hold shapes or labels: layer by layer, its shapes (each one mark
+    with its medium; pictures as meshes, ``picture_meshes.py``), its strokes
+    (:func:`draw_drawing` of that layer alone), its labels."""
+    from linework.marks.drawing import Drawing, DrawingLayer
+
+    for layer in drawing.layers:  # fail before drawing anything
+        for i, shape in enumerate(getattr(layer, "shapes", ())):
+            check_shape(shape, f"layer {layer.name!r}, shape {i}")
+    height = drawing.height * scale
+    for layer in drawing.layers:
+        for shape in getattr(layer, "shapes", ()):
+            blend = _blend(shape.medium, inverted)
+            if hasattr(shape, "triangles"):  # a DrawingPicture (picture_meshes.py)
+                from linework.marks.picture_meshes import draw_picture
+
+                draw_picture(canvas, shape, blend, scale, height, inverted)
+            else:
+                draw_fills(canvas, [shape], blend, scale, height, inverted)
+        if layer.strokes:
+            alone = DrawingLayer(layer.name, layer.strokes)
+            draw_drawing(canvas, Drawing(drawing.width, drawing.height, [alone]), scale, inverted,
+                         tolerance)  # fmt: skip
+        _draw_labels(canvas, getattr(layer, "labels", ()), scale, height, inverted)
+
+
+def _draw_labels(canvas, labels, scale, height, inverted):
+    """Text labels (sans-serif), source-over."""
+    if not labels:
+        return
+    skia = _skia()
+    # a named family: skia's "default font" (Font(None)) is deprecated and warns
+    face = skia.Typeface.MakeFromName("sans-serif", skia.FontStyle())
+    paint = skia.Paint(AntiAlias=True)
+    for t in labels:
+        rgb = np.clip(np.asarray(t.rgb, float), 0, 1)
+        rgb = 1.0 - rgb if inverted else rgb
+        paint.setColor4f(skia.Color4f(*rgb.tolist(), 1.0))
+        canvas.drawString(str(t.text), float(t.x) * scale, height - float(t.y) * scale,
+                          skia.Font(face, float(t.size) * scale), paint)  # fmt: skip
+
+
+def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted):
+    """The skia paths of every skeletal mark of a drawing, made together.
+
+    Returns
+    -------
+    dict of int to list of (str, list of (skia.Path, MarkFill), MarkFill, float)
+        Per stroke (index into ``pieces.strokes``), its parts in drawing order: the kind
+        (``"fill"``: one colour; ``"mesh"``: a colour varying along the mark, drawn through a
+        colour mesh under the fill's path; ``"pieces"``: the same cut into pieces of one
+        colour, for vector output), the paths, the fill itself and the parts' group alpha.
+    """
+    ks = np.flatnonzero(skeletal)
+    if len(ks) == 0:
+        return {}
+    strokes = [pieces.strokes[k] for k in ks]
+    marks = drawing_mark_fills(strokes, tolerance / scale, [_where(drawing, k) for k in ks])
+    parts = {}
+    flat = []  # every MarkFill to make a path of, in order
+    for k, fills in zip(ks.tolist(), marks, strict=True):
+        out = parts[k] = []
+        for f in fills:
+            if f.shade is None or inverted:
+                out.append(["fill" if f.shade is None else "mesh", [f], f, 1.0])
+                flat.append(f)
+                continue
+            cut, group_alpha = vector_pieces(f)
+            out.append(["pieces", cut, f, group_alpha])
+            flat.extend(cut)
+    polys = [p for f in flat for p in f.polygons]
+    if not polys:
+        return {}
+    # every polygon of every fill in one float32 buffer and one verb buffer
+    sizes = np.array([len(p) for p in polys], np.int64)
+    pts = np.concatenate(polys) * scale
+    pts[:, 1] = height - pts[:, 1]
+    pts32 = pts.astype(np.float32).tobytes()
+    poff = np.r_[0, np.cumsum(sizes)]
+    voff = np.r_[0, np.cumsum(sizes + 1)]
+    verbs = np.ones(voff[-1], np.uint8)
+    verbs[voff[:-1]] = 0
+    verbs[voff[1:] - 1] = 5
+    verbs = verbs.tobytes()
+    skia = _skia()
+    paths = {}
+    i = 0
+    for f in flat:
+        j = i + len(f.polygons)
+        if j > i:
+            path = _path_from_polygons(pts32, verbs, poff[i], poff[j], voff[i], voff[j])
+            if f.fill_rule == "evenodd":
+                path.setFillType(skia.PathFillType.kEvenOdd)
+            paths[id(f)] = path
+        i = j
+    for out in parts.values():
+        for part in out:
+            part[1] = [(paths[id(f)], f) for f in part[1] if id(f) in paths]
+    return parts
+
+
+def _draw_skeletal(canvas, parts, blend, inverted, scale, height, tolerance):
     """A stroke with a skeletal mark: its deformed picture's fills (``skeletal_marks.py``).
 
-    A picture of several fills is drawn in one layer composited with the medium's blend, so
-    that its parts cover each other as in the picture and the medium acts on the whole mark.
+    A picture of several parts (fills, pieces of colour, a colour mesh) is drawn in one layer
+    composited with the medium's blend, so that its parts cover each other as in the picture
+    and the medium acts on the whole mark.
+    """
+    parts = [p for p in parts if p[1]]
+    if not parts:
+        return
+    skia = _skia()
+    grouped = len(parts) > 1 or parts[0][0] != "fill"
+    if grouped:
+        bounds = parts[0][1][0][0].computeTightBounds()
+        for _, paths, _, _ in parts:
+            for p, _ in paths:
+                bounds.join(p.computeTightBounds())
+        bounds = bounds.makeOutset(2, 2)
+        canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
+    paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
+    for kind, paths, fill, group_alpha in parts:
+        if kind == "mesh":
+            _draw_shaded(canvas, paths[0][0], fill.shade, inverted, scale, height, tolerance)
+            continue
+        if group_alpha < 1:
+            canvas.saveLayer(bounds, skia.Paint(Alphaf=group_alpha))
+        for path, f in paths:
+            r, g, b = (1.0 - f.rgb if inverted else f.rgb).tolist()
+            paint.setColor4f(skia.Color4f(r, g, b, float(f.alpha)))
+            canvas.drawPath(path, paint)
+        if group_alpha < 1:
+            canvas.restore()
+    if grouped:
+        canvas.restore()
+
+
+def draw_fills(canvas, fills, blend, scale, height, inverted):
+    """Draw filled shapes (or constant-width lines) as one mark blended with ``blend``.
+
+    Several fills are drawn in one layer composited with ``blend``, so that they cover each
+    other as a picture's parts do and the medium acts on the whole mark.
+
+    Parameters
+    ----------
+    canvas : skia.Canvas
+    fills : sequence of MarkFill or DrawingShape
+        Anything with ``polygons`` (Freestyle coordinates, y up), ``rgb``, ``alpha`` and
+        ``fill_rule``; a ``line_width > 0`` (DrawingShape) draws lines of that width along the
+        polylines instead, closed where ``closed`` says (all of them when it is None).
+    blend : skia.BlendMode
+    scale : float
+        Output pixels per drawing pixel.
+    height : float
+        Output height: y is flipped to skia's y down.
+    inverted : bool
+        Whether the canvas holds the inverted picture (colours are drawn as ``1 - rgb``).
     """
     skia = _skia()
-    fills = mark_fills(stroke, tolerance / scale, where)
     if not fills:
         return
     paths = []
     for f in fills:
         path = skia.Path()
-        for poly in f.polygons:
+        line = getattr(f, "line_width", 0.0) > 0
+        closed = getattr(f, "closed", None)
+        for i, poly in enumerate(f.polygons):
             xy = np.asarray(poly, float) * scale
-            path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], True)
+            if len(xy):
+                shut = True if not line or closed is None else bool(closed[i])
+                path.addPoly([skia.Point(x, height - y) for x, y in xy.tolist()], shut)
         if f.fill_rule == "evenodd":
             path.setFillType(skia.PathFillType.kEvenOdd)
         paths.append(path)
@@ -385,18 +640,49 @@ def _draw_skeletal(canvas, stroke, blend, scale, height, tolerance, inverted, wh
         bounds = paths[0].computeTightBounds()
         for p in paths[1:]:
             bounds.join(p.computeTightBounds())
-        canvas.saveLayer(bounds.makeOutset(2, 2), skia.Paint(BlendMode=blend))
+        width = max((getattr(f, "line_width", 0.0) for f in fills), default=0.0) * scale
+        canvas.saveLayer(bounds.makeOutset(2 + 2 * width, 2 + 2 * width),
+                         skia.Paint(BlendMode=blend))  # fmt: skip
     paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
     for f, path in zip(fills, paths, strict=True):
-        rgb = 1.0 - f.rgb if inverted else f.rgb
+        rgb = 1.0 - np.asarray(f.rgb, float) if inverted else f.rgb
         paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(f.alpha)))
+        width = getattr(f, "line_width", 0.0)
+        paint.setStyle(skia.Paint.kStroke_Style if width > 0 else skia.Paint.kFill_Style)
+        paint.setStrokeWidth(float(width) * scale)
         canvas.drawPath(path, paint)
     if grouped:
         canvas.restore()
 
 
+def _draw_shaded(canvas, path, shade, inverted, scale, height, tolerance):
+    """A fill whose colour varies along its mark: a colour mesh along the run, masked by the
+    fill's antialiased path (as :func:`_draw_layered` draws a plain stroke of varying colour)."""
+    skia = _skia()
+    canvas.saveLayer(path.computeTightBounds().makeOutset(2, 2), None)
+    half = np.repeat(shade.reach[:, None] * scale, 2, axis=1)
+    pos, _uv, src, tri = stroke_mesh(shade.points * scale, half, "square", tolerance,
+                                     inflate=1.0)  # fmt: skip
+    if len(tri):
+        c = shade.rgb[src]
+        if inverted:
+            c = 1.0 - c
+        argb = np.round(np.column_stack([shade.alpha[src], c]) * 255).astype(np.uint32)
+        colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
+        verts = skia.Vertices(
+            skia.Vertices.kTriangles_VertexMode,
+            [skia.Point(x, height - y) for x, y in pos.tolist()], None, colors.tolist(),
+            tri.reshape(-1).tolist(),
+        )  # fmt: skip
+        mesh_paint = skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
+        canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
+    canvas.drawPath(path, skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kDstIn))
+    canvas.restore()
+
+
 def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
-    """A stroke of varying colour as vector pieces of one colour each, in one blended group."""
+    """A stroke of varying colour, or with a texture, as vector pieces of one colour each, in
+    one blended group; a texture multiplies the group as a soft mask."""
     from linework.marks.svg import colour_pieces
 
     skia = _skia()
@@ -414,6 +700,12 @@ def _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance):
         piece.addPoly([skia.Point(x, height - y) for x, y in poly.tolist()], True)
         paint.setColor4f(skia.Color4f(*np.asarray(rgb, float).tolist(), float(alpha)))
         canvas.drawPath(piece, paint)
+    if stroke.texture:  # the texture as a soft mask over the pieces (texture_masks.py)
+        from linework.marks.texture_masks import draw_mask, texture_mask
+
+        mask = texture_mask(stroke, height, scale, tolerance=tolerance)
+        if mask is not None:
+            draw_mask(canvas, mask)
     canvas.restore()
 
 
@@ -425,42 +717,84 @@ def _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance
     bounds = path.getBounds().makeOutset(2, 2)
     canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
     image = _texture_image(stroke.texture) if stroke.texture else None
+    mesh_paint = _mesh_paint(image)
     offs = pieces.offsets
     for k in range(a, b):
         lo, hi = offs[k], offs[k + 1]
-        p, t = pieces.points[lo:hi], pieces.thickness[lo:hi]
-        pos, uv, src, tri = stroke_mesh(p, t, cap, tolerance, inflate=1.0)
-        if len(tri) == 0:
-            continue
-        c = pieces.color[lo:hi][src]
+        c = pieces.color[lo:hi]
         if inverted:
             c = 1.0 - c
-        al = alpha[lo - offs[a] : hi - offs[a]][src]
-        argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
-        colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
-        positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
-        texs = None
-        # white: with no shader, kModulate then keeps the vertex colours as they are
-        mesh_paint = skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
-        if image is not None:
-            th_img = image.height()
-            w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
-            tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
-            texs = [skia.Point(x, y) for x, y in tex.tolist()]
-            mesh_paint.setShader(
-                image.makeShader(
-                    skia.TileMode.kRepeat,
-                    skia.TileMode.kClamp,
-                    skia.SamplingOptions(skia.FilterMode.kLinear),
-                )  # fmt: skip
-            )
-        verts = skia.Vertices(
-            skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
-            tri.reshape(-1).tolist(),
-        )  # fmt: skip
-        canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
+        al = alpha[lo - offs[a] : hi - offs[a]]
+        verts = stroke_vertices(pieces.points[lo:hi], pieces.thickness[lo:hi], c, al, cap,
+                                image, height, tolerance)  # fmt: skip
+        if verts is not None:
+            canvas.drawVertices(verts, mesh_paint, skia.BlendMode.kModulate)
     canvas.drawPath(path, skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kDstIn))
     canvas.restore()
+
+
+def _mesh_paint(image):
+    """The paint of :func:`stroke_vertices` meshes: replaces, with the texture as shader.
+
+    White: with no shader, ``kModulate`` then keeps the vertex colours as they are.
+    """
+    skia = _skia()
+    if image is None:
+        return skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc)
+    shader = image.makeShader(skia.TileMode.kRepeat, skia.TileMode.kClamp,
+                              skia.SamplingOptions(skia.FilterMode.kLinear))  # fmt: skip
+    # the shader given to the constructor: Paint.setShader costs about 7 ms a call (skia-python
+    # 144, measured), 150 times more than this
+    return skia.Paint(Color=skia.ColorWHITE, BlendMode=skia.BlendMode.kSrc, Shader=shader)
+
+
+def stroke_vertices(points, thickness, color, alpha, cap, image, height, tolerance):
+    """The skia mesh of one visible run: vertex colours and the texture laid along it.
+
+    The texture's rows run across the stroke (``v``), its columns along it (``u``, the arc
+    length), one texture height per mean width of the run, so that the texture keeps its
+    aspect ratio; it repeats along the stroke and is clamped across. Draw it with
+    :func:`_mesh_paint` and ``kModulate`` (the texture's alpha times the vertex alpha).
+
+    Parameters
+    ----------
+    points, thickness : ndarray of shape (N, 2)
+        Output pixels, y up.
+    color : ndarray of shape (N, 3)
+        As it is to be drawn (already inverted for the inverted picture).
+    alpha : ndarray of shape (N,)
+    cap : str
+    image : skia.Image or None
+        The texture (:func:`_texture_image`).
+    height : float
+        Output height: y is flipped to skia's y down.
+    tolerance : float
+
+    Returns
+    -------
+    skia.Vertices or None
+        None when the run covers nothing.
+    """
+    skia = _skia()
+    t = np.asarray(thickness, float)
+    pos, uv, src, tri = stroke_mesh(points, t, cap, tolerance, inflate=1.0)
+    if len(tri) == 0:
+        return None
+    c = np.asarray(color, float)[src]
+    al = np.asarray(alpha, float)[src]
+    argb = np.round(np.column_stack([al, c]) * 255).astype(np.uint32)
+    colors = (argb[:, 0] << 24) | (argb[:, 1] << 16) | (argb[:, 2] << 8) | argb[:, 3]
+    positions = [skia.Point(x, height - y) for x, y in pos.tolist()]
+    texs = None
+    if image is not None:
+        th_img = image.height()
+        w_mean = max(float(np.mean(t.sum(axis=1))), 1e-6)
+        tex = np.column_stack([uv[:, 0] * th_img / w_mean, uv[:, 1] * th_img])
+        texs = [skia.Point(x, y) for x, y in tex.tolist()]
+    return skia.Vertices(
+        skia.Vertices.kTriangles_VertexMode, positions, texs, colors.tolist(),
+        tri.reshape(-1).tolist(),
+    )  # fmt: skip
 
 
 def _paper_image(paper):

@@ -1,17 +1,26 @@
 """SVG of a Drawing: Inkscape layers, filled outlines, media as CSS blend modes; plotter lines.
 
-Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``). A stroke is a
+Each layer (style module) is an Inkscape layer (``inkscape:groupmode="layer"``); its shapes
+(``DrawingShape``) come first, as filled paths (a cosmetic line as a stroked path), then its
+strokes, then its labels as ``<text>``. A stroke is a
 *filled* path, its outline (``outline.py``), so its varying thickness survives; a stroke whose
 colour or alpha varies is a group of pieces, one per run of segments of one colour (8-bit
 colour, alpha to 1/1000), each piece ending in a round cap under the next one so that no seam
 shows. The media use CSS ``mix-blend-mode`` (HUMID multiply, DRY darken, OPAQUE normal) on the
-stroke, which also isolates a stroke's pieces from each other. Stroke textures are not drawn
-in SVG (the stroke keeps its colour and alpha).
+stroke, which also isolates a stroke's pieces from each other. A textured stroke is drawn the
+same way with a soft mask over it: a ``<mask>`` holding an ``<image>`` of the texture's alpha
+laid along the stroke (``texture_masks.py``: the raster renderer's own mesh, by default at one
+pixel per drawing pixel, PNG in a data URI); its outline stays a vector path in its colour(s),
+so that an illustrator can still edit or recolour it. A stroke with a skeletal mark is its
+deformed picture's filled paths (all of a drawing's marks made together), a group when it has
+several, a fill whose colour varies along the mark cut into pieces of one colour along the
+ribs.
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
-``stroke-width`` (the mean width) and the mean colour; within each layer, lines drawn with the
-same pen (colour, alpha and width) are merged where their ends meet and ordered greedily, each
-next line being the one whose start or end (it may be reversed) is nearest the pen.
+``stroke-width`` (the mean width) and the mean colour, without its texture; within each
+layer, lines drawn with the same pen (colour, alpha and width) are merged where their ends
+meet and ordered greedily, each next line being the one whose start or end (it may be
+reversed) is nearest the pen.
 """
 
 from __future__ import annotations
@@ -22,7 +31,7 @@ import numpy as np
 
 from linework.marks.outline import outlines, visible_runs
 from linework.marks.raster import TOLERANCE, _check_kinds, _check_shapes, check_stroke
-from linework.marks.skeletal_marks import is_skeletal, mark_fills
+from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal, vector_pieces
 
 BLEND_CSS = {"opaque": None, "humid": "multiply", "dry": "darken"}
 _FORMATS = {}
@@ -43,10 +52,14 @@ def _hex(rgb):
 
 def _header(drawing):
     w, h = drawing.width, drawing.height
+    # pictures' tiles are <image xlink:href>, which SVG 1.1 viewers need
+    pictures = any(hasattr(shape, "triangles") for layer in drawing.layers
+                   for shape in getattr(layer, "shapes", ()))  # fmt: skip
+    xlink = 'xmlns:xlink="http://www.w3.org/1999/xlink" ' if pictures else ""
     return [
         '<?xml version="1.0" encoding="UTF-8"?>',
         '<svg xmlns="http://www.w3.org/2000/svg" '
-        'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" '
+        f'xmlns:inkscape="http://www.inkscape.org/namespaces/inkscape" {xlink}'
         f'width="{w}" height="{h}" viewBox="0 0 {w} {h}">',
         f'<rect width="{w}" height="{h}" fill="#ffffff"/>',
     ]
@@ -106,7 +119,7 @@ def _uniform(stroke):
     return np.ptp(c, axis=0).max() < 0.5 / 255 and np.ptp(a) < 0.5 / 1000
 
 
-def drawing_to_svg(drawing, centerlines=False, paper=None):
+def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.0):
     """The SVG text of a drawing.
 
     Parameters
@@ -118,6 +131,10 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
     paper : str, ndarray of shape (H, W) or None
         A paper texture (built-in name or image file, or grey levels): a last layer, tiled,
         multiplied over the drawing.
+    texture_resolution : float
+        Pixels per drawing pixel of the texture masks: 1 shows the texture as the PNG at
+        ``--scale 1`` does; more keeps its detail when zoomed in, at about the square of it in
+        file size.
 
     Returns
     -------
@@ -129,6 +146,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
         A stroke with an unknown medium or cap, or malformed arrays.
     """
     paper_layer = _paper_layer(drawing, paper) if paper is not None else []
+    _check_shapes_of(drawing)
     if centerlines:
         text = _centerline_svg(drawing)[0]
         return text.replace("</svg>\n", "\n".join(paper_layer + ["</svg>\n"]))
@@ -174,17 +192,20 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
             np.array(end_caps, object),
         )
         poly[:, 1] = h - poly[:, 1]
+    marks = _skeletal_fills(drawing)
     # The whole document is one format string, filled by one % with every coordinate: the
     # formatting then runs in C, not once per stroke. Literal text has its % doubled.
     out = [_esc(line) for line in _header(drawing)]
+    coords = []  # coordinate arrays in document order (with skeletal marks)
     kept = np.zeros(len(items), bool)
     k = 0
+    n_masks = 0
     for li, layer in enumerate(drawing.layers):
         out.append(_esc(_layer_open(li, layer)))
+        out.extend(_esc(line) for line in _shapes_svg(layer, h, li))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
-                out.extend(_esc(line) for line in _skeletal_svg(s, h, f"layer {layer.name!r}, "
-                                                                      f"stroke {si}"))
+                out.extend(_skeletal_svg(marks[li, si], s.medium, h, coords))
                 continue
             subs = []
             while k < len(items) and items[k][:2] == (li, si):
@@ -192,11 +213,18 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
                 if n >= 3:
                     subs.append((items[k], "M" + _fmt(n) + "Z"))
                     kept[k] = True
+                    if marks:  # interleaved with skeletal marks: in document order
+                        coords.append(poly[poff[k] : poff[k + 1]])
                 k += 1
             if not subs:
                 continue
             grouped = subs[0][0][2]
             blend = _blend_attr(s.medium)
+            if s.texture:  # a soft mask over the stroke (texture_masks.py)
+                defs, mask_ref = _texture_mask_svg(s, h, n_masks, texture_resolution)
+                n_masks += 1
+                out.append(_esc(defs))
+                blend = mask_ref + blend
             if not grouped:
                 (_, _, _, colour, alpha, _), _ = subs[0]
                 d = "".join(p for _, p in subs)
@@ -208,39 +236,179 @@ def drawing_to_svg(drawing, centerlines=False, paper=None):
                 opacity = f' fill-opacity="{alpha:.3f}"' if alpha < 1 else ""
                 out.append(f'<path d="{d}" fill="{colour}"{opacity}/>')
             out.append("</g>")
+        out.extend(_esc(line) for line in _labels_svg(layer, h))
         out.append("</g>")
     out.extend(_esc(line) for line in paper_layer)
     out.append("</svg>")
     template = "\n".join(out) + "\n"
-    if not kept.any():
+    if not marks:  # the plain strokes' outlines only: already in document order
+        if not kept.any():
+            return template % ()
+        return template % tuple(poly[np.repeat(kept, np.diff(poff))].reshape(-1).tolist())
+    if not coords:
         return template % ()
-    rows = np.repeat(kept, np.diff(poff))
-    return template % tuple(poly[rows].reshape(-1).tolist())
+    return template % tuple(np.concatenate(coords).reshape(-1).tolist())
 
 
-def _skeletal_svg(stroke, height, where):
-    """SVG lines of a stroke with a skeletal mark: its deformed fills, filled paths.
+def _skeletal_fills(drawing):
+    """The fills of every skeletal mark of a drawing, made together: {(layer, stroke): fills}."""
+    keys, strokes, wheres = [], [], []
+    for li, layer in enumerate(drawing.layers):
+        for si, s in enumerate(layer.strokes):
+            if is_skeletal(s):
+                keys.append((li, si))
+                strokes.append(s)
+                wheres.append(f"layer {layer.name!r}, stroke {si}")
+    if not strokes:
+        return {}
+    return dict(zip(keys, drawing_mark_fills(strokes, TOLERANCE, wheres), strict=True))
+
+
+def _skeletal_svg(fills, medium, height, coords):
+    """SVG lines (format strings) of a skeletal mark's fills; their coordinates go to
+    ``coords``, y flipped.
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
-    so that the picture's parts cover each other and the medium acts on the whole mark.
+    so that the picture's parts cover each other and the medium acts on the whole mark. A fill
+    whose colour varies along the mark is a group of pieces of one colour
+    (``skeletal_marks.vector_pieces``), carrying their common opacity.
     """
-    fills = mark_fills(stroke, TOLERANCE, where)
-    paths = []
-    for f in fills:
+
+    def path(f):
         d = []
         for poly in f.polygons:
             xy = np.asarray(poly, float).copy()
             xy[:, 1] = height - xy[:, 1]
-            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + "Z")
+            coords.append(xy)
+            d.append("M" + _fmt(len(xy)) + "Z")
+        opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
+        rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
+        return f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}'
+
+    lines = []
+    for f in fills:
+        if f.shade is None:
+            lines.append(path(f) + "/>")
+            continue
+        pieces, group_alpha = vector_pieces(f)
+        lines.append(f'<g opacity="{group_alpha:.3f}">' if group_alpha < 1 else "<g>")
+        lines.extend(path(p) + "/>" for p in pieces)
+        lines.append("</g>")
+    blend = _blend_attr(medium)
+    if len(lines) == 1:
+        return [lines[0][:-2] + f"{blend}/>"]
+    if not lines:
+        return []
+    return [f"<g{blend}>", *lines, "</g>"]
+
+
+def _fills_svg(fills, height, medium):
+    """SVG lines of filled shapes (or constant-width lines) drawn as one mark with a medium.
+
+    One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
+    so that the parts cover each other and the medium acts on the whole mark (as
+    ``raster.draw_fills``).
+
+    Parameters
+    ----------
+    fills : sequence of MarkFill or DrawingShape
+        See ``raster.draw_fills``.
+    height : float
+        The page height: y is flipped to SVG's y down.
+    medium : str
+    """
+    paths = []
+    for f in fills:
+        line = getattr(f, "line_width", 0.0) > 0
+        closed = getattr(f, "closed", None)
+        d = []
+        for i, poly in enumerate(f.polygons):
+            xy = np.asarray(poly, float).copy()
+            if not len(xy):
+                continue
+            xy[:, 1] = height - xy[:, 1]
+            shut = True if not line or closed is None else bool(closed[i])
+            d.append("M" + _fmt(len(xy)) % tuple(xy.reshape(-1).tolist()) + ("Z" if shut else ""))
+        if not d:
+            continue
+        if line:
+            opacity = f' stroke-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
+            paint = f'fill="none" stroke="{_hex(f.rgb)}" stroke-width="{f.line_width:.4g}"'
+            paths.append(f'<path d="{"".join(d)}" {paint}{opacity}')
+            continue
         opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
         rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
         paths.append(f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}')
-    blend = _blend_attr(stroke.medium)
+    blend = _blend_attr(medium)
     if len(paths) == 1:
         return [paths[0] + f"{blend}/>"]
     if not paths:
         return []
     return [f"<g{blend}>", *(p + "/>" for p in paths), "</g>"]
+
+
+def _shapes_svg(layer, height, index=0):
+    """SVG lines of a layer's shapes, each one mark with its own medium.
+
+    A :class:`~linework.marks.drawing.DrawingPicture` is a raster tile clipped by its vector
+    outline (``picture_meshes.picture_svg``), its clip path named by the layer's ``index``.
+    """
+    from linework.marks.picture_meshes import picture_svg
+
+    out = []
+    for i, shape in enumerate(getattr(layer, "shapes", ())):
+        if hasattr(shape, "triangles"):
+            out.extend(picture_svg(shape, f"picture{index + 1}-{i + 1}", height,
+                                   _blend_attr(shape.medium)))
+        else:
+            out.extend(_fills_svg([shape], height, shape.medium))
+    return out
+
+
+def _labels_svg(layer, height):
+    """SVG ``<text>`` lines of a layer's labels."""
+    from xml.sax.saxutils import escape
+
+    return [f'<text x="{t.x:.2f}" y="{height - t.y:.2f}" font-family="sans-serif" '
+            f'font-size="{t.size:.4g}" fill="{_hex(t.rgb)}">{escape(str(t.text))}</text>'
+            for t in getattr(layer, "labels", ())]  # fmt: skip
+
+
+def _check_shapes_of(drawing):
+    from linework.marks.raster import check_shape
+
+    for layer in drawing.layers:
+        for i, shape in enumerate(getattr(layer, "shapes", ())):
+            check_shape(shape, f"layer {layer.name!r}, shape {i}")
+
+
+def _texture_mask_svg(stroke, height, index, resolution):
+    """A textured stroke's ``<mask>`` (in a ``<defs>``) and the attribute that applies it.
+
+    The mask is an image, white with the texture's alpha laid along the stroke
+    (:func:`~linework.marks.texture_masks.texture_mask`), PNG in a data URI.
+
+    Returns
+    -------
+    (str, str)
+        The ``<defs>`` line (empty when the stroke covers nothing) and `` mask="url(#...)"``.
+    """
+    import base64
+
+    from linework.marks.texture_masks import encode_alpha_png, texture_mask
+
+    mask = texture_mask(stroke, height, 1.0, resolution, TOLERANCE)
+    if mask is None:
+        return "", ""
+    ident = f"texture{index + 1}"
+    data = base64.b64encode(encode_alpha_png(mask.alpha)).decode()
+    box = f'x="{mask.x:.2f}" y="{mask.y:.2f}" width="{mask.width:.2f}" height="{mask.height:.2f}"'
+    defs = (
+        f'<defs><mask id="{ident}" maskUnits="userSpaceOnUse" {box}>'
+        f'<image {box} preserveAspectRatio="none" href="data:image/png;base64,{data}"/>'
+        "</mask></defs>"
+    )
+    return defs, f' mask="url(#{ident})"'
 
 
 def _paper_layer(drawing, paper):
@@ -397,6 +565,7 @@ def _centerline_svg(drawing):
     pos_before = pos_after = np.zeros(2)
     for li, layer in enumerate(drawing.layers):
         out.append(_layer_open(li, layer))
+        out.extend(_shapes_svg(layer, h, li))  # shapes stay filled: they have no centre line
         pens = {}
         for si, s in enumerate(layer.strokes):
             check_stroke(s, f"layer {layer.name!r}, stroke {si}")
@@ -430,6 +599,7 @@ def _centerline_svg(drawing):
                     d += " l0,0"
                 out.append(f'<path d="{d}"/>')
             out.append("</g>")
+        out.extend(_labels_svg(layer, h))
         out.append("</g>")
     out.append("</svg>")
     return "\n".join(out) + "\n", (before, after)

@@ -23,14 +23,15 @@ from dataclasses import dataclass, field
 from pathlib import Path as FsPath
 
 from linework.errors import DocumentError
-from linework.skeletal.context import DrawingContext, _hex, page_bytes
+from linework.skeletal.context import DrawingContext, _hex, page_drawing
 from linework.skeletal.definition import FORMAT, StrokeDefinition
 from linework.skeletal.path import _path_from_segments, _svg_segments
 
 TOP_KEYS = {"width", "height", "background", "definitions", "strokes"}
 STROKE_KEYS = {"definition", "path", "width", "shear", "twist", "color", "fill", "fill_rule",
                "joint", "miter_limit", "reverse"}
-DEFINITION_KEYS = {"format", "version", "name", "length", "thickness", "items"}
+DEFINITION_KEYS = {"format", "version", "name", "length", "thickness", "items", "substrokes",
+                   "mode", "anchoring", "recursion"}
 
 
 @dataclass
@@ -41,7 +42,7 @@ class StrokeApplication:
     path: list  # of linework.skeletal.Path, one per sub-path
     width: object = None
     shear: object = 0.0
-    twist: float = 0.0
+    twist: object = 0.0  # degrees, or [[u, degrees], ...]
     color: tuple | None = None
     fill: bool = False
     fill_rule: str = "nonzero"
@@ -121,6 +122,7 @@ def document_from_dict(data, label="<document>", folder="."):
         raise DocumentError(f"{label}: 'definitions' must be an object of name: definition")
     definitions = {str(name): _definition(entry, label, f"definitions.{name}", FsPath(folder))
                    for name, entry in defs.items()}
+    _check_references(definitions, label)
     strokes = data["strokes"]
     if not isinstance(strokes, list):
         raise DocumentError(f"{label}: 'strokes' must be a list")
@@ -217,11 +219,62 @@ def _definition(entry, label, where, folder):
             raise _within(label, where, exc) from None
     _unknown(entry, DEFINITION_KEYS, label, where)
     try:
-        return StrokeDefinition.from_json({"format": FORMAT, **entry})
+        # an inline definition is called by its key unless it names itself; an image stored
+        # by reference is named relative to the document
+        return StrokeDefinition.from_json(
+            {"format": FORMAT, "name": where.split(".", 1)[1], **entry}, folder
+        )
     except DocumentError as exc:
         raise _within(label, where, exc) from None
     except (TypeError, ValueError, AttributeError) as exc:  # a wrongly typed field inside
         raise DocumentError(f"{label}: {where}: not a valid definition ({exc})") from None
+
+
+def _check_references(definitions, label):
+    """Every sub-stroke (and terminal) names a definition the document holds or the built-in
+    library has, and no definitions apply each other in a loop (recursion applies 'self')."""
+    from linework.skeletal.compose import resolve_name
+    from linework.skeletal.substroke import SELF
+
+    def refs(defn):
+        out = [(f"substrokes[{j}].definition", s.definition)
+               for j, s in enumerate(defn.substrokes) if s.definition != SELF]
+        term = defn.recursion.terminal if defn.recursion is not None else None
+        if isinstance(term, str):
+            out.append(("recursion.terminal", term))
+        return out
+
+    for name, defn in definitions.items():
+        for key, ref in refs(defn):
+            if ref in definitions:
+                continue
+            try:
+                resolve_name(ref, None, "")
+            except DocumentError:
+                held = ", ".join(sorted(definitions)) or "none"
+                raise DocumentError(f"{label}: definitions.{name}.{key}: the document holds "
+                                    f"no definition {ref!r} (it holds {held}) and none is "
+                                    "built in") from None
+    # a loop through names: depth-first, colouring the names on the current walk
+    state = {}
+
+    def visit(name, trail):
+        state[name] = 1
+        for _key, ref in refs(definitions[name]):
+            if ref not in definitions:
+                continue
+            if state.get(ref) == 1:
+                chain = " -> ".join([*trail, ref])
+                raise DocumentError(f"{label}: definitions.{ref}: definitions apply "
+                                    f"each other in a loop ({chain}); a recursive stroke "
+                                    "applies 'self'")
+            if ref not in state:
+                visit(ref, [*trail, ref])
+        state[name] = 2
+
+    for name in definitions:
+        if name not in state:
+            visit(name, [name])
 
 
 def _stroke(s, label, where, definitions):
@@ -250,7 +303,7 @@ def _stroke(s, label, where, definitions):
     if s.get("width") is not None:
         app.width = _knots(s["width"], label, f"{where}.width", _positive)
     app.shear = _knots(s.get("shear", 0.0), label, f"{where}.shear", _angle)
-    app.twist = _number(s.get("twist", 0.0), label, f"{where}.twist")
+    app.twist = _knots(s.get("twist", 0.0), label, f"{where}.twist", _number)
     if s.get("color") is not None:
         _color_hex(s["color"], label, f"{where}.color")  # checks it
         app.color = tuple(float(c) for c in s["color"])
@@ -331,13 +384,23 @@ def _draw(ctx, app):
     ctx.grestore()
 
 
-def render_document(doc, filename, scale=1.0, tolerance=0.1):
-    """The text (SVG) or bytes (PNG, PDF) of a document, in ``filename``'s format."""
+def document_drawing(doc, tolerance=0.1):
+    """The :class:`~linework.marks.drawing.Drawing` of a document: its background, then its
+    page of filled shapes in one layer ``"strokes"`` (see
+    :func:`~linework.skeletal.context.page_drawing`)."""
     shapes = document_shapes(doc, tolerance)
-    return page_bytes(shapes, filename, doc.width, doc.height, scale, doc.background)
+    return page_drawing(shapes, doc.width, doc.height, doc.background, layer="strokes")
 
 
-def render_document_file(source, output, scale=1.0):
+def render_document(doc, filename, scale=1.0, tolerance=0.1, paper=None, centerlines=False):
+    """The text (SVG, JSON) or bytes (PNG, PDF) of a document in ``filename``'s format, through
+    its Drawing and the marks back ends (``linework.marks.files.drawing_bytes``)."""
+    from linework.marks.files import drawing_bytes
+
+    return drawing_bytes(document_drawing(doc, tolerance), filename, scale, paper, centerlines)
+
+
+def render_document_file(source, output, scale=1.0, paper=None, centerlines=False):
     """Load ``source``, render it and write ``output`` whole (the CLI's document path).
 
     Returns
@@ -348,9 +411,11 @@ def render_document_file(source, output, scale=1.0):
     from linework.atomic import write_atomic
 
     doc = load_document(source)
-    write_atomic(output, render_document(doc, output, scale))
+    write_atomic(output, render_document(doc, output, scale, paper=paper,
+                                         centerlines=centerlines))  # fmt: skip
     return f"wrote {output} ({len(doc.strokes)} strokes, {len(doc.definitions)} definitions)"
 
 
-__all__ = ["SkeletalDocument", "StrokeApplication", "document_from_dict", "document_shapes",
-           "is_document", "load_document", "render_document", "render_document_file"]
+__all__ = ["SkeletalDocument", "StrokeApplication", "document_drawing", "document_from_dict",
+           "document_shapes", "is_document", "load_document", "render_document",
+           "render_document_file"]

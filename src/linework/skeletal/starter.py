@@ -7,8 +7,8 @@ does. Pictures meant to be read upright (the fish, the head) put their top on th
 in a document's y-down coordinates that side is visually above a path drawn left to right.
 
 ``starter_definition(name)`` builds a fresh :class:`StrokeDefinition`; ``STARTER_NAMES`` lists
-the names. The head is a plain picture for now (its eyes stretch with the flesh): second-order
-anchoring (Fig 7) is a later increment. The plant records, in ``meta["branches"]``, where
+the names. The head turns with second-order anchoring (Fig 7) instead of stretching. The plant
+records, in ``meta["branches"]``, where
 copies of itself would grow, for the recursive strokes of a later increment.
 """
 
@@ -17,7 +17,9 @@ from __future__ import annotations
 import numpy as np
 
 from linework.errors import DocumentError
+from linework.skeletal.anchoring import Anchoring, AnchorPart, Instance, SubStrokeShape
 from linework.skeletal.definition import PictureItem, StrokeDefinition, _subpaths_from_d
+from linework.skeletal.substroke import SELF, Recursion, SubStroke
 
 _N = 48  # outline samples along a profile: smooth at tolerance 0.1 on strokes a few 100 px long
 
@@ -63,6 +65,7 @@ def _lens_d(p0, p1, half_width, n=16):
 
 
 def _item(d, fill, rule="nonzero", opacity=1.0):
+    # (opacity < 1: a tint over what lies below)
     return PictureItem(_subpaths_from_d(d), fill=fill, fill_rule=rule, opacity=opacity)
 
 
@@ -238,24 +241,62 @@ def _leaf():
     return StrokeDefinition(items, L, T, name="leaf")
 
 
-def _head():
-    # a pseudo-3D head turned towards the stroke's direction (+x): the features sit off
-    # centre, the far cheek is shaded. Top of the head is −y. (Its eyes stretch with the
-    # flesh for now; second-order anchoring, Fig 7, will keep them round.)
-    L, T = 60.0, 60.0
-    cx, cy = 30.0, 0.0
-    items = [
-        _item(_ellipse_d(cx, cy, 26, 28), "#f1c9a5"),
-        _item(_lens_d((10, 6), (30, 27.5), 5.0, n=20), "#d9a27c"),  # shaded far cheek
-        # hair: a cap over the top (−y), its lower edge a shallow curve
-        _item("M4.5,-6 C6,-24 18,-29.5 30,-29.5 C44,-29.5 55,-22 55.5,-8 "
-              "C48,-16 36,-19 24,-18 C14,-17 8,-12 4.5,-6 Z", "#4a2e1a"),
-        _item(_ellipse_d(30, -2, 3.6, 2.6) + " " + _ellipse_d(45, -2, 3.2, 2.6), "#ffffff"),
-        _item(_ellipse_d(31.4, -2, 1.5) + " " + _ellipse_d(46.2, -2, 1.4), "#1a1a1a"),
-        _item("M40,2 L47,11 L40,12 Z", "#c98c66"),  # nose, pointing the way it looks
-        _item("M31,17 C35,20.5 40,20.5 44,17.5 C40,19 35,19 31,17 Z", "#a0463c"),  # mouth
+def _head_picture(box, yaw, rx):
+    """The head's items in a box ``box`` long, turned by ``yaw`` radians towards +x.
+
+    A feature at longitude φ on the head (0: the nose) sits at ``cx + rx sin(φ + yaw)`` and is
+    foreshortened by ``cos(φ + yaw)``: the pseudo-3D model behind the three instances.
+    """
+    cx, ry = box / 2, 28.0
+    s = min(np.sin(yaw) / np.sin(0.35), 1.5)  # how far the nose points the way it looks
+    eyes, pupils = [], []
+    for phi in (-0.35, 0.35):
+        a = phi + yaw
+        xe = cx + 0.9 * rx * np.sin(a)
+        re = 3.6 * max(np.cos(a), 0.05) ** 0.7
+        eyes.append(_ellipse_d(xe, -2, re, 2.6))
+        pupils.append(_ellipse_d(xe + 1.2 * s * re / 3.6, -2, 1.5 * (re / 3.6) ** 0.5))
+    xb = cx + 1.05 * rx * np.sin(yaw)
+    nose = _poly_d([(xb, 2), (xb + 7 * s + 2.5 * (1 - s), 11), (xb - 2.5 * (1 - s), 12)])
+    w = 13.0 * np.cos(yaw) ** 0.3
+    xm = cx + 0.85 * rx * np.sin(yaw) - w / 2
+
+    def hx(x):  # the hair cap, drawn for cx = 30 and rx = 26, follows the outline
+        return _num(cx + (x - 30.0) * rx / 26.0)
+
+    hair = (f"M{hx(4.5)},-6 C{hx(6)},-24 {hx(18)},-29.5 {hx(30)},-29.5 C{hx(44)},-29.5 "
+            f"{hx(55)},-22 {hx(55.5)},-8 C{hx(48)},-16 {hx(36)},-19 {hx(24)},-18 "
+            f"C{hx(14)},-17 {hx(8)},-12 {hx(4.5)},-6 Z")
+    mouth = (f"M{_num(xm)},17 C{_num(xm + 4 * w / 13)},20.5 {_num(xm + 9 * w / 13)},20.5 "
+             f"{_num(xm + w)},17.5 C{_num(xm + 9 * w / 13)},19 {_num(xm + 4 * w / 13)},19 "
+             f"{_num(xm)},17 Z")
+    shade = 0.05 + 4.95 * min(yaw / 0.35, 1.6)  # the far cheek's shading grows with the turn
+    return [
+        _item(_ellipse_d(cx, 0, rx, ry), "#f1c9a5"),
+        _item(_lens_d((cx - 0.77 * rx, 6), (cx, 27.5), shade, n=20), "#d9a27c"),
+        _item(hair, "#4a2e1a"),
+        _item(" ".join(eyes), "#ffffff"),
+        _item(" ".join(pupils), "#1a1a1a"),
+        _item(nose, "#c98c66"),
+        _item(mouth, "#a0463c"),
     ]
-    return StrokeDefinition(items, L, T, name="head")
+
+
+# the head's instances: (aspect factor, yaw, outline half-length): frontal when short, nearly
+# in profile when long (a head is deeper than it is wide)
+HEAD_VIEWS = ((1.0, 0.35, 26.0), (0.8, 0.0, 22.0), (1.3, 0.8, 35.0))
+
+
+def _head():
+    # a pseudo-3D head (Fig 7), top of the head −y: seen in three-quarter view at its
+    # reference aspect; second-order anchoring from a frontal instance (aspect 0.8) and a
+    # near-profile one (1.3) turns it as the stroke gets longer instead of stretching it
+    L, T = 60.0, 60.0
+    (_, yaw, rx), *others = HEAD_VIEWS
+    items = _head_picture(L, yaw, rx)
+    instances = [Instance(r, [it.subpaths for it in _head_picture(r * L, y, x)])
+                 for r, y, x in others]
+    return StrokeDefinition(items, L, T, name="head", anchoring=Anchoring([], instances))
 
 
 def _plant():
@@ -280,6 +321,141 @@ def _plant():
     d = StrokeDefinition(items, L, T, name="plant")
     d.meta["branches"] = branches
     return d
+
+
+def _sierpinski():
+    # Fig 10a: a pure recursive stroke, three half-size copies of itself, a triangle at the
+    # last level. The box is an equilateral triangle's: L = 100, T = 50√3; its base on +y
+    L = 100.0
+    T = 50.0 * float(np.sqrt(3.0))
+    h = T / 4
+    # full precision (repr), so that the levels are exact
+    tri = f"M0,{T / 2!r} L{L!r},{T / 2!r} L{L / 2!r},{-T / 2!r} Z"
+    triangle = StrokeDefinition([_item(tri, "#1b4f72")], L, T, name="sierpinski_triangle")
+    subs = [SubStroke.from_d(SELF, f"M0,{h!r} L50,{h!r}", T / 2),
+            SubStroke.from_d(SELF, f"M50,{h!r} L100,{h!r}", T / 2),
+            SubStroke.from_d(SELF, f"M25,{-h!r} L75,{-h!r}", T / 2)]
+    return StrokeDefinition([], L, T, name="sierpinski", substrokes=subs,
+                            recursion=Recursion(max_depth=5, min_size=1.0, terminal=triangle))
+
+
+def _flower():
+    # a stalk and a bloom wider than the band; the bloom is anchored (zeroth order, to the
+    # backbone's end) to keep its aspect ratio: it stays round at the tip of a stalk of any
+    # length
+    L, T = 60.0, 30.0
+    stalk = _poly_d([(0, -1.2), (36, -0.9), (36, 0.9), (0, 1.2)])
+    petals = " ".join(_ellipse_d(44 + 8 * np.cos(a), 8 * np.sin(a), 7.5)
+                      for a in np.linspace(0, 2 * np.pi, 5, endpoint=False) + 0.3)
+    items = [_item(stalk, "#2f6b2b"),
+             PictureItem(_subpaths_from_d(petals), fill="#d9487a", id="bloom"),
+             PictureItem(_subpaths_from_d(_ellipse_d(44, 0, 5)), fill="#f4d03f", id="bloom")]
+    return StrokeDefinition(items, L, T, name="flower",
+                            anchoring=Anchoring([AnchorPart((L, 0.0), items=("bloom",))]))
+
+
+def _flowering_plant():
+    # Fig 10b: a stem and a leaf (two polygons) and two copies of itself, the stem going on
+    # (mirrored, so that branches and leaves alternate sides) and a side branch; five levels
+    # deep, a flower at the last
+    L, T = 100.0, 50.0
+    stem = _poly_d([(0, -2.4), (42, -1.7), (42, 1.7), (0, 2.4)])
+    leaf = _lens_d((14, 0), (32, 14), 4.0, n=18)
+    a = np.radians(48)
+    tip = (28 + 52 * float(np.cos(a)), -52 * float(np.sin(a)))
+    subs = [SubStroke.from_d(SELF, "M40,0 C60,0 80,-1 100,3", 30.0, mirror=True),
+            SubStroke.from_d(SELF, f"M28,0 L{tip[0]!r},{tip[1]!r}", 26.0)]
+    return StrokeDefinition([_item(stem, "#2f6b2b"), _item(leaf, "#4f9c3f")], L, T,
+                            name="flowering_plant", substrokes=subs,
+                            recursion=Recursion(max_depth=5, min_size=1.0, terminal="flower"))
+
+
+def _eye_picture(box, opening):
+    """An eye 16 long centred in a box ``box`` long; ``opening`` is the lids' half gap."""
+    cx = box / 2
+    lid = _lens_d((cx - 8.6, 0), (cx + 8.6, 0), opening + 0.7, n=24)
+    white = _lens_d((cx - 8, 0), (cx + 8, 0), opening, n=24)
+    iris = _ellipse_d(cx, 0, 3.0, min(3.0, 0.95 * opening))
+    pupil = _ellipse_d(cx, 0, 1.4, min(1.4, 0.5 * opening))
+    return [_item(lid, "#3b2a20"), _item(white, "#ffffff"), _item(iris, "#3f7fbf"),
+            _item(pupil, "#111111")]
+
+
+# the eye's instances: (aspect factor, half gap between the lids); closed from 1.7 on
+EYE_VIEWS = ((1.0, 4.2), (1.35, 2.0), (1.7, 0.15), (2.2, 0.15))
+
+
+def _eye():
+    # Fig 16's eye: open at its reference aspect, closing as its stroke gets longer (its
+    # width fixed): piecewise (Catmull-Rom) anchoring from three instances. The eye keeps its
+    # length and stays centred; only the lids move
+    L, T = 20.0, 10.0
+    (_, opening), *others = EYE_VIEWS
+    instances = [Instance(r, [it.subpaths for it in _eye_picture(r * L, o)])
+                 for r, o in others]
+    return StrokeDefinition(_eye_picture(L, opening), L, T, name="eye",
+                            anchoring=Anchoring([], instances, "catmull_rom"))
+
+
+def _cubeface(right_eye=32.0):
+    """Fig 16's face; ``right_eye`` is the right eye's path length, the blink control
+    (32 open, 44 half closed, 54.4 closed: aspect 1, 1.35, 1.7 at the eyes' width 16)."""
+    # two eyes that are anchored sub-strokes 'eye' (their aspect, and so their blink, does
+    # not change as the face is foreshortened) and a mouth foreshortened with the face
+    L, T = 100.0, 100.0
+    mouth = "M28,24 C40,38 60,38 72,24 C60,32 40,32 28,24 Z"
+    cheeks = _ellipse_d(20, 10, 7, 5) + " " + _ellipse_d(80, 10, 7, 5)
+    half = right_eye / 2
+    subs = [SubStroke.from_d("eye", "M14,-18 L46,-18", 16.0, id="left_eye"),
+            SubStroke.from_d("eye", f"M{70 - half!r},-18 L{70 + half!r},-18", 16.0,
+                             id="right_eye")]
+    parts = [AnchorPart((30.0, -18.0), substrokes=("left_eye",)),
+             AnchorPart((70.0, -18.0), substrokes=("right_eye",))]
+    # a plate the colour of the cube's front face, so that the face is a tile on its own
+    plate = ("M6,-50 L94,-50 C97.3,-50 100,-47.3 100,-44 L100,44 C100,47.3 97.3,50 94,50 "
+             "L6,50 C2.7,50 0,47.3 0,44 L0,-44 C0,-47.3 2.7,-50 6,-50 Z")
+    return StrokeDefinition([_item(plate, "#e8b86d"), _item(cheeks, "#e59a7a", opacity=0.6),
+                             _item(mouth, "#8c2f2a")],
+                            L, T, name="cubeface", substrokes=subs,
+                            anchoring=Anchoring(parts))
+
+
+def _cube_picture(box, front):
+    """The cube's faces and its face sub-stroke in a box ``box`` long, the front face
+    ``front`` wide: as the box gets longer the cube turns its side towards us."""
+    top, bottom, rise = -28.0, 50.0, 22.0
+    side = box - front
+    a, b = (0.0, top), (front, top)
+    c, d = (box, top - rise), (side, top - rise)
+    items = [
+        _item(_poly_d([a, b, c, d]), "#f4e3b5"),
+        _item(_poly_d([a, b, (front, bottom), (0, bottom)]), "#e8b86d"),
+        _item(_poly_d([b, c, (box, bottom - rise), (front, bottom)]), "#b7863f"),
+    ]
+    mid = 0.5 * (top + bottom)
+    face = SubStroke.from_d("cubeface", f"M2,{mid!r} L{front - 2!r},{mid!r}",
+                            bottom - top - 4, id="face")
+    return items, [face]
+
+
+# the cube's instances: (aspect factor, front face width)
+CUBE_VIEWS = ((1.0, 78.0), (1.5, 66.0), (2.0, 50.0))
+
+
+def _cube():
+    # Fig 16: a pseudo-3D cube, second-order anchored from instances at aspect 1, 1.5 and 2
+    # (it turns as its stroke gets longer), whose face is the sub-stroke 'cubeface'
+    L, T = 100.0, 100.0
+    (_, front), *others = CUBE_VIEWS
+    items, subs = _cube_picture(L, front)
+    instances = []
+    for r, f in others:
+        it, sb = _cube_picture(r * L, f)
+        instances.append(Instance(r, [i.subpaths for i in it],
+                                  [SubStrokeShape(s.ctrl, s.is_line, s.closed, s.width,
+                                                  s.shear) for s in sb]))
+    return StrokeDefinition(items, L, T, name="cube", substrokes=subs,
+                            anchoring=Anchoring([], instances))
 
 
 def _ribbon():
@@ -310,6 +486,12 @@ _BUILDERS = {
     "head": _head,
     "plant": _plant,
     "ribbon": _ribbon,
+    "sierpinski": _sierpinski,
+    "flower": _flower,
+    "flowering_plant": _flowering_plant,
+    "eye": _eye,
+    "cubeface": _cubeface,
+    "cube": _cube,
 }
 
 STARTER_NAMES = tuple(_BUILDERS)

@@ -6,6 +6,7 @@ on the context of the style module that runs (see :mod:`linework.style.context`)
 
 from __future__ import annotations
 
+import bisect
 import functools
 
 import numpy as np
@@ -194,7 +195,6 @@ def sequential_split(*args):
     where ``starting_pred`` holds and ends it where ``stopping_pred`` holds, both traversed in
     parallel so pieces may overlap.
     """
-    from linework.style.iterators import Interface0DIterator
 
     ctx = current_context()
     preds = [a for a in args if not isinstance(a, (int, float))]
@@ -209,22 +209,53 @@ def sequential_split(*args):
                 out.append(ch)
                 continue
 
-            def holds(pred, k, seq=seq):
-                return _call_predicate(pred, Interface0DIterator(seq, position=k))
-
             if len(preds) == 1:
-                cut = [0] + [k for k in range(1, n - 1) if holds(preds[0], k)] + [n - 1]
+                inner = _points_where(preds[0], seq, 1, n - 1)
+                cut = [0] + inner + [n - 1]
                 for lo, hi in zip(cut[:-1], cut[1:], strict=True):
                     out.append(_sub_chain(ch, seq, lo, hi))
             else:
                 start_pred, stop_pred = preds
                 # as Blender documents it: the chain's first point always starts a piece
-                starts = [0] + [k for k in range(1, n - 1) if holds(start_pred, k)]
-                for s in starts:
-                    e = next((k for k in range(s + 1, n) if holds(stop_pred, k)), n - 1)
+                starts = [0] + _points_where(start_pred, seq, 1, n - 1)
+                if hasattr(stop_pred, "_holds"):
+                    stops = _points_where(stop_pred, seq, 1, n)
+                    after = [bisect.bisect_right(stops, s) for s in starts]
+                    ends = [stops[j] if j < len(stops) else n - 1 for j in after]
+                else:  # asked point by point from each start, as Freestyle does
+                    ends = [_first_stop(stop_pred, seq, s) for s in starts]
+                for s, e in zip(starts, ends, strict=True):
                     out.append(_sub_chain(ch, seq, s, e))
         ctx.active = out
         ctx.chains = out
+
+
+def _first_stop(pred, seq, start):
+    """The first point after ``start`` where ``pred`` holds, else the last point."""
+    from linework.style.iterators import Interface0DIterator
+
+    for k in range(start + 1, len(seq)):
+        if _call_predicate(pred, Interface0DIterator(seq, position=k)):
+            return k
+    return len(seq) - 1
+
+
+def _points_where(pred, seq, lo, hi):
+    """The points ``lo <= k < hi`` of ``seq`` where the 0D predicate holds, in order.
+
+    Built-in predicates with an array form (``_holds``) answer for all points at once.
+    """
+    from linework.freestyle.functions import _Geom
+    from linework.style.iterators import Interface0DIterator
+
+    if hi <= lo:
+        return []
+    holds = getattr(pred, "_holds", None)
+    if holds is not None:
+        k = np.arange(lo, hi, dtype=np.int64)
+        return k[np.asarray(holds(_Geom(seq), k), bool)].tolist()
+    return [k for k in range(lo, hi)
+            if _call_predicate(pred, Interface0DIterator(seq, position=k))]  # fmt: skip
 
 
 def _active_chains(ctx):
@@ -248,8 +279,6 @@ def recursive_split(func, *args):
     ``pred_1d`` holds for it; the split point is an interior point where ``func`` is minimal
     (and, with ``pred_0d``, where ``pred_0d`` holds).
     """
-    from linework.style.iterators import Interface0DIterator
-
     ctx = current_context()
     numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
     preds = [a for a in args if not isinstance(a, (int, float))]
@@ -265,14 +294,7 @@ def recursive_split(func, *args):
                 return
             seq = _points_of(ch, sampling)
             n = len(seq)
-            best, best_k = None, None
-            for k in range(1, n - 1):
-                it = Interface0DIterator(seq, position=k)
-                if pred0 is not None and not _call_predicate(pred0, it):
-                    continue
-                value = float(func(Interface0DIterator(seq, position=k)))
-                if best is None or value < best:
-                    best, best_k = value, k
+            best_k = _arg_min_inside(func, pred0, seq)
             if best_k is None:
                 out.append(ch)
                 return
@@ -285,19 +307,66 @@ def recursive_split(func, *args):
         ctx.chains = out
 
 
+def _arg_min_inside(func, pred0, seq):
+    """The interior point of ``seq`` where ``func`` is smallest (the first of equals), among
+    those where ``pred0`` holds (all when None); None when there is none.
+
+    Built-in functions and predicates are evaluated over all points at once.
+    """
+    from linework.freestyle.functions import _Geom, _is_vectorised
+    from linework.style.iterators import Interface0DIterator
+
+    k = np.arange(1, len(seq) - 1, dtype=np.int64)
+    if len(k) == 0:
+        return None
+    holds = getattr(pred0, "_holds", None)
+    if _is_vectorised(func) and (pred0 is None or holds is not None):
+        g = _Geom(seq)
+        keep = np.ones(len(k), bool) if pred0 is None else np.asarray(holds(g, k), bool)
+        if not keep.any():
+            return None
+        values = np.asarray(func._values(g, k[keep]), float)
+        return int(k[keep][np.argmin(values)])
+    best, best_k = None, None
+    for point in k.tolist():
+        at = Interface0DIterator(seq, position=point)
+        if pred0 is not None and not _call_predicate(pred0, at):
+            continue
+        value = float(func(Interface0DIterator(seq, position=point)))
+        if best is None or value < best:
+            best, best_k = value, point
+    return best_k
+
+
+def _sorts_by_value(pred):
+    """Whether ``pred`` is a built-in "greater value first" predicate left as it is."""
+    from linework.freestyle.predicates import _GreaterValueBP1D
+
+    return (isinstance(pred, _GreaterValueBP1D)
+            and type(pred).__call__ is _GreaterValueBP1D.__call__)
+
+
 def sort(pred):
     """Sort the active set with a binary 1D predicate (``pred(a, b)``: a comes first)."""
     ctx = current_context()
     with ctx.running(f"Operators.sort({_name(pred)})"):
 
-        def cmp(a, b):
-            if _call_predicate(pred, a, b):
-                return -1
-            if _call_predicate(pred, b, a):
-                return 1
-            return 0
+        if _sorts_by_value(pred):
+            # one value per element instead of two predicate calls per comparison; a stable
+            # descending sort orders ties as the comparison sort below does
+            values = [pred._value(x) for x in ctx.active]
+            order = sorted(range(len(values)), key=values.__getitem__, reverse=True)
+            ctx.active = [ctx.active[k] for k in order]
+        else:
 
-        ctx.active = sorted(ctx.active, key=functools.cmp_to_key(cmp))
+            def cmp(a, b):
+                if _call_predicate(pred, a, b):
+                    return -1
+                if _call_predicate(pred, b, a):
+                    return 1
+                return 0
+
+            ctx.active = sorted(ctx.active, key=functools.cmp_to_key(cmp))
         if ctx.active_kind == "chains":
             ctx.chains = list(ctx.active)
 

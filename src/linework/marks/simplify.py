@@ -1,0 +1,324 @@
+"""Simplifying the backbones of skeletal marks, many at once, within a tolerance.
+
+Douglas–Peucker, one level of the recursion at a time for all polylines together: every
+interval of kept vertices whose chord is too far from a vertex between them is split at the
+farthest one.
+
+"Too far" is measured on what the skeletal map does with the backbone, not on the backbone
+alone. A dropped vertex ``k`` (arc length ``s_k`` along its polyline, unit normal ``N_k``, the
+mean of its segments', and the mark's reach ``r_k`` across) stands for three points: the
+backbone point ``P_k`` and the two rib tips ``P_k ± r_k N_k``. On the chord from ``a`` to
+``b`` the map puts them at the same arc-length fraction ``σ = (s_k - s_a) / (s_b - s_a)``:
+``C = a + σ (b - a)`` and ``C ± r(σ) R(σ)``, with the reach interpolated linearly and the rib
+``R`` the blend ``(1 - σ) N_a + σ N_b`` scaled to a unit normal component, as the map tilts its
+ribs between the joints (at a free end, the chord's own normal). The error is the largest of
+the three distances. So a wide mark keeps more vertices than a thin one on the same curve:
+along a bend, its tips would otherwise slide along the stroke. At a free end the map's rib is
+the end chord's normal: the vertex next to the end stays where that would move the end's
+tips by more than ``eps``. The vertices around segments that the map compresses (a turn
+tight for the mark's reach) are all kept: the compression spreads into the neighbouring
+pieces over their whole length (:func:`compressed`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+MAX_LEVELS = 200  # a spiral splits one vertex per level; beyond this, keep what is left
+BLOCK = 8  # every BLOCK-th vertex is kept: the recursion then goes a few levels deep only
+
+
+def vertex_normals(points, offsets, closed):
+    """Unit left normals at the vertices: the mean of the adjacent segments' normals.
+
+    Parameters
+    ----------
+    points : ndarray of shape (V, 2)
+    offsets : ndarray of shape (P + 1,), int
+    closed : ndarray of shape (P,), bool
+        A closed polyline repeats its first point last; its seam takes both segments.
+
+    Returns
+    -------
+    ndarray of shape (V, 2)
+    """
+    points = np.asarray(points, float)
+    offsets = np.asarray(offsets, np.int64)
+    first, last = offsets[:-1], offsets[1:] - 1
+    d = np.zeros_like(points)
+    d[:-1] = np.diff(points, axis=0)  # the segment leaving each vertex
+    ln = np.hypot(d[:, 0], d[:, 1])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        n_out = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None],
+                         0.0)  # fmt: skip
+    n_out[last[last >= first]] = 0.0  # nothing leaves a polyline's last vertex
+    n_in = np.zeros_like(n_out)
+    n_in[1:] = n_out[:-1]
+    n_in[first[last >= first]] = 0.0
+    loop = np.asarray(closed, bool) & (last > first)
+    # a loop's seam: its last segment comes in, its first goes out
+    n_in[first[loop]] = n_out[last[loop] - 1]
+    n_out[last[loop]] = n_out[first[loop]]
+    mean = n_in + n_out
+    norm = np.hypot(mean[:, 0], mean[:, 1])
+    # a U-turn has no mean: the incoming segment's normal
+    fallback = np.where(np.hypot(n_in[:, 0], n_in[:, 1])[:, None] > 0, n_in, n_out)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(norm[:, None] > 1e-9, mean / norm[:, None], fallback)
+
+
+def _dp(points, reach, offsets, eps, closed):
+    """Douglas–Peucker on the map's points (see :func:`simplify`).
+
+    Parameters
+    ----------
+    points : ndarray of shape (V, 2)
+        The polylines one after the other.
+    reach : ndarray of shape (V,)
+        How far the mark reaches across at each vertex (0: the backbone alone).
+    offsets : ndarray of shape (P + 1,), int
+        Polyline ``k`` is ``points[offsets[k]:offsets[k + 1]]``.
+    eps : float
+        Largest error of a dropped vertex's points.
+    closed : ndarray of shape (P,), bool, optional
+        Closed polylines (first point repeated last).
+
+    Returns
+    -------
+    ndarray of shape (V,), bool
+        The first and last vertex of every polyline are kept.
+    """
+    normal = vertex_normals(points, offsets, closed)
+    own = reach[:, None] * normal
+    s = np.zeros(len(points))
+    if len(points) > 1:
+        s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
+    keep = np.zeros(len(points), bool)
+    if len(points) == 0:
+        return keep
+    nonempty = offsets[1:] > offsets[:-1]
+    starts, ends = offsets[:-1][nonempty], offsets[1:][nonempty] - 1
+    keep[starts] = True
+    keep[ends] = True
+    # start from blocks of BLOCK vertices (a few more vertices kept on long straight runs)
+    size = ends - starts
+    nblk = np.maximum(1, -(-size // BLOCK))
+    blk = np.repeat(np.arange(len(starts)), nblk)
+    step = np.arange(len(blk)) - np.repeat(np.cumsum(nblk) - nblk, nblk)
+    cut = starts[blk] + step * BLOCK
+    keep[cut] = True
+    free_start = np.zeros(len(points), bool)
+    free_end = np.zeros(len(points), bool)
+    free_start[starts[~closed[nonempty]]] = True
+    free_end[ends[~closed[nonempty]]] = True
+    starts, ends = cut, np.r_[cut[1:], 0]
+    last_blk = np.r_[blk[1:] != blk[:-1], True]
+    ends[last_blk] = offsets[1:][nonempty] - 1
+    for _level in range(MAX_LEVELS):
+        cnt = ends - starts - 1
+        live = cnt > 0
+        starts, ends, cnt = starts[live], ends[live], cnt[live]
+        if len(starts) == 0:
+            return keep
+        first = np.cumsum(cnt) - cnt
+        iv = np.repeat(np.arange(len(starts)), cnt)
+        idx = starts[iv] + 1 + np.arange(len(iv)) - first[iv]
+        # per interval: its chord, its normal and its end ribs (a free end's is the chord's)
+        a = points[starts]
+        d = points[ends] - a
+        ln = np.hypot(d[:, 0], d[:, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            nc = np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None]
+        nc = np.where(ln[:, None] > 0, nc, normal[starts])
+        na = np.where(free_start[starts][:, None], nc, normal[starts])
+        dn = np.where(free_end[ends][:, None], nc, normal[ends]) - na
+        s0 = s[starts]
+        span = s[ends] - s0
+        inv = np.divide(1.0, span, out=np.zeros_like(span), where=span > 0)
+        r0 = reach[starts]
+        dr = reach[ends] - r0
+        # per dropped vertex: where the map puts its three points, against where they are
+        sig = (s[idx] - s0[iv]) * inv[iv]
+        rib = na[iv] + sig[:, None] * dn[iv]
+        ncv = nc[iv]
+        comp = rib[:, 0] * ncv[:, 0] + rib[:, 1] * ncv[:, 1]
+        scale = (r0[iv] + sig * dr[iv]) / np.where(np.abs(comp) > 1e-9, comp, 1.0)
+        e0 = a[iv] + sig[:, None] * d[iv] - points[idx]  # the backbone point
+        e1 = scale[:, None] * rib - own[idx]  # the tips, from there: c ± e1 - (p ± own)
+        # the worse tip: |e0 ± e1|^2 = |e0|^2 + |e1|^2 ± 2 e0.e1
+        err = np.sqrt(np.einsum("ij,ij->i", e0, e0) + np.einsum("ij,ij->i", e1, e1)
+                      + 2.0 * np.abs(np.einsum("ij,ij->i", e0, e1)))  # fmt: skip
+        worst = np.maximum.reduceat(err, first)
+        # at a free end the map's end rib is the chord's normal: its tip must stay near the
+        # end vertex's own (else keep the vertex next to the end, making the chord its own)
+        head = free_start[starts] & (r0 * np.hypot(*(nc - normal[starts]).T) > eps)
+        tail = free_end[ends] & (reach[ends] * np.hypot(*(nc - normal[ends]).T) > eps)
+        split = (worst > eps) | head | tail
+        if not split.any():
+            return keep
+        # the farthest vertex of each interval (the first one at its maximum), or the one
+        # next to a free end whose rib is off
+        at_max = np.flatnonzero(err == worst[iv])
+        lead = at_max[np.r_[True, iv[at_max[1:]] != iv[at_max[:-1]]]]
+        mid = idx[lead]
+        mid = np.where(tail, ends - 1, mid)
+        mid = np.where(head, starts + 1, mid)[split]
+        keep[mid] = True
+        starts = np.r_[starts[split], mid]
+        ends = np.r_[mid, ends[split]]
+    keep[np.concatenate([np.arange(a, b) for a, b in zip(starts, ends, strict=True)]
+                        + [np.zeros(0, np.int64)])] = True  # fmt: skip
+    return keep
+
+
+def compressed(points, reach, offsets, closed):
+    """Vertices next to a segment that the map compresses, to keep (shape (V,), bool).
+
+    On a segment whose effective curvature ``κ = (tan(θa/2) + tan(θb/2)) / ℓ`` (the turns at
+    its two ends) exceeds ``1 / reach``, the map compresses the concave side, and the joint
+    factors carry that compression into the two neighbouring pieces, blended along their
+    whole length: dropping a vertex there, even one on a straight line, would lengthen the
+    blend. So the segment's ends and their neighbours stay.
+    """
+    points = np.asarray(points, float)
+    offsets = np.asarray(offsets, np.int64)
+    v = len(points)
+    out = np.zeros(v, bool)
+    if v < 2:
+        return out
+    d = np.diff(points, axis=0)
+    ang = np.arctan2(d[:, 1], d[:, 0])
+    ln = np.hypot(d[:, 0], d[:, 1])
+    # turn at each vertex between its segments (0 at ends and across polylines)
+    turn = np.zeros(v)
+    turn[1:-1] = np.angle(np.exp(1j * (ang[1:] - ang[:-1])))
+    first, last = offsets[:-1], offsets[1:] - 1
+    turn[first] = 0.0
+    turn[last] = 0.0
+    loop = np.asarray(closed, bool) & (last - first >= 3)
+    seam = np.angle(np.exp(1j * (ang[first[loop]] - ang[last[loop] - 1])))
+    turn[first[loop]] = seam
+    turn[last[loop]] = seam
+    half = np.abs(np.tan(0.5 * np.clip(turn, -np.pi + 1e-6, np.pi - 1e-6)))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        kappa = (half[:-1] + half[1:]) / ln  # an upper bound of |κ_eff| per segment
+    r = np.maximum(reach[:-1], reach[1:])
+    hot = np.flatnonzero(np.nan_to_num(kappa) * r > 1.0)
+    # not across polylines (the pseudo segment from one polyline's end to the next start)
+    hot = hot[~np.isin(hot, last)]
+    for k in (-1, 0, 1, 2):
+        out[np.clip(hot + k, 0, v - 1)] = True
+    return out
+
+
+def simplify(points, reach, offsets, eps, closed=None):
+    """Which vertices of many polylines to keep (see the module docstring).
+
+    Parameters
+    ----------
+    points : ndarray of shape (V, 2)
+        The polylines one after the other.
+    reach : ndarray of shape (V,)
+        How far the mark reaches across at each vertex (0: the backbone alone).
+    offsets : ndarray of shape (P + 1,), int
+        Polyline ``k`` is ``points[offsets[k]:offsets[k + 1]]``.
+    eps : float
+        Largest error of a dropped vertex's points.
+    closed : ndarray of shape (P,), bool, optional
+        Closed polylines (first point repeated last).
+
+    Returns
+    -------
+    ndarray of shape (V,), bool
+        The first and last vertex of every polyline are kept.
+    """
+    points = np.asarray(points, float)
+    reach = np.asarray(reach, float)
+    offsets = np.asarray(offsets, np.int64)
+    closed = np.zeros(len(offsets) - 1, bool) if closed is None else np.asarray(closed, bool)
+    if len(points) == 0:
+        return np.zeros(0, bool)
+    forced = compressed(points, reach, offsets, closed)
+    # vertices on a straight line between their neighbours (to rounding), with the reach
+    # linear there, go first, but the first and last of each straight run stay: the map's
+    # ribs tilt only on the pieces next to a joint, so between those two the map of the
+    # merged piece is the map of the pieces it replaces (a view map's straight edges are
+    # mostly such vertices)
+    inner = np.ones(len(points), bool)
+    inner[offsets[:-1]] = False
+    inner[np.maximum(offsets[1:] - 1, 0)] = False
+    d = np.diff(points, axis=0)
+    cross = np.zeros(len(points))
+    dot = np.ones(len(points))
+    cross[1:-1] = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
+    dot[1:-1] = d[:-1, 0] * d[1:, 0] + d[:-1, 1] * d[1:, 1]
+    ln = np.zeros(len(points))
+    ln[1:-1] = np.hypot(*d[:-1].T) * np.hypot(*d[1:].T)
+    straight = (np.abs(cross) <= 1e-12 * ln) & (dot > 0)
+    lin = np.zeros(len(points), bool)
+    seg = np.hypot(*d.T)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = seg[:-1] / (seg[:-1] + seg[1:])
+        lin[1:-1] = np.abs(reach[:-2] + f * (reach[2:] - reach[:-2]) - reach[1:-1]) <= 1e-12 * (
+            1.0 + np.abs(reach[1:-1]))
+    flat = inner & straight & lin
+    drop = flat & np.r_[False, flat[:-1]] & np.r_[flat[1:], False] & ~forced
+    rest = np.flatnonzero(~drop)
+    sub_offsets = np.searchsorted(rest, offsets)
+    keep = np.zeros(len(points), bool)
+    keep[rest] = _dp(points[rest], reach[rest], sub_offsets, eps, closed)
+    keep |= forced
+    _true_ribs(points, reach, offsets, closed, keep, eps)
+    return keep
+
+
+def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
+    """Keep more vertices where the map's rib at a kept vertex (the bisector of its two
+    chords, or a free end's chord normal) would move its tips by more than ``eps`` from the
+    vertex's own normal: next to a long chord meeting a short one on a bend (in place)."""
+    normal = vertex_normals(points, offsets, closed)
+    v = len(points)
+    run = np.repeat(np.arange(len(offsets) - 1), np.diff(offsets))
+    first, last = offsets[:-1], offsets[1:] - 1
+    for _round in range(rounds):
+        k = np.flatnonzero(keep)
+        rk = run[k]
+        same_next = np.r_[rk[1:] == rk[:-1], False]
+        # the chord leaving each kept vertex (to the next kept one of its polyline)
+        d = np.zeros((len(k), 2))
+        d[same_next] = points[k[1:][same_next[:-1]]] - points[k[:-1][same_next[:-1]]]
+        ln = np.hypot(d[:, 0], d[:, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            n_out = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1)
+                             / ln[:, None], 0.0)  # fmt: skip
+        n_in = np.zeros_like(n_out)
+        n_in[1:] = np.where(same_next[:-1, None], n_out[:-1], 0.0)
+        # a loop's seam: its last chord comes in, its first goes out
+        pos_first = np.searchsorted(k, first)
+        pos_last = np.searchsorted(k, last)
+        loop = np.flatnonzero(closed & (last > first))
+        n_in[pos_first[loop]] = n_out[pos_last[loop] - 1]
+        n_out[pos_last[loop]] = n_out[pos_first[loop]]
+        mean = n_in + n_out
+        norm = np.hypot(mean[:, 0], mean[:, 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            rib = np.where(norm[:, None] > 1e-9, mean / norm[:, None], normal[k])
+        err = reach[k] * np.hypot(*(rib - normal[k]).T)
+        bad = np.flatnonzero(err > eps)
+        if len(bad) == 0:
+            return keep
+        # the middle vertex of the longer chord beside it (a chord with no vertex between is
+        # the original segment: nothing to add on that side)
+        prev_k = np.where(bad > 0, k[np.maximum(bad - 1, 0)], k[bad])
+        prev_k = np.where(np.r_[False, same_next[:-1]][bad], prev_k, k[bad])
+        next_k = np.where(same_next[bad], k[np.minimum(bad + 1, len(k) - 1)], k[bad])
+        gap_in, gap_out = k[bad] - prev_k, next_k - k[bad]
+        add = np.where(gap_out >= gap_in, k[bad] + gap_out // 2, k[bad] - gap_in // 2)
+        add = add[np.maximum(gap_in, gap_out) > 1]
+        if len(add) == 0:
+            return keep
+        keep[np.clip(add, 0, v - 1)] = True
+    return keep
+
+
+__all__ = ["simplify", "vertex_normals"]

@@ -1,0 +1,297 @@
+"""Fast paths of built-in operators, predicates and shaders against the slow general path.
+
+A style module written with user-defined classes (which linework cannot look inside) takes the
+general, one-element-at-a-time path; the same module with the built-ins takes the vectorised
+one. Both must draw the same strokes.
+"""
+
+import numpy as np
+import pytest
+import trimesh
+
+from conftest import inline, make_scene
+from linework.style.runner import run_style_modules
+from linework.viewmap.build import build_viewmap
+
+
+@pytest.fixture(scope="module")
+def torus_vm():
+    t = trimesh.creation.torus(1.0, 0.35, major_sections=64, minor_sections=32)
+    return build_viewmap(make_scene([inline(t, "torus")], eye=(2.5, -3.5, 3.0), smooth=True))
+
+
+def run(vm, source, tmp_path, name):
+    path = tmp_path / f"{name}.py"
+    path.write_text(source)
+    layers, _ = run_style_modules(vm, [str(path)])
+    return [s for layer in layers for s in layer.strokes]
+
+
+def same_strokes(a, b):
+    assert len(a) == len(b) > 0
+    for s, t in zip(a, b, strict=True):
+        assert np.array_equal(s.points, t.points)
+        assert np.array_equal(s.visible_array, t.visible_array)
+        assert np.array_equal(s.color_array, t.color_array)
+
+
+HEAD = """
+import math
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.functions import Curvature2DAngleF0D, GetZF1D, MaterialF0D
+from freestyle.predicates import (NotUP1D, QuantitativeInvisibilityUP1D, TrueUP1D,
+                                  pyHigherLengthUP1D, pyParameterUP0D, pyZBP1D)
+from freestyle.shaders import pyHLRShader, pyMaterialColorShader, SamplingShader
+from freestyle.types import (BinaryPredicate1D, Operators, UnaryFunction0DDouble,
+                             UnaryPredicate0D)
+
+class UserAngle(UnaryFunction0DDouble):
+    def __init__(self):
+        UnaryFunction0DDouble.__init__(self)
+        self.f = Curvature2DAngleF0D()
+    def __call__(self, it):
+        return math.pi - self.f(it)
+
+class UserParameter(UnaryPredicate0D):
+    def __init__(self, lo, hi):
+        UnaryPredicate0D.__init__(self)
+        self.p = pyParameterUP0D(lo, hi)
+    def __call__(self, it):
+        return self.p(it)
+
+class UserZ(BinaryPredicate1D):
+    def __init__(self):
+        BinaryPredicate1D.__init__(self)
+        self.f = GetZF1D()
+    def __call__(self, a, b):
+        return self.f(a) > self.f(b)
+"""
+
+SPLIT = HEAD + """
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.recursive_split(@FUNC@, @PRED@, pyHigherLengthUP1D(40), 2)
+Operators.sort(@SORT@)
+Operators.create(TrueUP1D(), [SamplingShader(3)])
+"""
+
+
+def test_recursive_split_and_sort_fast_paths_equal_the_general_path(torus_vm, tmp_path):
+    from linework.freestyle.functions import Curvature2DAngleF0D, pyInverseCurvature2DAngleF0D
+
+    assert pyInverseCurvature2DAngleF0D is not None and Curvature2DAngleF0D is not None
+    fast = run(torus_vm, SPLIT.replace("@FUNC@", "pyInverseCurvature2DAngleF0D()")
+               .replace("@PRED@", "pyParameterUP0D(0.2, 0.8)").replace("@SORT@", "pyZBP1D()")
+               .replace("Curvature2DAngleF0D, ", "Curvature2DAngleF0D, "
+                        "pyInverseCurvature2DAngleF0D, "), tmp_path, "fast")  # fmt: skip
+    slow = run(torus_vm, SPLIT.replace("@FUNC@", "UserAngle()")
+               .replace("@PRED@", "UserParameter(0.2, 0.8)").replace("@SORT@", "UserZ()"),
+               tmp_path, "slow")  # fmt: skip
+    assert len(fast) > 6  # the torus's lines were split
+    same_strokes(fast, slow)
+
+
+SHADE = HEAD + """
+import numpy as np
+from freestyle.types import StrokeShader, Nature
+from freestyle.types import Interface0DIterator
+
+class UserMaterial(StrokeShader):
+    def shade(self, stroke):
+        f = MaterialF0D()
+        it = Interface0DIterator(stroke)
+        rgb = np.array([np.asarray(f(it).diffuse)[:3] for _ in it])
+        stroke.color_array[:] = pyMaterialColorShader(50)._adjust(rgb)
+
+class UserHLR(StrokeShader):
+    def shade(self, stroke):
+        if len(stroke) < 4:
+            return
+        vs = list(stroke)
+        visible = None
+        for k in range(len(vs) - 1):
+            if visible is None or int(vs[k].nature) & int(Nature.VIEW_VERTEX):
+                fe = vs[k].get_fedge(vs[k + 1])
+                if fe is not None:
+                    visible = fe.viewedge.qi == 0
+            if visible is not None:
+                stroke.visible_array[k] = visible
+
+Operators.select(TrueUP1D())
+Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+Operators.create(TrueUP1D(), [SamplingShader(4), @MATERIAL@, @HLR@])
+"""
+
+
+def test_material_and_hlr_shaders_equal_their_vertex_by_vertex_versions(torus_vm, tmp_path):
+    fast = run(torus_vm, SHADE.replace("@MATERIAL@", "pyMaterialColorShader(50)")
+               .replace("@HLR@", "pyHLRShader()"), tmp_path, "fast")  # fmt: skip
+    slow = run(torus_vm, SHADE.replace("@MATERIAL@", "UserMaterial()")
+               .replace("@HLR@", "UserHLR()"), tmp_path, "slow")  # fmt: skip
+    assert any(not s.visible_array.all() for s in fast)  # hidden parts were found
+    same_strokes(fast, slow)
+
+
+@pytest.mark.parametrize("integration", ["MEAN", "MIN", "MAX", "FIRST", "LAST", "VARIANCE"])
+def test_view_map_density_over_many_viewedges_equals_one_at_a_time(torus_vm, integration):
+    from linework.freestyle.functions import (
+        GetCompleteViewMapDensityF1D,
+        GetDirectionalViewMapDensityF1D,
+    )
+    from linework.freestyle.types import IntegrationType
+    from linework.style.elements import ViewEdge
+
+    kind = getattr(IntegrationType, integration)
+    idx = np.arange(torus_vm.n_viewedges)
+    funcs = (GetCompleteViewMapDensityF1D(1, kind), GetDirectionalViewMapDensityF1D(2, 0, kind))
+    for func in funcs:
+        many = func._viewedge_values(torus_vm, idx)
+        one = np.array([func(ViewEdge(torus_vm, int(i))) for i in idx])
+        assert np.allclose(many, one, rtol=1e-12, atol=1e-15)
+        assert many.std() > 0  # densities differ along the torus
+    assert len(GetCompleteViewMapDensityF1D(0)._viewedge_values(torus_vm, idx[:0])) == 0
+
+
+def test_density_predicates_select_the_same_viewedges_at_once(torus_vm, tmp_path):
+    module = HEAD + """
+from freestyle.predicates import pyHighViewMapDensityUP1D, pyLowDirectionalViewMapDensityUP1D
+from freestyle.types import UnaryPredicate1D
+
+class Slow(UnaryPredicate1D):
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+Operators.select(@A@)
+Operators.select(@B@)
+Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+Operators.create(TrueUP1D(), [])
+"""
+    # thresholds inside the spread of the torus's densities: some edges pass, some do not
+    a, b = "pyHighViewMapDensityUP1D(0.17, 2)", "pyLowDirectionalViewMapDensityUP1D(0.06, 1, 2)"
+    fast = run(torus_vm, module.replace("@A@", a).replace("@B@", b), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@A@", f"Slow({a})").replace("@B@", f"Slow({b})"),
+               tmp_path, "slow")  # fmt: skip
+    same_strokes(fast, slow)
+    everything = run(torus_vm, module.replace("@A@", "TrueUP1D()").replace("@B@", "TrueUP1D()"),
+                     tmp_path, "all")  # fmt: skip
+    drawn = sum(s.length_2d for s in fast)
+    assert 0 < drawn < 0.9 * sum(s.length_2d for s in everything)
+
+
+def test_predicate_chaining_with_an_array_predicate_equals_calling_it(torus_vm, tmp_path):
+    module = HEAD + """
+from freestyle.chainingiterators import ChainPredicateIterator
+from freestyle.predicates import AndUP1D, TrueBP1D, pyHighViewMapDensityUP1D
+from freestyle.types import UnaryPredicate1D
+
+class Slow(UnaryPredicate1D):
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+upred = @U@
+Operators.bidirectional_chain(ChainPredicateIterator(upred, TrueBP1D()),
+                              NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.create(TrueUP1D(), [])
+"""
+    u = "AndUP1D(QuantitativeInvisibilityUP1D(0), pyHighViewMapDensityUP1D(0.17, 2))"
+    fast = run(torus_vm, module.replace("@U@", u), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@U@", f"Slow({u})"), tmp_path, "slow")
+    same_strokes(fast, slow)
+
+
+@pytest.mark.parametrize("form", ["one", "two"])
+def test_sequential_split_with_nature_predicates_equals_calling_them(torus_vm, tmp_path, form):
+    module = HEAD + """
+from freestyle.predicates import pyVertexNatureUP0D
+from freestyle.types import Nature
+
+class Slow(UnaryPredicate0D):
+    def __init__(self, p):
+        UnaryPredicate0D.__init__(self)
+        self.p = p
+    def __call__(self, it):
+        return self.p(it)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.sequential_split(@SPLIT@)
+Operators.create(TrueUP1D(), [])
+"""
+    start = "pyVertexNatureUP0D(Nature.T_VERTEX)"
+    stop = "pyVertexNatureUP0D(Nature.VIEW_VERTEX)"
+    fast_args = start if form == "one" else f"{start}, {stop}, 2.0"
+    slow_args = f"Slow({start})" if form == "one" else f"Slow({start}), Slow({stop}), 2.0"
+    fast = run(torus_vm, module.replace("@SPLIT@", fast_args), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@SPLIT@", slow_args), tmp_path, "slow")
+    whole = run(torus_vm, module.replace("Operators.sequential_split(@SPLIT@)", ""), tmp_path, "w")
+    assert len(fast) > len(whole)  # the torus's T-vertices cut its lines
+    same_strokes(fast, slow)
+
+
+def test_batched_diffusion_equals_the_vertex_by_vertex_shader(torus_vm, tmp_path):
+    module = HEAD + """
+import numpy as np
+from freestyle.functions import Normal2DF0D
+from freestyle.shaders import pyDiffusion2Shader
+from freestyle.types import Interface0DIterator, StrokeShader
+
+class Slow(StrokeShader):
+    def shade(self, stroke):
+        normal, angle = Normal2DF0D(), Curvature2DAngleF0D()
+        for _ in range(1, 6):
+            it = Interface0DIterator(stroke)
+            moves = [np.asarray(normal(it)) * 0.25 * angle(it) for _ in it]
+            for v, m in zip(stroke, moves):
+                v.point = np.asarray(v.point) + m
+            stroke.update_length()
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.create(TrueUP1D(), [SamplingShader(2), @D@])
+"""
+    fast = run(torus_vm, module.replace("@D@", "pyDiffusion2Shader(0.25, 6)"), tmp_path, "f")
+    slow = run(torus_vm, module.replace("@D@", "Slow()"), tmp_path, "s")
+    plain = run(torus_vm, module.replace(", @D@", ""), tmp_path, "p")
+    assert len(fast) == len(slow) > 0
+    moved = max(np.abs(a.points - b.points).max() for a, b in zip(fast, plain, strict=True))
+    assert moved > 0.01
+    for a, b in zip(fast, slow, strict=True):
+        # arccos is steep near straight runs (cos ~ 1): rounding the cosine differently moves
+        # the angle by ~1e-8
+        assert np.abs(a.points - b.points).max() < 1e-6
+
+
+def test_every_array_form_0d_predicate_equals_its_call(torus_vm):
+    """``_holds`` (all points at once) against ``__call__`` (one point) on sampled chains."""
+    from linework.freestyle import predicates as P
+    from linework.freestyle.functions import _Geom
+    from linework.freestyle.types import Nature
+    from linework.style.curve import Chain
+    from linework.style.iterators import Interface0DIterator
+    from linework.style.operators import _points_of
+
+    preds = [P.TrueUP0D(), P.FalseUP0D(), P.pyHigherCurvature2DAngleUP0D(0.05),
+             P.pyUEqualsUP0D(0.5, 0.3), P.pyVertexNatureUP0D(Nature.T_VERTEX),
+             P.pyVertexNatureUP0D(Nature.VIEW_VERTEX | Nature.CUSP), P.pyBackTVertexUP0D(),
+             P.pyParameterUP0DGoodOne(0.2, 0.7), P.pyParameterUP0D(0.1, 0.9)]  # fmt: skip
+    assert all(hasattr(p, "_holds") for p in preds)
+    seen = {type(p).__name__: 0 for p in preds}
+    for e in range(torus_vm.n_viewedges):
+        chain = Chain._from_edges(torus_vm, [(e, True)])
+        for sampling in (0.0, 3.0):
+            seq = _points_of(chain, sampling)
+            k = np.arange(len(seq))
+            for p in preds:
+                fast = p._holds(_Geom(seq), k)
+                slow = [bool(p(Interface0DIterator(seq, position=int(i)))) for i in k]
+                assert fast.tolist() == slow, type(p).__name__
+                seen[type(p).__name__] += int(fast.sum())
+    # each predicate held somewhere and (but for TrueUP0D) failed somewhere
+    assert all(seen[n] > 0 for n in seen if n != "FalseUP0D"), seen
