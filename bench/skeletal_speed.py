@@ -7,12 +7,15 @@ lines become quadratics through the mapped midpoint), with no joints or fold avo
 linework maps the picture with joints, compression and adaptive subdivision to ``--tol``.
 skia's paths are built once outside the timing (its time is the effect alone: measuring the
 path and mapping); linework's full time includes building its Path and SkeletalMap from
-arrays (the arc-length table, joints, fold analysis), "map only" reuses them. Both get the
+arrays (the arc-length table, joints, fold analysis, the line tables), "map only" reuses
+them, and "same path again" builds a new SkeletalMap with the same parameters on the same
+Path (its tables are shared) and maps. Each run times all of them in turn. Both get the
 same picture (a closed wavy band of ``--nodes`` line segments, scaled for skia
 to the path's length and the stroke width) and the same path (a polyline of ``--segments``
 segments winding along a sine). Prints the medians, input picture nodes per second on each
 side, their ratio (linework / skia: the target is at least 0.5), output point counts, and
-each side's largest distance from the exact map at the midpoints of its output pieces.
+each side's largest distance from the exact map: from linework's output chords (7 samples
+each), and for skia between its quadratic and the exact map at a quarter of each line.
 """
 
 from __future__ import annotations
@@ -48,8 +51,10 @@ def segments_from_ring(ring):
     return np.stack([a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b], axis=1)
 
 
-def run_linework(path_pts, ring, width, tol, joint="round"):
-    path = Path.polyline(path_pts)
+def run_linework(path_pts, ring, width, tol, joint="round", path=None):
+    """Build the path (unless given) and the map, and deform the picture."""
+    if path is None:
+        path = Path.polyline(path_pts)
     smap = SkeletalMap(path, width=width, joint=joint, extent=(0.5, 0.5))
     ctrl = segments_from_ring(ring)
     return smap, deform_segments(smap, ctrl, np.ones(len(ctrl), bool), tolerance=tol)
@@ -100,31 +105,41 @@ def main():
     path_pts = backbone(args.segments)
 
     sk_path, paint = skia_inputs(path_pts, ring, args.width)
-    t_lw, t_sk, t_map = [], [], []
+    t_lw, t_sk, t_map, t_again = [], [], [], []
     for _ in range(args.runs):
         t0 = time.perf_counter()
         smap, (seg, t, pts, end) = run_linework(path_pts, ring, args.width, args.tol,
-                                                      args.joint)
+                                                args.joint)
         t_lw.append(time.perf_counter() - t0)
         ctrl = segments_from_ring(ring)
         t0 = time.perf_counter()
         deform_segments(smap, ctrl, np.ones(len(ctrl), bool), tolerance=args.tol)
         t_map.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
+        run_linework(path_pts, ring, args.width, args.tol, args.joint, path=smap.path)
+        t_again.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
         dst = run_skia(sk_path, paint)
         t_sk.append(time.perf_counter() - t0)
     lw, sk, mp = float(np.median(t_lw)), float(np.median(t_sk)), float(np.median(t_map))
+    again = float(np.median(t_again))
 
-    # accuracy: distance of the exact map from each side's output at piece midpoints
+    # accuracy: distance of the exact map from linework's output chords, 7 samples per chord
     ts = np.append(t[1:], 1.0)
     same = np.append(seg[1:] == seg[:-1], False)
     t1 = np.where(same, ts, 1.0)
     x1 = np.where(same[:, None], np.roll(pts, -1, axis=0), end[seg])
     ctrl = segments_from_ring(ring)
-    tm = 0.5 * (t + t1)
-    uv = ctrl[seg, 0] + tm[:, None] * (ctrl[seg, 3] - ctrl[seg, 0])
+    frac = np.arange(1, 8) / 8.0
+    tm = (t[:, None] + (t1 - t)[:, None] * frac).ravel()
+    sg = np.repeat(seg, len(frac))
+    uv = ctrl[sg, 0] + tm[:, None] * (ctrl[sg, 3] - ctrl[sg, 0])
     exact = smap.map_uv(uv[:, 0], uv[:, 1])
-    lw_err = float(np.max(np.linalg.norm(exact - 0.5 * (pts + x1), axis=1)))
+    a = np.repeat(pts, len(frac), axis=0)
+    ab = np.repeat(x1, len(frac), axis=0) - a
+    lam = np.clip(np.sum((exact - a) * ab, axis=1) / np.maximum(np.sum(ab * ab, axis=1),
+                                                                 1e-300), 0.0, 1.0)
+    lw_err = float(np.max(np.linalg.norm(exact - (a + lam[:, None] * ab), axis=1)))
     # skia: each picture line is a quad (p0, c, p1) through the mapped midpoint; compare the
     # quad at its parameter 1/4 with the exact map at u 1/4 along the picture line
     sp = skia_points(dst)
@@ -137,7 +152,8 @@ def main():
 
     res = {
         "joint": args.joint, "nodes": len(ring), "segments": args.segments, "tolerance": args.tol,
-        "linework_s": lw, "linework_map_only_s": mp, "skia_s": sk,
+        "linework_s": lw, "linework_map_only_s": mp, "linework_same_path_s": again,
+        "skia_s": sk, "ratio_same_path": sk / again,
         "linework_nodes_per_s": len(ring) / lw, "linework_map_only_nodes_per_s": len(ring) / mp,
         "skia_nodes_per_s": len(ring) / sk, "ratio": sk / lw, "ratio_map_only": sk / mp,
         "linework_output_points": int(len(pts)), "skia_output_points": int(dst.countPoints()),
@@ -150,10 +166,12 @@ def main():
           f"max error {lw_err:.3g}")
     print(f"  linework (map only)        : {mp * 1e3:8.2f} ms  "
           f"{res['linework_map_only_nodes_per_s']:>12,.0f} nodes/s")
+    print(f"  linework (same path again) : {again * 1e3:8.2f} ms  "
+          f"{len(ring) / again:>12,.0f} nodes/s")
     print(f"  skia kMorph_Style          : {sk * 1e3:8.2f} ms  {res['skia_nodes_per_s']:>12,.0f}"
           f" nodes/s  {dst.countPoints():>8} points out  max error {sk_err:.3g}")
-    print(f"  ratio linework/skia rate: {res['ratio']:.2f} (map only {res['ratio_map_only']:.2f};"
-          " target >= 0.5)")
+    print(f"  ratio linework/skia rate: map only {res['ratio_map_only']:.2f} (target >= 0.5), "
+          f"with setup {res['ratio']:.2f}, same path again {res['ratio_same_path']:.2f}")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(res, f, indent=1)
