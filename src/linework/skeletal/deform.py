@@ -1048,6 +1048,10 @@ def _seg_distance(p, a, b):
 def deform_segments(smap, ctrl, is_line, tolerance=0.1, max_depth=24):
     """Deform picture segments and subdivide them until each stays within ``tolerance``.
 
+    Lines along a polyline of constant width and shear are settled in closed form
+    (:mod:`linework.skeletal.deform_lines`); everything else, and lines the closed form
+    cannot settle, by midpoint tests (:func:`_deform_adaptive`).
+
     Parameters
     ----------
     smap : SkeletalMap

@@ -18,11 +18,13 @@ of the image (the interpolation error of a C² curve), with per-segment constant
 ``b_k`` computed once per path (:func:`line_tables`). An interval is accepted, or split into
 the exact number of equal pieces that this bound asks for, without evaluating the map
 inside it. The outline factor is bounded below on each segment (``q ≥ √(1 − τ_max²)`` for
-round joints, ``q ≥ 1 / (1 + |tan(θ/2)| τ_max)`` for bevels, from the geometry of the rays
-in the joint's wedge), which adds at most ``2 |d| m (1 − q_min) |r|`` to the chord error
-where an interval touches a joint's wedge. Intervals that this cannot settle (sharp bevel
-or round joints, segments where the non-local caps act, the straight extensions of a closed
-path) go to the general adaptive subdivision, as do picture curves.
+round joints, ``q ≥ (cos h − τ_max sin h) / (cos h + τ_max sin h)`` for a bevel of half-turn
+``h``, from the geometry of the rays in the joint's wedge) and so is its slope, which adds at
+most ``min(2 max|Y|, Δs/2 max|Y'|)`` to the chord error, ``Y = d m (1 − q) r``, where an
+interval touches a joint's wedge. A line with an interval that this cannot settle (sharp
+bevel or round joints at a small tolerance, segments where the non-local caps act, the
+straight extensions of a closed path) goes whole to the general adaptive subdivision, as do
+picture curves.
 
 The knots at segment boundaries are ``X_b + d · V_b`` with the boundary's point and rib
 vector per side tabulated once; so a picture line costs one map evaluation at each of its
