@@ -43,7 +43,7 @@ from freestyle.predicates import (NotUP1D, QuantitativeInvisibilityUP1D, TrueUP1
                                   pyHigherLengthUP1D, pyParameterUP0D, pyZBP1D)
 from freestyle.shaders import pyHLRShader, pyMaterialColorShader, SamplingShader
 from freestyle.types import (BinaryPredicate1D, Operators, UnaryFunction0DDouble,
-                             UnaryPredicate0D)
+                             UnaryPredicate0D, UnaryPredicate1D)
 
 class UserAngle(UnaryFunction0DDouble):
     def __init__(self):
@@ -56,6 +56,21 @@ class UserParameter(UnaryPredicate0D):
     def __init__(self, lo, hi):
         UnaryPredicate0D.__init__(self)
         self.p = pyParameterUP0D(lo, hi)
+    def __call__(self, it):
+        return self.p(it)
+
+# Slow1D and Slow0D: any predicate, hidden from linework's fast paths
+class Slow1D(UnaryPredicate1D):
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+class Slow0D(UnaryPredicate0D):
+    def __init__(self, p):
+        UnaryPredicate0D.__init__(self)
+        self.p = p
     def __call__(self, it):
         return self.p(it)
 
@@ -155,14 +170,6 @@ def test_view_map_density_over_many_viewedges_equals_one_at_a_time(torus_vm, int
 def test_density_predicates_select_the_same_viewedges_at_once(torus_vm, tmp_path):
     module = HEAD + """
 from freestyle.predicates import pyHighViewMapDensityUP1D, pyLowDirectionalViewMapDensityUP1D
-from freestyle.types import UnaryPredicate1D
-
-class Slow(UnaryPredicate1D):
-    def __init__(self, p):
-        UnaryPredicate1D.__init__(self)
-        self.p = p
-    def __call__(self, inter):
-        return self.p(inter)
 
 Operators.select(@A@)
 Operators.select(@B@)
@@ -172,7 +179,7 @@ Operators.create(TrueUP1D(), [])
     # thresholds inside the spread of the torus's densities: some edges pass, some do not
     a, b = "pyHighViewMapDensityUP1D(0.17, 2)", "pyLowDirectionalViewMapDensityUP1D(0.06, 1, 2)"
     fast = run(torus_vm, module.replace("@A@", a).replace("@B@", b), tmp_path, "fast")
-    slow = run(torus_vm, module.replace("@A@", f"Slow({a})").replace("@B@", f"Slow({b})"),
+    slow = run(torus_vm, module.replace("@A@", f"Slow1D({a})").replace("@B@", f"Slow1D({b})"),
                tmp_path, "slow")  # fmt: skip
     same_strokes(fast, slow)
     everything = run(torus_vm, module.replace("@A@", "TrueUP1D()").replace("@B@", "TrueUP1D()"),
@@ -185,14 +192,6 @@ def test_predicate_chaining_with_an_array_predicate_equals_calling_it(torus_vm, 
     module = HEAD + """
 from freestyle.chainingiterators import ChainPredicateIterator
 from freestyle.predicates import AndUP1D, TrueBP1D, pyHighViewMapDensityUP1D
-from freestyle.types import UnaryPredicate1D
-
-class Slow(UnaryPredicate1D):
-    def __init__(self, p):
-        UnaryPredicate1D.__init__(self)
-        self.p = p
-    def __call__(self, inter):
-        return self.p(inter)
 
 Operators.select(QuantitativeInvisibilityUP1D(0))
 upred = @U@
@@ -202,7 +201,7 @@ Operators.create(TrueUP1D(), [])
 """
     u = "AndUP1D(QuantitativeInvisibilityUP1D(0), pyHighViewMapDensityUP1D(0.17, 2))"
     fast = run(torus_vm, module.replace("@U@", u), tmp_path, "fast")
-    slow = run(torus_vm, module.replace("@U@", f"Slow({u})"), tmp_path, "slow")
+    slow = run(torus_vm, module.replace("@U@", f"Slow1D({u})"), tmp_path, "slow")
     same_strokes(fast, slow)
 
 
@@ -212,13 +211,6 @@ def test_sequential_split_with_nature_predicates_equals_calling_them(torus_vm, t
 from freestyle.predicates import pyVertexNatureUP0D
 from freestyle.types import Nature
 
-class Slow(UnaryPredicate0D):
-    def __init__(self, p):
-        UnaryPredicate0D.__init__(self)
-        self.p = p
-    def __call__(self, it):
-        return self.p(it)
-
 Operators.select(QuantitativeInvisibilityUP1D(0))
 Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
 Operators.sequential_split(@SPLIT@)
@@ -227,7 +219,7 @@ Operators.create(TrueUP1D(), [])
     start = "pyVertexNatureUP0D(Nature.T_VERTEX)"
     stop = "pyVertexNatureUP0D(Nature.VIEW_VERTEX)"
     fast_args = start if form == "one" else f"{start}, {stop}, 2.0"
-    slow_args = f"Slow({start})" if form == "one" else f"Slow({start}), Slow({stop}), 2.0"
+    slow_args = f"Slow0D({start})" if form == "one" else f"Slow0D({start}), Slow0D({stop}), 2.0"
     fast = run(torus_vm, module.replace("@SPLIT@", fast_args), tmp_path, "fast")
     slow = run(torus_vm, module.replace("@SPLIT@", slow_args), tmp_path, "slow")
     whole = run(torus_vm, module.replace("Operators.sequential_split(@SPLIT@)", ""), tmp_path, "w")
