@@ -68,26 +68,8 @@ def vertex_normals(points, offsets, closed):
 
 
 def _dp(points, reach, offsets, eps, closed):
-    """Douglas–Peucker on the map's points (see :func:`simplify`).
-
-    Parameters
-    ----------
-    points : ndarray of shape (V, 2)
-        The polylines one after the other.
-    reach : ndarray of shape (V,)
-        How far the mark reaches across at each vertex (0: the backbone alone).
-    offsets : ndarray of shape (P + 1,), int
-        Polyline ``k`` is ``points[offsets[k]:offsets[k + 1]]``.
-    eps : float
-        Largest error of a dropped vertex's points.
-    closed : ndarray of shape (P,), bool, optional
-        Closed polylines (first point repeated last).
-
-    Returns
-    -------
-    ndarray of shape (V,), bool
-        The first and last vertex of every polyline are kept.
-    """
+    """Douglas–Peucker on the map's points: the arrays and the result as
+    :func:`simplify`'s (``closed`` given)."""
     normal = vertex_normals(points, offsets, closed)
     own = reach[:, None] * normal
     s = np.zeros(len(points))
