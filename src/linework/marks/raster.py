@@ -34,7 +34,10 @@ scaled by its width, so it stays visible and antialiased and keeps its amount of
 Skeletal marks (``skeletal_marks.py``): all of a drawing's are made together first, their
 fills turned into skia paths from one serialised buffer; a mark of several fills is one layer
 blended with its medium. A fill whose colour varies along the mark is a colour mesh along the
-run masked by the fill's path (PNG), or pieces of one colour (PDF).
+run masked by the fill's path (PNG), or pieces of one colour (PDF). A layer's filled shapes
+(``DrawingShape``s, under its strokes) are drawn by :func:`draw_fills`, each one mark with its
+medium. In PDF a textured stroke is its vector pieces multiplied by a soft mask of its texture
+(``texture_masks.py``): skia's PDF back end drops meshes.
 """
 
 from __future__ import annotations
