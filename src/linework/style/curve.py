@@ -383,7 +383,11 @@ class Chain(Curve):
         if svs_all is None:
             svs_all = vm.polyline_svertices.tolist()
             vm.__dict__["_polyline_list"] = svs_all
-        off = vm.polyline_offsets
+        off = vm.__dict__.get("_polyline_offsets_list")
+        natures = vm.__dict__.get("_ve_nature_list")
+        if off is None:
+            off = vm.__dict__["_polyline_offsets_list"] = vm.polyline_offsets.tolist()
+            natures = vm.__dict__["_ve_nature_list"] = [int(n) for n in vm.ve_nature.tolist()]
         svs = []
         nature = 0
         for e, o in edges:
@@ -393,7 +397,7 @@ class Chain(Curve):
             if svs and run and _same_point(vm, svs[-1], run[0]):
                 run = run[1:]
             svs.extend(run)
-            nature |= int(vm.ve_nature[e])
+            nature |= natures[e]
         out._svs = svs
         out._edges = [(int(e), bool(o)) for e, o in edges]
         out._nature = nature
@@ -438,7 +442,10 @@ def _same_point(vm, a, b):
     """Two SVertices that are one junction: the same, or a TVertex's front/back pair."""
     if a == b:
         return True
-    return bool(np.all(vm.sv_point2d[a, :2] == vm.sv_point2d[b, :2]))
+    points = vm.__dict__.get("_point2d_list")
+    if points is None:  # Python pairs: chaining compares a few points at a time, many times
+        points = vm.__dict__["_point2d_list"] = [tuple(p) for p in vm.sv_point2d[:, :2].tolist()]
+    return points[a] == points[b]
 
 
 # --- strokes -------------------------------------------------------------------------------
