@@ -2078,14 +2078,20 @@ def _jitter(rng, limit, size=None):
     return rng.integers(-limit, limit + 1, size=size).astype(float)
 
 
-class pyBluePrintCirclesShader(StrokeShader):  # noqa: N801
-    """Replace the stroke by ``turns`` circles round its bounding box, each turn's radius
-    and centre jittered by up to ``random_radius`` and ``random_center`` pixels."""
+class _BluePrintTurns(StrokeShader):
+    """``turns`` closed curves round the stroke's bounding box, each turn's radius (one, or one
+    per axis) and centre jittered by up to ``random_radius`` and ``random_center`` pixels, the
+    jitter blended in along the turn. Subclasses give the first radius."""
+
+    _radius_axes = None  # None: one radius; 2: a radius per axis
 
     def __init__(self, turns=1, random_radius=3, random_center=5):
         self._turns = max(_int(self.name, "turns", turns), 1)
         self._rr = _int(self.name, "random_radius", random_radius)
         self._rc = _int(self.name, "random_center", random_center)
+
+    def _first_radius(self, centre, lo):
+        raise NotImplementedError
 
     def shade(self, stroke):
         layout = _blueprint_layout(stroke, self._turns)
@@ -2095,47 +2101,35 @@ class pyBluePrintCirclesShader(StrokeShader):  # noqa: N801
         rng = _rng()
         phase, direction = _phases(per_turn)
         centre = (lo + hi) / 2.0
-        radius = float((centre - lo).sum() / 2.0)
+        radius = self._first_radius(centre, lo)
         out = []
         for _ in range(self._turns):
             r0, c0 = radius, centre
-            radius = radius + _jitter(rng, self._rr)
+            radius = radius + _jitter(rng, self._rr, self._radius_axes)
             centre = centre + _jitter(rng, self._rc, 2)
-            r = r0 + (radius - r0) * phase
-            c = c0 + (centre - c0) * phase[:, None]
-            out.append(c + r[:, None] * direction)
-        stroke.points[:] = np.concatenate(out)
-        stroke.update_length()
-
-
-class pyBluePrintEllipsesShader(StrokeShader):  # noqa: N801
-    """Replace the stroke by ``turns`` ellipses fitting its bounding box, jittered as
-    pyBluePrintCirclesShader (each radius on its own)."""
-
-    def __init__(self, turns=1, random_radius=3, random_center=5):
-        self._turns = max(_int(self.name, "turns", turns), 1)
-        self._rr = _int(self.name, "random_radius", random_radius)
-        self._rc = _int(self.name, "random_center", random_center)
-
-    def shade(self, stroke):
-        layout = _blueprint_layout(stroke, self._turns)
-        if layout is None:
-            return
-        per_turn, lo, hi = layout
-        rng = _rng()
-        phase, direction = _phases(per_turn)
-        centre = (lo + hi) / 2.0
-        radius = centre - lo
-        out = []
-        for _ in range(self._turns):
-            r0, c0 = radius, centre
-            radius = radius + _jitter(rng, self._rr, 2)
-            centre = centre + _jitter(rng, self._rc, 2)
-            r = r0 + (radius - r0) * phase[:, None]
+            r = np.atleast_1d(r0) + np.atleast_1d(radius - r0) * phase[:, None]  # (n, 1 or 2)
             c = c0 + (centre - c0) * phase[:, None]
             out.append(c + r * direction)
         stroke.points[:] = np.concatenate(out)
         stroke.update_length()
+
+
+class pyBluePrintCirclesShader(_BluePrintTurns):  # noqa: N801
+    """Replace the stroke by ``turns`` circles round its bounding box, each turn's radius
+    and centre jittered by up to ``random_radius`` and ``random_center`` pixels."""
+
+    def _first_radius(self, centre, lo):
+        return float((centre - lo).sum() / 2.0)
+
+
+class pyBluePrintEllipsesShader(_BluePrintTurns):  # noqa: N801
+    """Replace the stroke by ``turns`` ellipses fitting its bounding box, jittered as
+    pyBluePrintCirclesShader (each radius on its own)."""
+
+    _radius_axes = 2
+
+    def _first_radius(self, centre, lo):
+        return centre - lo
 
 
 def _square_sides(per_turn, starts, vectors):
