@@ -209,10 +209,10 @@ def test_zero_length_and_one_vertex_strokes_are_dots_or_nothing(cap, drawn):
 
 
 def test_point_by_point_paths_give_the_same_picture(monkeypatch):
-    from linework.marks import raster
+    from linework.marks import skia_paths
 
     d = drawing([stroke(_zigzag(), 9, (0.3, 0.3, 0.3), 0.7, cap="round", medium="humid"),
                  stroke(_tight_circle(), 4, visible=np.arange(40) % 9 != 4)], 200, 100)  # fmt: skip
     fast = render_pixels(d)
-    monkeypatch.setattr(raster, "_SERIALISED_OK", [False])
+    monkeypatch.setattr(skia_paths, "_SERIALISED_OK", [False])
     np.testing.assert_array_equal(render_pixels(d), fast)

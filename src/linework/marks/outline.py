@@ -224,16 +224,17 @@ def outlines(points, thickness, offsets, cap="butt", tolerance=0.1, end_cap=None
     if len(pts) > 1:
         step = np.hypot(*np.diff(pts, axis=0).T)
         first[1:] = (sid[1:] != sid[:-1]) | (step > _EPS)
-    pts, th, sid = pts[first], th[first], sid[first]
-    counts = np.bincount(sid, minlength=n_strokes)
+    if not first.all():  # (the copies cost as much as a third of the work: only if needed)
+        pts, th, sid = pts[first], th[first], sid[first]
+        counts = np.bincount(sid, minlength=n_strokes)
     single = counts == 1
-    main = counts >= 2
-    keep = main[sid]
     dots = {}
     for s in np.flatnonzero(single):
         j = np.searchsorted(sid, s)
         dots[s] = dot_outline(pts[j], th[j], caps[s], tolerance)
-    pts, th, sid = pts[keep], th[keep], sid[keep]
+    keep = (counts >= 2)[sid]
+    if not keep.all():
+        pts, th, sid = pts[keep], th[keep], sid[keep]
     nv = len(pts)
     r, lt = th[:, 0], th[:, 1]
 
@@ -254,8 +255,8 @@ def outlines(points, thickness, offsets, cap="butt", tolerance=0.1, end_cap=None
     len_b[:-1] = seg_len
     len_a = np.zeros(nv)
     len_a[1:] = seg_len
-    na = np.stack([da[:, 1], -da[:, 0]], axis=1)  # right normals in y-up coordinates
-    nb = np.stack([db[:, 1], -db[:, 0]], axis=1)
+    na = da[:, ::-1] * (1.0, -1.0)  # right normals in y-up coordinates
+    nb = db[:, ::-1] * (1.0, -1.0)
     cross = da[:, 0] * db[:, 1] - da[:, 1] * db[:, 0]
     dotp = da[:, 0] * db[:, 0] + da[:, 1] * db[:, 1]
     right_out = cross >= 0  # a left turn (or none): the right side is outside
@@ -288,41 +289,25 @@ def outlines(points, thickness, offsets, cap="butt", tolerance=0.1, end_cap=None
     mitre = (na + nb) / one_plus[:, None]
     bisector = mitre * np.sqrt(one_plus / 2.0)[:, None]
 
-    def side(t, sign, outer, angle0):
-        # one point per gentle vertex; a hard one gets: start, arc or backbone vertex, end
-        o = outer[h]
-        n_mid = np.where(o, steps - 1, 1)
+    # Each side has one point per gentle vertex; a hard one gets: start, arc or backbone
+    # vertex, end. The polygon of a stroke is its right side, the end cap, its left side
+    # backwards and the start cap, so each side's points go straight to their place in it.
+    def side_counts(outer):
         cnt = np.ones(nv, np.int64)
-        cnt[h] = 2 + n_mid
-        off = np.cumsum(cnt) - cnt
-        flat = np.empty((int(cnt.sum()), 2))
-        first_pt = pts + sign * t[:, None] * np.where(outer[:, None], bisector, mitre)
-        first_pt[h] = pts[h] + sign * t[h, None] * na[h]
-        flat[off] = first_pt
-        flat[off[h] + cnt[h] - 1] = pts[h] + sign * t[h, None] * nb[h]
-        flat[off[h[~o]] + 1] = pts[h[~o]]  # the inner side passes through the vertex
-        ho = h[o]
-        if len(ho):
-            arc, amask = _arc(pts[ho], angle0[ho], theta[ho], t[ho], t[ho], steps[o])
-            dest = off[ho][:, None] + 1 + np.arange(arc.shape[1])[None, :]
-            flat[dest[amask]] = arc[amask]
-        return flat, np.repeat(sid, cnt)
+        cnt[h] = 2 + np.where(outer[h], steps - 1, 1)
+        return cnt
 
-    a_right = np.zeros(nv)
-    a_right[h] = np.arctan2(na[h, 1], na[h, 0])
-    right, r_sid = side(r, 1.0, right_out, a_right)
-    left, l_sid = side(lt, -1.0, ~right_out, a_right + np.pi)
+    cnt_r, cnt_l = side_counts(right_out), side_counts(~right_out)
+    n_r = np.bincount(sid, weights=cnt_r, minlength=n_strokes).astype(np.int64)
+    n_l = np.bincount(sid, weights=cnt_l, minlength=n_strokes).astype(np.int64)
 
-    # caps, per stroke: end cap from the right side to the left side, start cap back
     fi, la = np.flatnonzero(is_first), np.flatnonzero(is_last)
     cs = sid[fi]
+    stroke_first = np.repeat(fi, la - fi + 1)  # per vertex, its stroke's first vertex
     cap_kind = caps[cs] if len(cs) else np.zeros(0, object)
     end_kind = end_caps[cs] if len(cs) else np.zeros(0, object)
     end_pts, end_mask = _caps(pts[la], db[la], nb[la], r[la], lt[la], end_kind, tolerance)
     start_pts, start_mask = _caps(pts[fi], -da[fi], -na[fi], lt[fi], r[fi], cap_kind, tolerance)
-
-    n_r = np.bincount(r_sid, minlength=n_strokes)
-    n_l = np.bincount(l_sid, minlength=n_strokes)
     n_e = np.zeros(n_strokes, np.int64)
     n_e[cs] = end_mask.sum(axis=1)
     n_s = np.zeros(n_strokes, np.int64)
@@ -335,17 +320,37 @@ def outlines(points, thickness, offsets, cap="butt", tolerance=0.1, end_cap=None
     out = np.zeros((poly_offsets[-1], 2))
     o = poly_offsets[:-1]
 
-    def rank(ids, n):
-        starts = np.r_[0, np.cumsum(n)][ids]
-        return np.arange(len(ids)) - starts
+    def side(t, sign, outer, angle0, cnt, place):
+        # ``place[s] + order * k`` is where the k-th point of stroke s's side goes
+        off = np.cumsum(cnt) - cnt
+        off -= off[stroke_first]  # each vertex's first point, counted along its stroke
+        order = 1 if sign > 0 else -1
+        at = place[sid] + order * off
+        first_pt = pts + sign * t[:, None] * np.where(outer[:, None], bisector, mitre)
+        first_pt[h] = pts[h] + sign * t[h, None] * na[h]
+        out[at] = first_pt
+        out[at[h] + order * (cnt[h] - 1)] = pts[h] + sign * t[h, None] * nb[h]
+        o_h = outer[h]
+        inner = h[~o_h]
+        out[at[inner] + order] = pts[inner]  # the inner side passes through the vertex
+        ho = h[o_h]
+        if len(ho):
+            arc, amask = _arc(pts[ho], angle0[ho], theta[ho], t[ho], t[ho], steps[o_h])
+            dest = at[ho][:, None] + order * (1 + np.arange(arc.shape[1]))[None, :]
+            out[dest[amask]] = arc[amask]
 
-    out[o[r_sid] + rank(r_sid, n_r)] = right
-    e_ids = np.broadcast_to(cs[:, None], end_mask.shape)[end_mask]
-    out[o[e_ids] + n_r[e_ids] + rank(e_ids, n_e)] = end_pts[end_mask]
-    out[o[l_sid] + n_r[l_sid] + n_e[l_sid] + (n_l[l_sid] - 1 - rank(l_sid, n_l))] = left
-    s_ids = np.broadcast_to(cs[:, None], start_mask.shape)[start_mask]
-    base = n_r + n_e + n_l
-    out[o[s_ids] + base[s_ids] + rank(s_ids, n_s)] = start_pts[start_mask]
+    a_right = np.zeros(nv)
+    a_right[h] = np.arctan2(na[h, 1], na[h, 0])
+    side(r, 1.0, right_out, a_right, cnt_r, o)
+    side(lt, -1.0, ~right_out, a_right + np.pi, cnt_l, o + n_r + n_e + n_l - 1)
+
+    def place_caps(kind_pts, mask, shift):
+        ids = np.broadcast_to(cs[:, None], mask.shape)[mask]
+        rank = np.cumsum(mask, axis=1)[mask] - 1
+        out[(o + shift)[ids] + rank] = kind_pts[mask]
+
+    place_caps(end_pts, end_mask, n_r)
+    place_caps(start_pts, start_mask, n_r + n_e + n_l)
     for s, d in dots.items():
         out[o[s] : o[s] + len(d)] = d
     return out, poly_offsets

@@ -49,6 +49,7 @@ import numpy as np
 from linework.errors import RenderError
 from linework.marks.outline import CAPS, outlines, stroke_mesh, visible_runs
 from linework.marks.skeletal_marks import drawing_mark_fills, is_skeletal, vector_pieces
+from linework.marks.skia_paths import paths_from_polygons
 
 MEDIA = ("opaque", "humid", "dry")
 TOLERANCE = 0.1  # output pixels between round joins and their polygons
@@ -135,14 +136,19 @@ class _Pieces:
     def __init__(self, drawing, scale):
         pts, th, col, alp, owner, sizes = [], [], [], [], [], []
         self.strokes = []
+        caps, textured, skeletal = [], [], []  # per stroke
         for layer in drawing.layers:
             for si, s in enumerate(layer.strokes):
                 # the cheap checks here (this loop is the per-stroke cost of a big drawing);
                 # the array shapes are checked once concatenated, or per stroke on a mismatch
-                if s.medium not in MEDIA or getattr(s, "cap", "butt") not in CAPS:
+                cap = getattr(s, "cap", "butt")
+                if s.medium not in MEDIA or cap not in CAPS:
                     _check_kinds(s, f"layer {layer.name!r}, stroke {si}")
                 k = len(self.strokes)
                 self.strokes.append(s)
+                caps.append(cap)
+                textured.append(bool(s.texture))
+                skeletal.append(is_skeletal(s))
                 vis = s.visible
                 n = len(s.points)
                 if isinstance(vis, np.ndarray) and len(vis) == n and n and vis.all():
@@ -161,11 +167,11 @@ class _Pieces:
                     alp.append(s.alpha[lo:hi])
                     owner.append(k)
                     sizes.append(hi - lo)
-        ok = all(
-            [len(x) for x in part] == sizes and all(np.shape(x)[1:] == e for x in part)
-            for part, e in zip((pts, th, col, alp), ((2,), (2,), (3,), ()), strict=True)
-        )
-        if not ok:
+        self.caps = np.array(caps, object)
+        self.textured = np.array(textured, bool)
+        self.skeletal = np.array(skeletal, bool)
+        # every piece's arrays as long as its points (the columns are checked concatenated)
+        if not all(list(map(len, part)) == sizes for part in (pts, th, col, alp)):
             for layer in drawing.layers:
                 for si, s in enumerate(layer.strokes):
                     _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
@@ -179,14 +185,17 @@ class _Pieces:
             self.alpha_factor = np.zeros(0)
             return
         arrays = {}
-        for name, parts in (("points", pts), ("thickness", th), ("color", col), ("alpha", alp)):
+        for name, parts, columns in (("points", pts, (2,)), ("thickness", th, (2,)),
+                                     ("color", col, (3,)), ("alpha", alp, ())):  # fmt: skip
             try:
                 a = np.concatenate(parts).astype(float, copy=False)
             except ValueError:  # columns that differ between strokes
+                a = None
+            if a is None or a.shape[1:] != columns:
                 for layer in drawing.layers:
                     for si, st in enumerate(layer.strokes):
                         _check_shapes(st, f"layer {layer.name!r}, stroke {si}")
-                raise
+                raise RenderError(f"{name}: arrays of different shapes")  # pragma: no cover
             bad = ~np.isfinite(a)
             if bad.any():
                 row = int(np.flatnonzero(bad.reshape(len(a), -1).any(axis=1))[0])
@@ -217,57 +226,6 @@ class _Pieces:
         same = np.abs(first - ref[self.owner]).max(axis=1) < 0.5 / 255
         np.logical_and.at(self.uniform, self.owner, same)
         self.first_rgba = ref
-
-
-_HEADER = struct.Struct("<4i")
-_SERIALISED_OK = []
-
-
-def _serialise(pts32, verbs, lo, hi, vlo, vhi):
-    """Skia's in-memory path format (version 5): header, float32 points, uint8 verbs, padding."""
-    nverbs = vhi - vlo
-    header = _HEADER.pack(5, hi - lo, 0, nverbs)  # version 5 | winding fill, points, conics
-    return header + pts32[8 * lo : 8 * hi] + verbs[vlo:vhi] + b"\0" * ((-nverbs) % 4)
-
-
-def _serialised_paths_work():
-    """Whether this skia reads our serialised paths as skia itself writes them (checked once).
-
-    The format is skia's private one; reading it is much faster than building a path point by
-    point from Python. Another skia version may change it: then the slow way is used.
-    """
-    if not _SERIALISED_OK:
-        skia = _skia()
-        tri = np.array([[1, 2], [3, 4], [5, 7]], np.float32)
-        ref = skia.Path()
-        ref.moveTo(1, 2)
-        ref.lineTo(3, 4)
-        ref.lineTo(5, 7)
-        ref.close()
-        ours = _serialise(tri.tobytes(), bytes([0, 1, 1, 5]), 0, 3, 0, 4)
-        _SERIALISED_OK.append(bytes(ref.serialize()) == ours)
-    return _SERIALISED_OK[0]
-
-
-def _path_from_polygons(pts32, verbs, lo, hi, vlo, vhi):
-    """A skia Path of the polygons in slices of the float32 point bytes and the verb bytes."""
-    skia = _skia()
-    path = skia.Path()
-    if _serialised_paths_work() and path.readFromMemory(_serialise(pts32, verbs, lo, hi, vlo, vhi)):
-        return path
-    path = skia.Path()  # the slow way, point by point
-    pts = np.frombuffer(pts32, np.float32, count=2 * (hi - lo), offset=8 * lo).reshape(-1, 2)
-    k = 0
-    for v in verbs[vlo:vhi]:
-        if v == 0:
-            path.moveTo(*pts[k].tolist())
-            k += 1
-        elif v == 1:
-            path.lineTo(*pts[k].tolist())
-            k += 1
-        else:
-            path.close()
-    return path
 
 
 _TEXTURE_IMAGES = {}
@@ -317,16 +275,15 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
     pieces = _Pieces(drawing, scale)
     if len(pieces.owner) == 0:
         return
-    for s in pieces.strokes:  # fail before drawing anything
-        if s.texture:
-            _texture_image(s.texture)
+    for k in np.flatnonzero(pieces.textured).tolist():  # fail before drawing anything
+        _texture_image(pieces.strokes[k].texture)
     height = drawing.height * scale
-    skeletal = np.array([is_skeletal(s) for s in pieces.strokes], bool)
+    skeletal = pieces.skeletal
     marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted)
     # the strip outlines of the other strokes, all at once; a skeletal stroke's pieces get
     # empty outlines, so that every piece keeps its place in the arrays
-    plain = ~skeletal[pieces.owner]
-    caps = np.array([getattr(pieces.strokes[k], "cap", "butt") for k in pieces.owner], object)
+    owner = pieces.owner
+    plain = ~skeletal[owner]
     sizes_in = np.diff(pieces.offsets)
     poly = np.zeros((0, 2))
     sizes = np.zeros(len(plain), np.int64)
@@ -334,53 +291,45 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         rows = np.repeat(plain, sizes_in)
         offs_in = np.r_[0, np.cumsum(sizes_in[plain])]
         poly, poff_in = outlines(pieces.points[rows], pieces.thickness[rows], offs_in,
-                                 caps[plain], tolerance)  # fmt: skip
+                                 pieces.caps[owner[plain]], tolerance)  # fmt: skip
         sizes[plain] = np.diff(poff_in)
-    poff = np.r_[0, np.cumsum(sizes)]
-    poly = poly.astype(np.float32)
     poly[:, 1] = height - poly[:, 1]
-    pts32 = poly.tobytes()
-    nonempty = sizes >= 3
-    # verbs: move, line ..., close per polygon; polygons of one stroke follow each other
-    vsizes = np.where(nonempty, sizes + 1, 0)
-    voff = np.r_[0, np.cumsum(vsizes)]
-    verbs = np.ones(voff[-1], np.uint8)
-    verbs[voff[:-1][nonempty]] = 0
-    verbs[(voff[1:] - 1)[nonempty]] = 5
-    verbs = verbs.tobytes()
-
-    owner = pieces.owner
+    # one path per stroke: the polygons of its pieces follow each other
     starts = np.r_[0, np.flatnonzero(np.diff(owner)) + 1]
     ends = np.r_[starts[1:], len(owner)]
-    offs = pieces.offsets
-    has_any = np.logical_or.reduceat(nonempty, starts)
-    rgba = pieces.first_rgba.copy()
+    paths = paths_from_polygons(poly, sizes, np.r_[starts, len(owner)])
+
+    # a stroke of one colour and alpha, untextured, with one hairline factor, is one drawPath
+    factor = pieces.alpha_factor
+    one_factor = np.maximum.reduceat(factor, starts) == np.minimum.reduceat(factor, starts)
+    ks = owner[starts]
+    simple = (pieces.uniform[ks] & ~pieces.textured[ks] & one_factor & ~skeletal[ks]).tolist()
+    rgba = pieces.first_rgba[ks]
     if inverted:
         rgba[:, :3] = 1.0 - rgba[:, :3]
+    rgba[:, 3] *= factor[starts]
+    blends = [_blend(pieces.strokes[k].medium, inverted) for k in ks.tolist()]
     paint = skia.Paint(AntiAlias=True)
-    for a, b, k, ok in zip(starts.tolist(), ends.tolist(), owner[starts].tolist(),
-                           has_any.tolist(), strict=True):  # fmt: skip
+    offs = pieces.offsets
+    for a, b, k, path, easy, colour, blend in zip(starts.tolist(), ends.tolist(), ks.tolist(),
+                                                  paths, simple, rgba.tolist(), blends,
+                                                  strict=True):  # fmt: skip
+        if easy:
+            if path is not None:
+                paint.setColor4f(skia.Color4f(*colour))
+                paint.setBlendMode(blend)
+                canvas.drawPath(path, paint)
+            continue
         stroke = pieces.strokes[k]
         if skeletal[k]:  # the deformed picture instead of the strip
-            _draw_skeletal(canvas, marks.get(k, []), _blend(stroke.medium, inverted), inverted,
-                           scale, height, tolerance)  # fmt: skip
+            _draw_skeletal(canvas, marks.get(k, []), blend, inverted, scale, height, tolerance)
             continue
-        if not ok:
-            continue
-        path = _path_from_polygons(pts32, verbs, poff[a], poff[b], voff[a], voff[b])
-        blend = _blend(stroke.medium, inverted)
-        f = pieces.alpha_factor[a:b]
-        if pieces.uniform[k] and not stroke.texture and (f == f[0]).all():
-            r, g, bl, al = rgba[k].tolist()
-            paint.setColor4f(skia.Color4f(r, g, bl, al * float(f[0])))
-            paint.setBlendMode(blend)
-            canvas.drawPath(path, paint)
+        if path is None:
             continue
         if not inverted:  # vector output: pieces of one colour, texture as a mask (pdf.py)
             _draw_pieces(canvas, stroke, path, blend, scale, height, tolerance)
             continue
-        factor = np.repeat(pieces.alpha_factor[a:b], np.diff(offs[a : b + 1]))
-        alpha = pieces.alpha[offs[a] : offs[b]] * factor
+        alpha = pieces.alpha[offs[a] : offs[b]] * np.repeat(factor[a:b], sizes_in[a:b])
         _draw_layered(canvas, pieces, a, b, path, blend, inverted, height, tolerance, alpha)
 
 
@@ -537,28 +486,18 @@ def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverte
     polys = [p for f in flat for p in f.polygons]
     if not polys:
         return {}
-    # every polygon of every fill in one float32 buffer and one verb buffer
-    sizes = np.array([len(p) for p in polys], np.int64)
+    # every polygon of every fill in one buffer, read back as one path per fill
     pts = np.concatenate(polys) * scale
     pts[:, 1] = height - pts[:, 1]
-    pts32 = pts.astype(np.float32).tobytes()
-    poff = np.r_[0, np.cumsum(sizes)]
-    voff = np.r_[0, np.cumsum(sizes + 1)]
-    verbs = np.ones(voff[-1], np.uint8)
-    verbs[voff[:-1]] = 0
-    verbs[voff[1:] - 1] = 5
-    verbs = verbs.tobytes()
+    sizes = np.array([len(p) for p in polys], np.int64)
+    groups = np.r_[0, np.cumsum([len(f.polygons) for f in flat])]
     skia = _skia()
     paths = {}
-    i = 0
-    for f in flat:
-        j = i + len(f.polygons)
-        if j > i:
-            path = _path_from_polygons(pts32, verbs, poff[i], poff[j], voff[i], voff[j])
+    for f, path in zip(flat, paths_from_polygons(pts, sizes, groups), strict=True):
+        if path is not None:
             if f.fill_rule == "evenodd":
                 path.setFillType(skia.PathFillType.kEvenOdd)
             paths[id(f)] = path
-        i = j
     for out in parts.values():
         for part in out:
             part[1] = [(paths[id(f)], f) for f in part[1] if id(f) in paths]
