@@ -80,6 +80,23 @@ def test_batch_equals_one_by_one():
         np.testing.assert_allclose(poly[poff[i] : poff[i + 1]], stroke_outline(p, t, "round"))
 
 
+def test_big_batches_outlined_in_chunks_equal_one_pass(monkeypatch):
+    from linework.marks import outline
+
+    rng = np.random.default_rng(4)
+    sizes = rng.integers(1, 12, 60)
+    pts = np.cumsum(rng.normal(size=(int(sizes.sum()), 2)) * 4, axis=0)
+    pts[5] = pts[4]  # a repeated vertex
+    th = rng.uniform(0, 3, size=(len(pts), 2))
+    offs = np.r_[0, np.cumsum(sizes)]
+    caps = rng.choice(["butt", "round", "square"], len(sizes))
+    whole = outlines(pts, th, offs, caps, end_cap="round")
+    monkeypatch.setattr(outline, "_CHUNK", 17)  # chunk bounds inside and between strokes
+    chunked = outlines(pts, th, offs, caps, end_cap="round")
+    np.testing.assert_array_equal(chunked[1], whole[1])
+    np.testing.assert_array_equal(chunked[0], whole[0])
+
+
 def test_unknown_cap_is_refused():
     with pytest.raises(ValueError):
         stroke_outline([[0, 0], [1, 1]], np.ones((2, 2)), "pointy")
