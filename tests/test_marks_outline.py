@@ -91,7 +91,7 @@ def test_big_batches_outlined_in_chunks_equal_one_pass(monkeypatch):
     offs = np.r_[0, np.cumsum(sizes)]
     caps = rng.choice(["butt", "round", "square"], len(sizes))
     whole = outlines(pts, th, offs, caps, end_cap="round")
-    monkeypatch.setattr(outline, "_CHUNK", 17)  # chunk bounds inside and between strokes
+    monkeypatch.setattr(outline, "_CHUNK", 17)  # chunks of a few strokes each
     chunked = outlines(pts, th, offs, caps, end_cap="round")
     np.testing.assert_array_equal(chunked[1], whole[1])
     np.testing.assert_array_equal(chunked[0], whole[0])

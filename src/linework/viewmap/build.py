@@ -16,6 +16,7 @@ import numpy as np
 
 from linework.errors import ViewMapError
 from linework.geometry.arrays import dot, normalize
+from linework.memory import ordinary_pages
 from linework.viewmap import nature as N
 from linework.viewmap.crossings import segment_crossings
 from linework.viewmap.features import (
@@ -51,6 +52,11 @@ def build_viewmap(scene):
         With ``timings`` holding the scene's ``load`` time and ``prepare``, ``features`` and
         ``viewmap`` in seconds.
     """
+    with ordinary_pages():  # (see linework.memory: huge pages stall on this work)
+        return _build_viewmap(scene)
+
+
+def _build_viewmap(scene):
     timings = dict(scene.timings)
     t0 = time.perf_counter()
     mesh, opt = scene.mesh, scene.options
