@@ -1236,9 +1236,14 @@ class MaterialF0D(UnaryFunction0DMaterial):
         """
         fe1, _ = g.fedges_at(k)
         distinct, inverse = np.unique(fe1, return_inverse=True)
-        table = [Material() if f < 0 else _material_of_fedge(g.vm, f, "left")
-                 for f in distinct.tolist()]  # fmt: skip
+        table = [MaterialF0D._material_of(g.vm, f) for f in distinct.tolist()]
         return [table[i] for i in inverse.ravel().tolist()]
+
+    @staticmethod
+    def _material_of(vm, fedge):
+        """The material of FEdge ``fedge`` (an int) as this function chooses it; a default
+        material for -1 (no FEdge)."""
+        return Material() if fedge < 0 else _material_of_fedge(vm, fedge, "left")
 
 
 class CurveMaterialF0D(UnaryFunction0DMaterial):

@@ -1728,12 +1728,25 @@ class pyMaterialColorShader(StrokeShader):  # noqa: N801
         self._threshold = _num(self.name, "threshold", threshold)
 
     def shade(self, stroke):
-        if not len(stroke):
+        self.shade_many([stroke])
+
+    def shade_many(self, strokes):
+        """:meth:`shade` on many strokes: each FEdge's material looked up once, and one
+        colour adjustment over all their vertices."""
+        batch = [st for st in strokes if len(st)]
+        if not batch:
             return
-        g = _functions._Geom(stroke._vertex_sequence())
-        materials = MaterialF0D._materials(g, np.arange(len(stroke)))
-        rgb = np.array([as_array(m.diffuse)[:3] for m in materials])
-        stroke.color_array[:] = self._adjust(rgb)
+        fedges = [_functions._Geom(st._vertex_sequence()).fedges_at(np.arange(len(st)))[0]
+                  for st in batch]  # fmt: skip
+        vm = batch[0]._vm
+        distinct, inverse = np.unique(np.concatenate(fedges), return_inverse=True)
+        diffuse = np.array([as_array(MaterialF0D._material_of(vm, f).diffuse)[:3]
+                            for f in distinct.tolist()]).reshape(-1, 3)  # fmt: skip
+        rgb = self._adjust(diffuse[inverse.ravel()])
+        start = 0
+        for st in batch:
+            stroke_rgb, start = rgb[start : start + len(st)], start + len(st)
+            st.color_array[:] = stroke_rgb
 
     def _adjust(self, rgb):
         """Colours (n, 3) after the L*u*v* adjustment, shape (n, 3)."""
