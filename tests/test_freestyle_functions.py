@@ -611,6 +611,32 @@ def test_causal_density_counts_what_the_renderer_draws():
     assert grey == pytest.approx(0.25 * black, rel=0.15)  # a light mark puts little ink down
 
 
+def test_strokes_drawn_when_a_query_needs_them_give_the_density_of_drawing_each_at_once():
+    """Pending strokes are drawn in order when a query comes near one of them: the answers
+    equal those of drawing every stroke the moment it is added (opaque colours, so that
+    the order shows)."""
+    from linework.style.density import CausalDensity
+
+    rng = np.random.default_rng(7)
+    lazy, eager = CausalDensity(160, 120), CausalDensity(160, 120)
+    for step in range(40):
+        if rng.uniform() < 0.5:
+            a = rng.uniform(0, 160, 2) * [1, 0.75]
+            s = free_stroke([a, a + rng.normal(0, 25, 2)])
+            s.thickness_array[:] = rng.uniform(0.5, 4)
+            s.color_array[:] = rng.uniform(0, 1, 3)
+            lazy.add(s)
+            eager.add(s)
+            eager._flush()
+        else:
+            x, y = rng.uniform(0, 160, 3), rng.uniform(0, 120, 3)
+            sigma = float(rng.choice([0.0, 1.0, 3.0]))
+            np.testing.assert_allclose(lazy.density(x, y, sigma), eager.density(x, y, sigma),
+                                       atol=1e-12, err_msg=f"query {step}")  # fmt: skip
+    np.testing.assert_array_equal(lazy.coverage, eager.coverage)
+    assert lazy.coverage.max() > 0.5
+
+
 def test_linework_statistics_variance_depth_variance_and_importance():
     from linework.style.elements import ViewEdge
 

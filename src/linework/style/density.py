@@ -46,6 +46,7 @@ class CausalDensity:
         # small, queries are many: reading the surface per query would cost more)
         self._coverage = np.zeros((self.height, self.width))
         self._blurred = {}
+        self._pending = []  # (mark, its pixel bounds) added but not yet drawn
 
     # --- drawing ------------------------------------------------------------------------
 
@@ -59,16 +60,50 @@ class CausalDensity:
         return self._surface.getCanvas()
 
     def add(self, stroke):
-        """Draw one stroke into the coverage now."""
-        bounds = self._draw(stroke)
-        if bounds is not None:
-            self._read_back(*bounds)
+        """Count one stroke from now on."""
+        self._pending_add(stroke)
 
     def commit(self, strokes):
-        """Draw the strokes of a finished style module (called by ``end_layer``)."""
-        drawn = [self._draw(s) for s in strokes]
-        if any(b is not None for b in drawn):
-            self._read_back(0, 0, self.width, self.height)
+        """Count the strokes of a finished style module (called by ``end_layer``)."""
+        for s in strokes:
+            self._pending_add(s)
+
+    # Strokes are drawn when a query needs them, not when they are added: a style module
+    # alternates queries and additions, and a query far from the strokes added since the
+    # last drawing need not wait for them. The pending strokes are drawn all together, in
+    # the order they came, as soon as a query reads pixels that one of them may ink (the
+    # media blend in order, so never a later stroke before an earlier one).
+
+    def _pending_add(self, stroke):
+        from linework.marks.drawing import stroke_to_drawing
+
+        if len(stroke) == 0:
+            return
+        mark = stroke if hasattr(stroke, "points") and not hasattr(stroke, "_arr") else None
+        if mark is None:  # a snapshot: what the stroke is now is what is counted
+            mark = stroke_to_drawing(stroke, "causal density")
+        self._pending.append((mark, _bounds(mark, self.width, self.height)))
+
+    def _flush(self, region=None):
+        """Draw the pending strokes if one of them may ink ``region`` (x0, y0, x1, y1;
+        None: anywhere)."""
+        if not self._pending:
+            return
+        if region is not None:
+            x0, y0, x1, y1 = region
+            if not any(b[0] < x1 and x0 < b[2] and b[1] < y1 and y0 < b[3]
+                       for _, b in self._pending):  # fmt: skip
+                return
+        self._draw([m for m, _ in self._pending])
+        boxes = np.array([b for _, b in self._pending], np.int64)
+        self._pending = []
+        union = (*boxes[:, :2].min(axis=0), *boxes[:, 2:].max(axis=0))
+        area = (boxes[:, 2] - boxes[:, 0]) * (boxes[:, 3] - boxes[:, 1])
+        if area.sum() >= (union[2] - union[0]) * (union[3] - union[1]):
+            self._read_back(*union)
+        else:  # a few small strokes far apart: read each one's pixels
+            for box in boxes.tolist():
+                self._read_back(*box)
 
     def _read_back(self, x0, y0, x1, y1):
         """Copy the ink of pixels [x0, x1) x [y0, y1) (Freestyle rows, bottom-up) from the
@@ -86,23 +121,18 @@ class CausalDensity:
         # ink on the inverted page: the mean of the colour channels
         self._coverage[y0:y1, x0:x1] = part.toarray()[::-1, :, :3].mean(axis=2) / 255.0
 
-    def _draw(self, stroke):
-        """Draw a stroke with the mark renderer itself, so what is counted is what is drawn
-        (its width, caps, medium, texture and colour: a light mark counts for little)."""
-        from linework.marks.drawing import Drawing, DrawingLayer, stroke_to_drawing
+    def _draw(self, marks):
+        """Draw marks with the mark renderer itself, so what is counted is what is drawn
+        (their width, caps, medium, texture and colour: a light mark counts for little)."""
+        from linework.marks.drawing import Drawing, DrawingLayer
         from linework.marks.raster import draw_drawing
 
-        if len(stroke) == 0:
-            return None
-        mark = stroke if hasattr(stroke, "points") and not hasattr(stroke, "_arr") else None
-        if mark is None:
-            mark = stroke_to_drawing(stroke, "causal density")
-        one = Drawing(self.width, self.height, [DrawingLayer("density", [mark])])
-        draw_drawing(self._canvas(), one, 1.0, inverted=True)
-        return _bounds(mark, self.width, self.height)
+        batch = Drawing(self.width, self.height, [DrawingLayer("density", marks)])
+        draw_drawing(self._canvas(), batch, 1.0, inverted=True)
 
     @property
     def coverage(self):
+        self._flush()
         return self._coverage
 
     # --- queries ------------------------------------------------------------------------
@@ -112,6 +142,7 @@ class CausalDensity:
 
         Reads only that region from the drawing surface when it has changed.
         """
+        self._flush((x0, y0, x1, y1))
         h, w = self.height, self.width
         out = np.zeros((y1 - y0, x1 - x0))
         cx0, cy0, cx1, cy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
@@ -143,6 +174,7 @@ class CausalDensity:
 
     def _smoothed(self, sigma):
         key = round(float(sigma), 6)
+        self._flush()
         img = self._blurred.get(key)
         if img is None:
             cov = self.coverage
@@ -171,6 +203,8 @@ class CausalDensity:
         if not (np.all(np.isfinite(xs)) and np.all(np.isfinite(ys))):
             raise StyleError("density query coordinates must be finite")
         key = round(float(sigma), 6)
+        if key in self._blurred:
+            self._flush()  # (a blur of the picture before the pending strokes is stale)
         if key > 0 and key not in self._blurred and xs.size <= LOCAL_QUERIES:
             # a few points on a drawing that keeps changing (strokes are added one by one):
             # weigh the coverage around each point instead of blurring the whole picture
