@@ -446,7 +446,8 @@ def test_drawing_context_strokes_images_and_varying_twist():
         ctx.settwist([1, 2, 3])
 
 
-def test_skeletal_marks_draw_gradients_flat_and_skip_images():
+def test_skeletal_marks_draw_gradients_and_images_as_meshes():
+    from linework.marks.drawing import DrawingPicture
     from linework.marks.skeletal_marks import mark_fills
     from marks_util import stroke
 
@@ -454,8 +455,11 @@ def test_skeletal_marks_draw_gradients_flat_and_skip_images():
     defn.items.append(StrokeDefinition.from_image(_smooth_image(), thickness=32).items[0])
     pts = np.column_stack([np.linspace(10, 200, 40), 50 + 20 * np.sin(np.linspace(0, 3, 40))])
     mark = {"type": "skeletal", "definition": defn, "colorize": "none"}
-    fills = mark_fills(stroke(pts, 20.0, mark=mark))
-    assert len(fills) == 3  # the three gradient shapes as their flat colours; no image
+    parts = mark_fills(stroke(pts, 20.0, mark=mark))
+    # the three gradient shapes with vertex colours, the image with its texels
+    # (tests/test_skeletal_mark_pictures.py compares them with the document's rendering)
+    assert [type(p) for p in parts] == [DrawingPicture] * 4
+    assert [p.colors is not None for p in parts] == [True, True, True, False]
 
 
 # -- bad input ------------------------------------------------------------------------------------

@@ -1351,17 +1351,28 @@ class SkeletalStrokeShader(StrokeShader):
     key_color : str or (float, float, float), optional
         The picture colour that ``hue_shift`` maps to the stroke's colour (default: the
         definition's ``meta["key_color"]``, else its largest fill's colour).
+    outer_corner, inner_corner, start_tile, end_tile : str or os.PathLike, optional
+        Pattern-brush tiles for ``fit="repeat"`` (definitions named like ``definition``;
+        ``linework.marks.skeletal_pattern``): a corner tile is centred on every corner that
+        turns by more than ``corner_angle`` (left turns are outer corners, right turns inner
+        ones: a tile's right side is its outside), a start and an end tile at the stroke's
+        ends; the side tiles repeat between them. Default: the definition's own
+        (``meta["pattern"]``), if any.
+    corner_angle : float, optional
+        Degrees in (0, 180); default 45.
 
     Raises
     ------
     StyleError
         An unknown definition name, a file that does not load, an unknown fit, remainder or
         colouring, a repeat length that is not positive, a negative gap, guides that are not
-        ``0 <= g0 < g1 <= 1`` or a definition without guides for ``fit="guides"``.
+        ``0 <= g0 < g1 <= 1`` or a definition without guides for ``fit="guides"``; pattern
+        tiles without ``fit="repeat"`` or that do not resolve, a bad corner angle.
     """
 
     def __init__(self, definition, fit="stretch", colorize="tints", repeat=None, gap=0.0,
-                 remainder="stretch", guides=None, key_color=None):
+                 remainder="stretch", guides=None, key_color=None, outer_corner=None,
+                 inner_corner=None, start_tile=None, end_tile=None, corner_angle=None):
         import os
 
         from linework.errors import LineworkError
@@ -1418,6 +1429,22 @@ class SkeletalStrokeShader(StrokeShader):
                     raise StyleError(f"{name}: key_color must be a colour name or three "
                                      f"numbers, got {key_color!r}") from None
                 self._mark["key_color"] = [float(c) for c in rgb]
+        tiles = {"outer_corner": outer_corner, "inner_corner": inner_corner,
+                 "start_tile": start_tile, "end_tile": end_tile}
+        for role, tile in tiles.items():
+            if tile is None:
+                continue
+            if not isinstance(tile, (str, os.PathLike)):
+                raise StyleError(f"{name}: {role} must be a name or a file, got {tile!r}")
+            self._mark[role] = os.fspath(tile)
+        if corner_angle is not None:
+            self._mark["corner_angle"] = _num(name, "corner_angle", corner_angle)
+        from linework.marks.skeletal_pattern import check_pattern
+
+        try:  # the pattern's tiles resolve, the angle is one (a mark with none checks nothing)
+            check_pattern(self._mark, fit, name)
+        except LineworkError as exc:
+            raise StyleError(str(exc)) from None
 
     def shade(self, stroke):
         stroke.mark = dict(self._mark)

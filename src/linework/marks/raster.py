@@ -34,7 +34,9 @@ scaled by its width, so it stays visible and antialiased and keeps its amount of
 Skeletal marks (``skeletal_marks.py``): all of a drawing's are made together first, their
 fills turned into skia paths from one serialised buffer; a mark of several fills is one layer
 blended with its medium. A fill whose colour varies along the mark is a colour mesh along the
-run masked by the fill's path (PNG), or pieces of one colour (PDF). A layer's filled shapes
+run masked by the fill's path (PNG), or pieces of one colour (PDF); an image or a gradient in
+the mark (``skeletal_pictures.py``) is a ``DrawingPicture`` drawn in its place in the mark's
+layer as documents draw theirs (``picture_meshes.py``). A layer's filled shapes
 (``DrawingShape``s, under its strokes) are drawn by :func:`draw_fills`, each one mark with its
 medium. In PDF a textured stroke is its vector pieces multiplied by a soft mask of its texture
 (``texture_masks.py``): skia's PDF back end drops meshes.
@@ -527,6 +529,9 @@ def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverte
     for k, fills in zip(ks.tolist(), marks, strict=True):
         out = parts[k] = []
         for f in fills:
+            if hasattr(f, "triangles"):  # an image or gradient (skeletal_pictures.py)
+                out.append(["picture", [], f, 1.0])
+                continue
             if f.shade is None or inverted:
                 out.append(["fill" if f.shade is None else "mesh", [f], f, 1.0])
                 flat.append(f)
@@ -536,7 +541,7 @@ def _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverte
             flat.extend(cut)
     polys = [p for f in flat for p in f.polygons]
     if not polys:
-        return {}
+        return parts
     # every polygon of every fill in one float32 buffer and one verb buffer
     sizes = np.array([len(p) for p in polys], np.int64)
     pts = np.concatenate(polys) * scale
@@ -572,20 +577,27 @@ def _draw_skeletal(canvas, parts, blend, inverted, scale, height, tolerance):
     composited with the medium's blend, so that its parts cover each other as in the picture
     and the medium acts on the whole mark.
     """
-    parts = [p for p in parts if p[1]]
+    parts = [p for p in parts if p[1] or p[0] == "picture"]
     if not parts:
         return
     skia = _skia()
     grouped = len(parts) > 1 or parts[0][0] != "fill"
     if grouped:
-        bounds = parts[0][1][0][0].computeTightBounds()
-        for _, paths, _, _ in parts:
+        bounds = skia.Rect.MakeEmpty()
+        for kind, paths, fill, _ in parts:
+            if kind == "picture":
+                bounds.join(_picture_bounds(fill, scale, height))
             for p, _ in paths:
                 bounds.join(p.computeTightBounds())
         bounds = bounds.makeOutset(2, 2)
         canvas.saveLayer(bounds, skia.Paint(BlendMode=blend))
     paint = skia.Paint(AntiAlias=True, BlendMode=skia.BlendMode.kSrcOver if grouped else blend)
     for kind, paths, fill, group_alpha in parts:
+        if kind == "picture":  # a deformed image or gradient: its mesh, as in documents
+            from linework.marks.picture_meshes import draw_picture
+
+            draw_picture(canvas, fill, skia.BlendMode.kSrcOver, scale, height, inverted)
+            continue
         if kind == "mesh":
             _draw_shaded(canvas, paths[0][0], fill.shade, inverted, scale, height, tolerance)
             continue
@@ -599,6 +611,15 @@ def _draw_skeletal(canvas, parts, blend, inverted, scale, height, tolerance):
             canvas.restore()
     if grouped:
         canvas.restore()
+
+
+def _picture_bounds(picture, scale, height):
+    """The skia rectangle of a DrawingPicture's outline on the canvas (y flipped)."""
+    skia = _skia()
+    xy = np.vstack([np.asarray(p, float).reshape(-1, 2) for p in picture.outline]) * scale
+    lo, hi = xy.min(axis=0), xy.max(axis=0)
+    return skia.Rect.MakeLTRB(float(lo[0]), float(height - hi[1]), float(hi[0]),
+                              float(height - lo[1]))  # fmt: skip
 
 
 def draw_fills(canvas, fills, blend, scale, height, inverted):

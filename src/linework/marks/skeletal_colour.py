@@ -94,26 +94,50 @@ def colorize(picture, stroke, mode, key=None):
     ndarray of shape (N, 3)
     """
     stroke = np.atleast_2d(np.clip(np.asarray(stroke, float), 0.0, 1.0))
+    p = np.clip(np.asarray(picture, float), 0.0, 1.0).reshape(1, 3)
+    return colorize_many(np.broadcast_to(p, stroke.shape), stroke, mode, key)
+
+
+def colorize_many(picture, stroke, mode, key=None):
+    """Colourise picture colours for stroke colours, element by element (broadcast).
+
+    The same formulas as :func:`colorize`, over whole arrays: an image's texels for one
+    stroke colour, a gradient mesh's vertex colours for the stroke's colour at each vertex.
+
+    Parameters
+    ----------
+    picture : ndarray of shape (..., 3)
+    stroke : ndarray of shape (..., 3)
+        Broadcast against ``picture``.
+    mode : str
+    key : ndarray of shape (3,), optional
+
+    Returns
+    -------
+    ndarray of shape (..., 3)
+        The broadcast shape.
+    """
     p = np.clip(np.asarray(picture, float), 0.0, 1.0)
+    c = np.clip(np.asarray(stroke, float), 0.0, 1.0)
+    shape = np.broadcast_shapes(p.shape, c.shape)
     if mode == "none":
-        return np.broadcast_to(p, stroke.shape).copy()
+        return np.broadcast_to(p, shape).copy()
     if mode == "hue_shift":
         k = np.clip(np.asarray(key if key is not None else p, float), 0.0, 1.0)
-        hp, sp, vp = rgb_to_hsv(p)
-        hk, sk, vk = rgb_to_hsv(k)
-        if sk <= 0:
-            return np.broadcast_to(p, stroke.shape).copy()
-        hc, sc, vc = rgb_to_hsv(stroke).T
-        w = min(1.0, sp / sk)
-        out = np.stack([hp + (hc - hk), np.clip(sp + w * (sc - sk), 0, 1),
-                        np.clip(vp + w * (vc - vk), 0, 1)], axis=-1)  # fmt: skip
-        return hsv_to_rgb(out)
-    y = float(LUMA @ p)
-    if mode == "tints_and_shades" and y <= 0.5:
-        return 2.0 * y * stroke
+        hk, sk, vk = np.moveaxis(rgb_to_hsv(k), -1, 0)
+        if np.all(sk <= 0):
+            return np.broadcast_to(p, shape).copy()
+        hp, sp, vp = np.moveaxis(rgb_to_hsv(p), -1, 0)
+        hc, sc, vc = np.moveaxis(rgb_to_hsv(c), -1, 0)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            w = np.minimum(1.0, np.where(sk > 0, sp / sk, 0.0))
+        out = np.stack(np.broadcast_arrays(hp + (hc - hk), np.clip(sp + w * (sc - sk), 0, 1),
+                                           np.clip(vp + w * (vc - vk), 0, 1)), axis=-1)
+        return np.broadcast_to(hsv_to_rgb(out), shape).copy()
+    y = (p @ LUMA)[..., None]
     if mode == "tints_and_shades":
-        return stroke + (2.0 * y - 1.0) * (1.0 - stroke)
-    return stroke + y * (1.0 - stroke)
+        return np.where(y <= 0.5, 2.0 * y * c, c + (2.0 * y - 1.0) * (1.0 - c))
+    return np.broadcast_to(c + y * (1.0 - c), shape).copy()
 
 
 def key_colour(definition, given=None):
@@ -148,5 +172,5 @@ def key_colour(definition, given=None):
     return parse_colour(best)
 
 
-__all__ = ["COLORIZE", "LUMA", "colorize", "hsv_to_rgb", "key_colour", "parse_colour",
-           "rgb_to_hsv"]  # fmt: skip
+__all__ = ["COLORIZE", "LUMA", "colorize", "colorize_many", "hsv_to_rgb", "key_colour",
+           "parse_colour", "rgb_to_hsv"]  # fmt: skip

@@ -28,7 +28,7 @@ parametric coordinates, ``u`` along (0 to 1) and ``v`` across in reference thick
 from __future__ import annotations
 
 from collections import OrderedDict
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -38,6 +38,7 @@ FITS = ("stretch", "repeat", "guides")
 REMAINDERS = ("stretch", "space")
 _CACHE = OrderedDict()
 _CACHE_SIZE = 64
+FLATTEN_SHARE = 2.5e-4  # of the thickness: flattened sub-strokes, in definition units
 
 
 @dataclass
@@ -52,7 +53,8 @@ class Template:
     sub : ndarray of shape (K,), int
         Sub-path of each segment (non-decreasing).
     zone : ndarray of shape (K,), int
-        0 head, 1 middle, 2 tail (with guides; all 1 otherwise).
+        The piece of ``knots`` each segment lies in: with guides 0 head, 1 middle, 2 tail;
+        0 otherwise.
     sub_item : ndarray of shape (S,), int
         Picture item of each sub-path.
     sub_closed : ndarray of shape (S,), bool
@@ -60,9 +62,19 @@ class Template:
     definition : StrokeDefinition
     guides : (float, float) or None
     extent : (float, float)
-        The picture's extent left and right (``StrokeDefinition.extent``).
+        The picture's extent left and right, sub-strokes included, in thicknesses.
     item_subs : list of ndarray
         The sub-paths of each picture item.
+    main : StrokeDefinition
+        What is drawn: ``definition``, or its flattened copy (``mode="flattened"``); its
+        ``items`` are the items above, its ``substrokes`` those of ``shapes``.
+    shapes : list of SubStrokeShape
+        The sub-strokes' paths laid out, in ``(u, v)`` (widths in definition units).
+    knots : tuple of float
+        ``u`` where the fit's affine pieces meet: ``(0, g0, g1, 1)`` with guides, else
+        ``(0, 1)``.
+    aspect : float or None
+        The aspect factor the picture was laid out for (anchoring), None if not anchored.
     """
 
     ctrl: np.ndarray
@@ -75,6 +87,74 @@ class Template:
     guides: tuple | None = None
     extent: tuple = (0.5, 0.5)
     item_subs: list = None
+    main: object = None
+    shapes: list = field(default_factory=list)
+    knots: tuple = (0.0, 1.0)
+    aspect: float | None = None
+
+
+@dataclass
+class Tile:
+    """One application of a template along a run: ``u = knots[z]`` lands at ``s[z]``.
+
+    Attributes
+    ----------
+    tpl : Template
+    s : ndarray of shape (len(tpl.knots),)
+        Arc length along the run where each of the template's knots lands (non-decreasing).
+    role : str
+        ``"side"`` (the mark's own definition) or a pattern tile's role (``"outer_corner"``,
+        ``"inner_corner"``, ``"start"``, ``"end"``).
+    """
+
+    tpl: Template
+    s: np.ndarray
+    role: str = "side"
+
+    def to_s(self, u, zone):
+        """Arc length of template parameters ``u`` in pieces ``zone`` (arrays alike)."""
+        k = np.asarray(self.tpl.knots, float)
+        z = np.asarray(zone, np.int64)
+        du = k[z + 1] - k[z]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            slope = np.where(du > 0, (self.s[z + 1] - self.s[z]) / du, 0.0)
+        return self.s[z] + (u - k[z]) * slope
+
+
+@dataclass
+class Placement:
+    """The tiles of one run as one batch of picture segments in ``(s, v)``.
+
+    Attributes
+    ----------
+    ctrl : ndarray of shape (K, 4, 2)
+    is_line : ndarray of shape (K,), bool
+    sub : ndarray of shape (K,), int
+        Sub-paths numbered from 0 for this run, tile after tile.
+    sub_closed : ndarray of shape (S,), bool
+    tiles : list of Tile
+    sub_base : ndarray of shape (len(tiles),), int
+        The first sub-path of each tile.
+    groups : list of (Template, list of ndarray)
+        Each template used (in order of first use) and, per picture item of it, the run's
+        sub-paths of that item over all the tiles that use it: one fill per item and template.
+    """
+
+    ctrl: np.ndarray
+    is_line: np.ndarray
+    sub: np.ndarray
+    sub_closed: np.ndarray
+    tiles: list
+    sub_base: np.ndarray
+    groups: list
+
+    @property
+    def extent(self):
+        """The largest extent left and right over the tiles' templates."""
+        if not self.tiles:
+            return (0.5, 0.5)
+        e = np.array([t.tpl.extent for t in self.tiles])
+        return (float(e[:, 0].max()), float(e[:, 1].max()))
 
 
 def _split_cubic(c, ts):
@@ -114,57 +194,136 @@ def _crossings(c, is_line, g):
                   if abs(r.imag) < 1e-9 and 1e-12 < r.real < 1 - 1e-12)  # fmt: skip
 
 
-def template(definition, guides=None):
-    """The definition's picture as a :class:`Template` (cached per definition and guides).
+def _split_at_guides(c, lin, guides):
+    """Segments ``c`` (K, 4, 2) in ``(u, v)`` split exactly where ``u`` crosses the guides."""
+    cs, ls = [], []
+    for seg, ln in zip(c, lin, strict=True):
+        ts = sorted(t for g in guides for t in _crossings(seg, ln, g))
+        pieces = _split_cubic(seg, ts) if ts else [seg]
+        cs.extend(pieces)
+        ls.extend([ln] * len(pieces))
+    return np.array(cs).reshape(-1, 4, 2), np.array(ls, bool)
+
+
+def _zones(ctrl, knots):
+    """The piece of ``knots`` holding each segment's midpoint (``u`` at t = 1/2)."""
+    if len(knots) == 2 or len(ctrl) == 0:
+        return np.zeros(len(ctrl), np.int64)
+    x = ctrl[..., 0]
+    mid = 0.125 * (x[:, 0] + x[:, 3]) + 0.375 * (x[:, 1] + x[:, 2])
+    return np.where(mid < knots[1], 0, np.where(mid > knots[2], 2, 1)).astype(np.int64)
+
+
+_DRAWN = {}
+
+
+def drawn_form(definition):
+    """What a mark draws of ``definition``: itself, or for ``mode="flattened"`` its
+    sub-strokes applied first (``compose.flatten``, within ``FLATTEN_SHARE`` of its
+    thickness), and how many leading items the anchoring instances describe (None: all).
+
+    Raises
+    ------
+    DocumentError
+        A sub-stroke naming a definition the library does not hold, a recursive stroke.
+    """
+    if definition.mode != "flattened" or not definition.substrokes:
+        return definition, None
+    got = _DRAWN.get(id(definition))
+    if got is None or got[0] is not definition:
+        from linework.skeletal.compose import flatten
+
+        main, covered = flatten(definition, None, FLATTEN_SHARE * definition.thickness)
+        got = _DRAWN[id(definition)] = (definition, main, covered)
+        if len(_DRAWN) > _CACHE_SIZE:
+            _DRAWN.clear()
+            _DRAWN[id(definition)] = got
+    return got[1], got[2]
+
+
+def template(definition, guides=None, aspect=None):
+    """The definition's picture as a :class:`Template` (cached per definition, guides and, for
+    an anchored one, aspect factor).
 
     Parameters
     ----------
     definition : StrokeDefinition
     guides : (float, float), optional
-        Split the picture's segments where ``u`` crosses them.
+        Split the picture's segments (and sub-stroke paths) where ``u`` crosses them.
+    aspect : float, optional
+        The aspect factor of the application (``skeletal/anchoring.py``): an anchored
+        definition is laid out for it, as a document would lay it out for its path. Ignored
+        by definitions without anchoring; an anchored one without it keeps its own shape.
+
+    Raises
+    ------
+    DocumentError
+        Anchoring that does not fit the picture, sub-strokes that cannot be flattened.
     """
-    key = (id(definition), guides)
+    from linework.skeletal.anchoring import SubStrokeShape, layout
+    from linework.skeletal.compose import _extent
+
+    main, covered = drawn_form(definition)
+    r = float(aspect) if (main.anchoring and aspect is not None) else None
+    key = (id(definition), guides, r)
     hit = _CACHE.get(key)
     if hit is not None and hit.definition is definition:
         _CACHE.move_to_end(key)
         return hit
-    scale = np.array([definition.length, definition.thickness])
-    ctrl, lines, sub, sub_item, sub_closed = [], [], [], [], []
-    for k, item in enumerate(definition.items):
+    shapes = [SubStrokeShape(sb.ctrl, sb.is_line, sb.closed, sb.width, sb.shear)
+              for sb in main.substrokes]
+    if r is not None:
+        lay = layout(main.anchoring, [it.subpaths for it in main.items], shapes, r,
+                     main.item_ids(), main.substroke_ids(), covered_items=covered,
+                     where=f"definition {main.name!r}: anchoring")
+        item_paths, shapes = lay.items, lay.substrokes
+        scale = np.array([r * main.length, main.thickness])
+    else:
+        item_paths = [[(sp.ctrl, sp.is_line, sp.closed) for sp in it.subpaths]
+                      for it in main.items]
+        scale = np.array([main.length, main.thickness])
+    knots = (0.0, guides[0], guides[1], 1.0) if guides is not None else (0.0, 1.0)
+    ctrl, lines, sub, sub_item, sub_closed, uv_paths = [], [], [], [], [], []
+    for k, (item, paths) in enumerate(zip(main.items, item_paths, strict=True)):
         filled = bool(item.fill) and not (item.cosmetic and item.stroke)
-        for sp in item.subpaths:
-            c = np.asarray(sp.ctrl, float) / scale
-            lin = np.asarray(sp.is_line, bool)
+        laid = []
+        for c_def, lin_def, closed in paths:
+            c = np.asarray(c_def, float) / scale
+            lin = np.asarray(lin_def, bool)
+            laid.append((c, lin, closed))
             if guides is not None:
-                cs, ls = [], []
-                for seg, ln in zip(c, lin, strict=True):
-                    ts = sorted(t for g in guides for t in _crossings(seg, ln, g))
-                    pieces = _split_cubic(seg, ts) if ts else [seg]
-                    cs.extend(pieces)
-                    ls.extend([ln] * len(pieces))
-                c, lin = np.array(cs).reshape(-1, 4, 2), np.array(ls, bool)
+                c, lin = _split_at_guides(c, lin, guides)
             ctrl.append(c)
             lines.append(lin)
             sub.append(np.full(len(c), len(sub_item)))
             sub_item.append(k)
-            sub_closed.append(bool(sp.closed) or filled)
+            sub_closed.append(bool(closed) or filled)
+        uv_paths.append(laid)
     if ctrl:
         ctrl, lines, sub = np.concatenate(ctrl), np.concatenate(lines), np.concatenate(sub)
     else:
         ctrl, lines, sub = np.zeros((0, 4, 2)), np.zeros(0, bool), np.zeros(0, np.int64)
-    zone = np.ones(len(ctrl), np.int64)
-    if guides is not None and len(ctrl):
-        x = ctrl[..., 0]
-        mid = 0.125 * (x[:, 0] + x[:, 3]) + 0.375 * (x[:, 1] + x[:, 2])  # u at t = 1/2
-        zone = np.where(mid < guides[0], 0, np.where(mid > guides[1], 2, 1))
+    shapes_uv = []
+    for sh in shapes:
+        c, lin = np.asarray(sh.ctrl, float) / scale, np.asarray(sh.is_line, bool)
+        if guides is not None:
+            c, lin = _split_at_guides(c, lin, guides)
+        shapes_uv.append(SubStrokeShape(c, lin, sh.closed, sh.width, sh.shear))
     sub_item = np.array(sub_item, np.int64)
-    out = Template(ctrl, lines, sub.astype(np.int64), zone, sub_item,
-                   np.array(sub_closed, bool), definition, guides, definition.extent(),
-                   [np.flatnonzero(sub_item == k) for k in range(len(definition.items))])
+    out = Template(ctrl, lines, sub.astype(np.int64), _zones(ctrl, knots), sub_item,
+                   np.array(sub_closed, bool), definition, guides,
+                   _extent(uv_paths, shapes, main.thickness),
+                   [np.flatnonzero(sub_item == k) for k in range(len(main.items))], main,
+                   shapes_uv, knots, r)  # fmt: skip
     _CACHE[key] = out
     if len(_CACHE) > _CACHE_SIZE:
         _CACHE.popitem(last=False)
     return out
+
+
+def shape_zones(tpl, shape):
+    """The piece of ``tpl.knots`` each segment of a laid-out sub-stroke path lies in."""
+    return _zones(shape.ctrl, tpl.knots)
 
 
 def tiles(length, tile, gap=0.0, remainder="stretch"):
@@ -221,54 +380,72 @@ def guide_lengths(definition, guides, length, width):
     return head, tail
 
 
-def place(tpl, fit, length, width, repeat=None, gap=0.0, remainder="stretch"):
-    """The template's segments fitted along one run, ``u`` replaced by arc length.
+def aspect_factor(definition, span, width):
+    """The aspect factor ``(span / W) / (L / T)`` of an application ``span`` long, ``width``
+    wide on average (``skeletal/anchoring.py``)."""
+    return (span / width) / (definition.length / definition.thickness)
+
+
+def span_tile(definition, s0, s1, width, role="side"):
+    """A :class:`Tile` of the whole definition stretched over ``[s0, s1]`` of a run, laid
+    out for that span's aspect factor at mean ``width``."""
+    aspect = aspect_factor(definition, s1 - s0, width) if s1 > s0 and width > 0 else None
+    return Tile(template(definition, aspect=aspect), np.array([s0, s1], float), role)
+
+
+def guide_tile(definition, guides, length, width):
+    """The :class:`Tile` of ``fit="guides"`` over a run ``length`` long (mean ``width``)."""
+    head, tail = guide_lengths(definition, guides, length, width)
+    return Tile(template(definition, guides), np.array([0.0, head, length - tail, length]))
+
+
+def placement(tiles):
+    """The tiles' segments fitted along their run, ``u`` replaced by arc length.
+
+    Tiles of one template are placed together (vectorised over them); templates follow
+    each other in the order of their first tile.
 
     Parameters
     ----------
-    tpl : Template
-    fit : {"stretch", "repeat", "guides"}
-    length : float
-        The run's length.
-    width : float
-        The run's mean width (for the guides' head and tail).
-    repeat, gap, remainder
-        The tiles of ``fit="repeat"``.
+    tiles : list of Tile
 
     Returns
     -------
-    ctrl : ndarray of shape (K', 4, 2)
-        In ``(s, v)``.
-    is_line : ndarray of shape (K',), bool
-    sub : ndarray of shape (K',), int
-        Sub-paths numbered from 0 for this run (tile after tile).
-    copies : int
-        How many times the template's sub-paths repeat (tiles).
+    Placement
     """
-    ctrl = tpl.ctrl.copy()
-    if fit == "repeat":
-        starts, sizes = tiles(length, repeat, gap, remainder)
-        n = len(starts)
-        ctrl = np.tile(ctrl, (n, 1, 1))
-        k = len(tpl.ctrl)
-        ctrl[..., 0] = np.repeat(starts, k)[:, None] + ctrl[..., 0] * np.repeat(sizes, k)[:, None]
-        nsub = len(tpl.sub_item)
-        sub = (np.arange(n)[:, None] * nsub + tpl.sub[None, :]).reshape(-1)
-        return ctrl, np.tile(tpl.is_line, n), sub, n
-    if fit == "guides":
-        g0, g1 = tpl.guides
-        head, tail = guide_lengths(tpl.definition, tpl.guides, length, width)
-        middle = length - head - tail
-        x = ctrl[..., 0]
-        zone = tpl.zone[:, None]
+    by_tpl = {}
+    for i, t in enumerate(tiles):
+        by_tpl.setdefault(id(t.tpl), []).append(i)
+    ctrls, lines, subs, closed, groups = [], [], [], [], []
+    sub_base = np.zeros(len(tiles), np.int64)
+    base = 0
+    for ids in by_tpl.values():
+        tpl = tiles[ids[0]].tpl
+        n, nsub = len(ids), len(tpl.sub_closed)
+        knots = np.asarray(tpl.knots, float)
+        s_at = np.stack([tiles[i].s for i in ids])  # (n, Z + 1)
+        z = tpl.zone
+        du = knots[z + 1] - knots[z]
         with np.errstate(divide="ignore", invalid="ignore"):
-            s_head = np.where(g0 > 0, x / g0 * head, 0.0)
-            s_mid = head + np.where(g1 > g0, (x - g0) / (g1 - g0), 0.0) * middle
-            s_tail = length - tail + np.where(g1 < 1, (x - g1) / (1.0 - g1), 0.0) * tail
-        ctrl[..., 0] = np.where(zone == 0, s_head, np.where(zone == 2, s_tail, s_mid))
-        return ctrl, tpl.is_line, tpl.sub, 1
-    ctrl[..., 0] *= length
-    return ctrl, tpl.is_line, tpl.sub, 1
+            slope = np.where(du > 0, (s_at[:, z + 1] - s_at[:, z]) / du, 0.0)  # (n, K)
+        c = np.broadcast_to(tpl.ctrl, (n, *tpl.ctrl.shape)).copy()
+        c[..., 0] = s_at[:, z][:, :, None] + (tpl.ctrl[None, :, :, 0]
+                                              - knots[z][None, :, None]) * slope[:, :, None]
+        first = base + np.arange(n) * nsub
+        ctrls.append(c.reshape(-1, 4, 2))
+        lines.append(np.tile(tpl.is_line, n))
+        subs.append((first[:, None] + tpl.sub[None, :]).reshape(-1))
+        closed.append(np.tile(tpl.sub_closed, n))
+        sub_base[ids] = first
+        groups.append((tpl, [(first[:, None] + mine[None, :]).reshape(-1)
+                             for mine in tpl.item_subs]))
+        base += n * nsub
+    if not ctrls:
+        z0 = np.zeros(0, np.int64)
+        return Placement(np.zeros((0, 4, 2)), np.zeros(0, bool), z0, np.zeros(0, bool), [],
+                         z0, [])  # fmt: skip
+    return Placement(np.concatenate(ctrls), np.concatenate(lines), np.concatenate(subs),
+                     np.concatenate(closed), list(tiles), sub_base, groups)  # fmt: skip
 
 
 def check_fit(mark, definition, where):
@@ -325,5 +502,6 @@ def _number(value, name, where):
     return x
 
 
-__all__ = ["FITS", "REMAINDERS", "Template", "check_fit", "check_guides", "guide_lengths",
-           "place", "template", "tiles"]  # fmt: skip
+__all__ = ["FITS", "REMAINDERS", "Placement", "Template", "Tile", "aspect_factor", "check_fit",
+           "check_guides", "drawn_form", "guide_lengths", "guide_tile", "placement",
+           "shape_zones", "span_tile", "template", "tiles"]  # fmt: skip

@@ -51,7 +51,16 @@ from linework.errors import LineworkError, RenderError
 from linework.marks.outline import dedupe, stroke_outline
 from linework.marks.skeletal_chain import Run, chain_runs, single_chain
 from linework.marks.skeletal_colour import COLORIZE, colorize, key_colour, parse_colour
-from linework.marks.skeletal_fit import FITS, check_fit, place, template
+from linework.marks.skeletal_fit import (
+    FITS,
+    check_fit,
+    guide_tile,
+    placement,
+    span_tile,
+    template,
+    tiles,
+)
+from linework.marks.skeletal_pattern import check_pattern
 
 _MIN_WIDTH = 1e-3  # a zero width would make the compression limits divide by zero
 SEAM_OVERLAP = 0.5  # drawing pixels a colour piece reaches under the next one
@@ -122,6 +131,7 @@ class MarkSettings:
     remainder: str = "stretch"
     guides: tuple | None = None
     key: np.ndarray | None = None
+    pattern: object = None  # skeletal_pattern.Pattern: corner, start and end tiles
 
 
 def is_skeletal(stroke):
@@ -157,7 +167,8 @@ def check_mark(mark, where="stroke"):
     if mode not in COLORIZE:
         raise RenderError(f"{where}: unknown colorize {mode!r} (expected {', '.join(COLORIZE)})")
     key = key_colour(definition, mark.get("key_color")) if mode == "hue_shift" else None
-    return MarkSettings(definition, fit, mode, repeat, gap, remainder, guides, key)
+    pattern = check_pattern(mark, fit, where)
+    return MarkSettings(definition, fit, mode, repeat, gap, remainder, guides, key, pattern)
 
 
 def _left_normals(pts):
@@ -277,12 +288,19 @@ class _RunWork:
     kept: np.ndarray  # (M,) bool: the vertices of the simplified backbone
     points_full: np.ndarray = None  # (M, 2) the backbone before simplification
     width_full: np.ndarray = None  # (M,)
-    tpl: object = None  # the definition's Template
-    ctrl: np.ndarray = None
-    is_line: np.ndarray = None
-    sub: np.ndarray = None
-    copies: int = 1
+    placement: object = None  # skeletal_fit.Placement: the tiles' segments in (s, v)
+    ctrl: np.ndarray = None  # the placement's segments, s carried onto the simplified run
+    extent: tuple = (0.5, 0.5)
     result: tuple = None
+    extras: dict = None  # (group, item) -> DrawingPicture; ("sub", group) -> parts
+
+    def to_mark(self, s):
+        """Arc length along the run (as fitted) -> along the simplified backbone."""
+        return np.interp(s, self.s_full[self.kept], self.run.arclength)
+
+    def to_full(self, s):
+        """The inverse of :meth:`to_mark`."""
+        return np.interp(s, self.run.arclength, self.s_full[self.kept])
 
 
 def _all_runs(strokes):
@@ -381,17 +399,64 @@ def _fresh(mark):
     return is_cached(mark["definition"])
 
 
+def _mean_width(s, width, s0, s1):
+    """The mean of a run's width (linear between vertices) over ``[s0, s1]``."""
+    if not s1 > s0:
+        return float(np.interp(s0, s, width))
+    return float(np.mean(np.interp(np.linspace(s0, s1, 33), s, width)))
+
+
+def _run_tiles(st, p, wd, s_full, closed, may_roll=True):
+    """The tiles of one run (``skeletal_fit.Tile``) and, for a loop with pattern corners, the
+    arc length it should start at instead (its first corner tile's end; the tiles are then
+    those of the loop started there, which the caller makes with ``may_roll=False``):
+    ``(tiles, s_new or None)``."""
+    from linework.marks import skeletal_pattern as pat
+
+    length = float(s_full[-1])
+    wmean = _mean_width(s_full, wd, 0.0, length)
+    if st.fit == "guides":
+        return [guide_tile(st.definition, st.guides, length, wmean)], None
+    if st.fit != "repeat":
+        return [span_tile(st.definition, 0.0, length, wmean)], None
+    pattern, rolled = st.pattern, None
+    if pattern is None:
+        starts, sizes = tiles(length, st.repeat, st.gap, st.remainder)
+        return [span_tile(st.definition, a, a + b, _mean_width(s_full, wd, a, a + b))
+                for a, b in zip(starts.tolist(), sizes.tolist(), strict=True)], None
+    cs, ct = np.zeros(0), np.zeros(0)
+    if pattern.corners:
+        corner_defs = [d for r, d in pattern.tiles.items() if r.endswith("corner")]
+        radius = 0.5 * max(pat.tile_length(d, wmean) for d in corner_defs)
+        cs, ct = pat.find_corners(p, s_full, radius, pattern.angle, closed)
+        if closed and len(cs) and may_roll:
+            s_new = pat.first_corner_end(length, cs, ct, pattern, wmean)
+            if s_new is not None and s_new > 1e-9 * length:
+                return [], s_new
+    spans = pat.pattern_spans(length, closed, cs, ct, pattern, wmean, st.repeat, st.gap,
+                              st.remainder)  # fmt: skip
+    out = []
+    for role, a, b in spans:
+        definition = st.definition if role == "side" else pattern.tiles[role]
+        out.append(span_tile(definition, a, b, _mean_width(s_full, wd, a, b), role))
+    return out, rolled
+
+
 def _prepare(strokes, wheres, tolerance):
     """Settings per stroke and the runs to draw, simplified, with their pictures fitted."""
     from linework.marks.simplify import simplify
+    from linework.marks.skeletal_pattern import roll_start
 
     settings = [_settings(s.mark, where) for s, where in zip(strokes, wheres, strict=True)]
     pts, width, color, alpha, offsets, owner, closed = _all_runs(strokes)
     if len(owner) == 0:
         return settings, []
-    tpls = [template(st.definition, st.guides) for st in settings]
+    try:
+        ext = np.array([max(_settings_extent(st)) for st in settings])
+    except LineworkError as exc:  # anchoring or flattening that cannot be done
+        k = next(k for k, st in enumerate(settings) if not _extent_ok(st))
+        raise RenderError(f"{wheres[k]}: skeletal mark: {exc}") from None
     # the backbones within a share of the tolerance: fewer joints to map, same picture
-    ext = np.array([max(t.extent) for t in tpls])
     sizes = np.diff(offsets)
     keep = simplify(pts, width * np.repeat(ext[owner], sizes), offsets,
                     SIMPLIFY_SHARE * tolerance, closed)
@@ -404,21 +469,44 @@ def _prepare(strokes, wheres, tolerance):
         if closed[m] and kept.sum() < 4:
             kept = np.ones(hi - lo, bool)
         st = settings[k]
-        p, wd = pts[lo:hi], width[lo:hi]
+        p, wd, col, alp = pts[lo:hi], width[lo:hi], color[lo:hi], alpha[lo:hi]
         s_full = np.cumsum(seg[lo:hi]) - seg[lo]
+        try:
+            run_tiles, rolled = _run_tiles(st, p, wd, s_full, bool(closed[m]))
+            if rolled is not None:  # a loop started where its first corner tile ends
+                p, (wd, col, alp, kept) = roll_start(rolled, p, s_full, [wd, col, alp, kept])
+                s_full = np.r_[0.0, np.cumsum(np.hypot(*np.diff(p, axis=0).T))]
+                run_tiles, _ = _run_tiles(st, p, wd, s_full, True, may_roll=False)
+        except LineworkError as exc:
+            raise RenderError(f"{wheres[k]}: skeletal mark: {exc}") from None
         run = Run(p[kept], wd[kept], bool(closed[m]))
-        w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd,
-                     tpls[k])  # fmt: skip
+        w = _RunWork(k, run, st, col, alp, s_full, kept, p, wd)
+        w.placement = placement(run_tiles)
+        w.extent = w.placement.extent
         # fitted along the run's own length (tiles and guides at its arc lengths), then
         # carried onto the simplified backbone through its kept vertices (it is a hair
         # shorter where the sampling's jitter went: a picture point stays beside the point of
         # the stroke it was fitted to, within a hair's change of scale along a chord)
-        w.ctrl, w.is_line, w.sub, w.copies = place(
-            w.tpl, st.fit, float(s_full[-1]), float(np.mean(wd)), st.repeat, st.gap,
-            st.remainder)  # fmt: skip
-        w.ctrl[..., 0] = np.interp(w.ctrl[..., 0], s_full[kept], run.arclength)
+        w.ctrl = w.placement.ctrl.copy()
+        w.ctrl[..., 0] = w.to_mark(w.ctrl[..., 0])
         work.append(w)
     return settings, work
+
+
+def _settings_extent(st):
+    """The widest extent of a mark's definitions (its own and its pattern tiles')."""
+    defs = [st.definition] + ([] if st.pattern is None else list(st.pattern.tiles.values()))
+    e = np.array([template(d, st.guides if d is st.definition else None).extent
+                  for d in defs])
+    return float(e[:, 0].max()), float(e[:, 1].max())
+
+
+def _extent_ok(st):
+    try:
+        _settings_extent(st)
+    except LineworkError:
+        return False
+    return True
 
 
 def _map(chain, extent, folds, tolerance):
@@ -435,7 +523,10 @@ def _map(chain, extent, folds, tolerance):
 
 
 def _deform_chain(chain, members, work, extent, folds, tolerance):
-    """Map the pictures of the runs ``members`` (of ``work``) along ``chain``."""
+    """Map the pictures of the runs ``members`` (of ``work``) along ``chain``: their
+    polygons, and their images, gradients and sub-strokes through the same map."""
+    from linework.marks.skeletal_pictures import run_pictures
+    from linework.marks.skeletal_substrokes import run_substrokes
     from linework.marks.skeletal_tessellate import deform_polygons
 
     smap = _map(chain, extent, folds, tolerance)
@@ -446,23 +537,25 @@ def _deform_chain(chain, members, work, extent, folds, tolerance):
         c = w.ctrl.copy()
         c[..., 0] += chain.start[j]
         ctrl.append(c)
-        lines.append(w.is_line)
-        sub.append(w.sub + base)
-        tpl_closed = w.tpl.sub_closed
-        closed.append(np.tile(tpl_closed, w.copies) if w.copies > 1 else tpl_closed)
+        lines.append(w.placement.is_line)
+        sub.append(w.placement.sub + base)
+        closed.append(w.placement.sub_closed)
         across.append(np.full(len(c), float(w.run.width.max())))
-        base += len(tpl_closed) * w.copies
+        base += len(w.placement.sub_closed)
     xy, along, offsets = deform_polygons(smap, np.concatenate(ctrl), np.concatenate(lines),
                                          np.concatenate(sub), np.concatenate(closed),
                                          np.concatenate(across), tolerance)  # fmt: skip
     base = 0
     for j, k in enumerate(members):
         w = work[k]
-        n = len(w.tpl.sub_closed) * w.copies
+        n = len(w.placement.sub_closed)
         offs = offsets[base : base + n + 1]
         lo, hi = offs[0], offs[-1]
         w.result = (xy[lo:hi], along[lo:hi] - chain.start[j], offs - lo)
         base += n
+        # images and gradients as meshes, sub-strokes applied along their deformed paths
+        w.extras = {**run_pictures(smap, float(chain.start[j]), w, tolerance),
+                    **run_substrokes(smap, float(chain.start[j]), w, tolerance)}
 
 
 def _deform_all(work, tolerance, wheres):
@@ -471,7 +564,7 @@ def _deform_all(work, tolerance, wheres):
 
     groups = {}
     for k, w in enumerate(work):
-        groups.setdefault(w.tpl.extent, []).append(k)
+        groups.setdefault(w.extent, []).append(k)
     for extent, members in groups.items():
         runs = [work[k].run for k in members]
         ext = np.tile(np.asarray(extent, float), (len(runs), 1))
@@ -497,50 +590,63 @@ def _deform_all(work, tolerance, wheres):
 
 
 def _fills_of_run(w, tolerance):
-    """MarkFills of one run's deformed picture, in the picture's order."""
+    """The parts of one run's deformed picture, in painting order: :class:`MarkFill`s and,
+    for images and gradient fills, ``DrawingPicture``s (template by template: each picture
+    item over all the tiles of that template, then the template's sub-strokes)."""
     st = w.settings
-    definition = st.definition
-    tpl = w.tpl
     xy, along, offs = w.result
-    nsub = len(tpl.sub_item)
+    closed_of = w.placement.sub_closed
     uniform = (np.ptp(w.color, axis=0).max() < 0.5 / 255) and (np.ptp(w.alpha) < 0.5 / 1000)
     # the run's vertices on the simplified backbone's length scale
-    s_mark = np.interp(w.s_full, w.s_full[w.kept], w.run.arclength)
+    s_mark = w.to_mark(w.s_full)
     # one colour: the stroke's own (a mean would add rounding); else the mean
     mean_rgb = w.color[:1] if uniform else w.color.mean(axis=0, keepdims=True)
     mean_alpha = float(w.alpha[0] if uniform else w.alpha.mean())
+    extras = w.extras or {}
     out = []
-    for item_index, item in enumerate(definition.items):
-        mine = tpl.item_subs[item_index]
-        subs = mine if w.copies == 1 else (np.arange(w.copies)[:, None] * nsub + mine).ravel()
-        polys = [(xy[offs[i] : offs[i + 1]], along[offs[i] : offs[i + 1]]) for i in subs]
-        if item.stroke_width > 0 and item.stroke and item.cosmetic:
-            # a cosmetic stroke: constant width, in the run's mean colour
-            half = 0.5 * item.stroke_width
-            outlines = []
-            for (pl, _), i in zip(polys, subs, strict=True):
-                closed = tpl.sub_closed[i % nsub]
-                line = np.vstack([pl, pl[:1]]) if closed else pl
-                poly = stroke_outline(line, np.full((len(line), 2), half), "round", tolerance)
-                if len(poly) >= 3:
-                    outlines.append(poly)
-            colour = colorize(parse_colour(item.stroke), mean_rgb, st.colorize, st.key)
-            out.append(MarkFill(outlines, colour[0], mean_alpha * item.opacity))
-            continue
-        if not item.fill:
-            continue
-        polys = [(p, a) for p, a in polys if len(p) >= 3]
-        if not polys:
-            continue
-        picture = _parsed(item.fill)
-        fill = MarkFill([p for p, _ in polys], _colorize_one(picture, mean_rgb[0], st),
-                        mean_alpha * item.opacity, item.fill_rule, [a for _, a in polys])
-        if not uniform:
-            reach = w.width_full * max(tpl.extent)
-            fill.shade = Shade(s_mark, colorize(picture, w.color, st.colorize, st.key),
-                               w.alpha * item.opacity, w.points_full, reach)
-        out.append(fill)
+    for g, (tpl, item_subs) in enumerate(w.placement.groups):
+        for item_index, item in enumerate(tpl.main.items):
+            if (g, item_index) in extras:  # an image or a gradient: its mesh
+                out.extend(extras[g, item_index])
+                continue
+            subs = item_subs[item_index]
+            polys = [(xy[offs[i] : offs[i + 1]], along[offs[i] : offs[i + 1]]) for i in subs]
+            if item.stroke_width > 0 and item.stroke and item.cosmetic:
+                # a cosmetic stroke: constant width, in the run's mean colour
+                half = 0.5 * item.stroke_width
+                outlines = []
+                for (pl, _), i in zip(polys, subs, strict=True):
+                    line = np.vstack([pl, pl[:1]]) if closed_of[i] else pl
+                    poly = stroke_outline(line, np.full((len(line), 2), half), "round",
+                                          tolerance)  # fmt: skip
+                    if len(poly) >= 3:
+                        outlines.append(poly)
+                colour = colorize(parse_colour(item.stroke), mean_rgb, st.colorize, st.key)
+                out.append(MarkFill(outlines, colour[0], mean_alpha * item.opacity))
+                continue
+            if not item.fill:
+                continue
+            polys = [(p, a) for p, a in polys if len(p) >= 3]
+            if not polys:
+                continue
+            picture = _parsed(item.fill)
+            fill = MarkFill([p for p, _ in polys], _colorize_one(picture, mean_rgb[0], st),
+                            mean_alpha * item.opacity, item.fill_rule, [a for _, a in polys])
+            if not uniform:
+                fill.shade = shade_of(w, picture, item.opacity, s_mark)
+            out.append(fill)
+        out.extend(extras.get(("sub", g), []))
     return out
+
+
+def shade_of(w, picture, opacity, s_mark=None):
+    """The :class:`Shade` of a fill of picture colour ``picture`` along a run of varying
+    colour: the stroke's colour at the run's vertices, colourised, and its alpha."""
+    st = w.settings
+    s_mark = w.to_mark(w.s_full) if s_mark is None else s_mark
+    reach = w.width_full * max(w.extent)
+    return Shade(s_mark, colorize(picture, w.color, st.colorize, st.key), w.alpha * opacity,
+                 w.points_full, reach)
 
 
 _COLOURS = {}

@@ -50,11 +50,11 @@ def _hex(rgb):
     return f"#{r:02x}{g:02x}{b:02x}"
 
 
-def _header(drawing):
+def _header(drawing, mark_pictures=False):
     w, h = drawing.width, drawing.height
     # pictures' tiles are <image xlink:href>, which SVG 1.1 viewers need
-    pictures = any(hasattr(shape, "triangles") for layer in drawing.layers
-                   for shape in getattr(layer, "shapes", ()))  # fmt: skip
+    pictures = mark_pictures or any(hasattr(shape, "triangles") for layer in drawing.layers
+                                    for shape in getattr(layer, "shapes", ()))  # fmt: skip
     xlink = 'xmlns:xlink="http://www.w3.org/1999/xlink" ' if pictures else ""
     return [
         '<?xml version="1.0" encoding="UTF-8"?>',
@@ -195,7 +195,8 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
     marks = _skeletal_fills(drawing)
     # The whole document is one format string, filled by one % with every coordinate: the
     # formatting then runs in C, not once per stroke. Literal text has its % doubled.
-    out = [_esc(line) for line in _header(drawing)]
+    in_marks = any(hasattr(f, "triangles") for fills in marks.values() for f in fills)
+    out = [_esc(line) for line in _header(drawing, in_marks)]
     coords = []  # coordinate arrays in document order (with skeletal marks)
     kept = np.zeros(len(items), bool)
     k = 0
@@ -205,7 +206,8 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
         out.extend(_esc(line) for line in _shapes_svg(layer, h, li))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
-                out.extend(_skeletal_svg(marks[li, si], s.medium, h, coords))
+                out.extend(_skeletal_svg(marks[li, si], s.medium, h, coords,
+                                         f"mark{li + 1}-{si + 1}"))
                 continue
             subs = []
             while k < len(items) and items[k][:2] == (li, si):
@@ -264,15 +266,18 @@ def _skeletal_fills(drawing):
     return dict(zip(keys, drawing_mark_fills(strokes, TOLERANCE, wheres), strict=True))
 
 
-def _skeletal_svg(fills, medium, height, coords):
+def _skeletal_svg(fills, medium, height, coords, ident="mark"):
     """SVG lines (format strings) of a skeletal mark's fills; their coordinates go to
     ``coords``, y flipped.
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
     so that the picture's parts cover each other and the medium acts on the whole mark. A fill
     whose colour varies along the mark is a group of pieces of one colour
-    (``skeletal_marks.vector_pieces``), carrying their common opacity.
+    (``skeletal_marks.vector_pieces``), carrying their common opacity. An image or a gradient
+    (a ``DrawingPicture``) is a raster tile clipped by its vector outline
+    (``picture_meshes.picture_svg``), its clip path named ``ident`` and its place in the mark.
     """
+    from linework.marks.picture_meshes import picture_svg
 
     def path(f):
         d = []
@@ -286,7 +291,12 @@ def _skeletal_svg(fills, medium, height, coords):
         return f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}'
 
     lines = []
-    for f in fills:
+    pictures = False
+    for k, f in enumerate(fills):
+        if hasattr(f, "triangles"):
+            lines.extend(_esc(line) for line in picture_svg(f, f"{ident}-{k + 1}", height))
+            pictures = True
+            continue
         if f.shade is None:
             lines.append(path(f) + "/>")
             continue
@@ -295,7 +305,7 @@ def _skeletal_svg(fills, medium, height, coords):
         lines.extend(path(p) + "/>" for p in pieces)
         lines.append("</g>")
     blend = _blend_attr(medium)
-    if len(lines) == 1:
+    if len(lines) == 1 and not pictures:
         return [lines[0][:-2] + f"{blend}/>"]
     if not lines:
         return []

@@ -42,6 +42,7 @@ from linework.skeletal.anchoring import (
     Anchoring,
     AnchorPart,
     Instance,
+    SubStrokeShape,
     _indices,
     aspect_factor,
     layout,
@@ -147,21 +148,66 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
     # images and gradients are placed by the definition's own box (not by the layout's)
     out = deform_items(smap, main.items, subpaths, item_tol, fill, stroke,
                        np.array([main.length, main.thickness]))
-    for j, (sub, shape) in enumerate(zip(main.substrokes, lay.substrokes, strict=True)):
+    shapes_uv = [SubStrokeShape(s.ctrl / scale, s.is_line, s.closed, s.width, s.shear)
+                 for s in lay.substrokes]
+    out.extend(apply_substrokes(definition, main, shapes_uv, smap,
+                                lambda u: width_at(width, u, main.thickness), tolerance,
+                                fill=fill, stroke=stroke, fold_step=fold_step, walk=walk,
+                                level=_level))
+    return out
+
+
+def apply_substrokes(definition, main, shapes_uv, smap, width_of, tolerance, *, fill=None,
+                     stroke=None, fold_step=0.0, walk=None, level=1, library=None):
+    """Deferred application of a laid-out definition's sub-strokes along a main map.
+
+    Each sub-stroke path (laid out, in the main map's parametric coordinates) is mapped
+    through ``smap`` into a polyline within half the tolerance, and the sub-stroke's
+    definition is applied along it at its width scaled with the main stroke's, ``w W(u) / T``.
+    The skeletal marks use it too (``marks/skeletal_substrokes.py``), with their own map.
+
+    Parameters
+    ----------
+    definition : StrokeDefinition
+        The definition being drawn (what ``self`` applies).
+    main : StrokeDefinition
+        Its drawn form (``definition`` itself, or its flattened copy): sub-strokes, thickness.
+    shapes_uv : list of SubStrokeShape
+        ``main.substrokes`` laid out, their control points in ``smap``'s ``(u, v)``; widths
+        in definition units.
+    smap : SkeletalMap
+    width_of : callable
+        ``u -> W(u)``: the main stroke's width at ``smap``'s parameters ``u``.
+    tolerance : float
+    fill, stroke : str, optional
+        Colour overrides.
+    fold_step : float
+    walk : _Walk, optional
+        The top-level application's bookkeeping (a new one from ``library`` if None).
+    level : int
+        The recursion level of ``definition``'s application (1 at the top).
+    library : dict, optional
+
+    Returns
+    -------
+    list of DeformedItem
+    """
+    walk = walk if walk is not None else _Walk(library)
+    out = []
+    for j, (sub, shape) in enumerate(zip(main.substrokes, shapes_uv, strict=True)):
         where = f"definition {main.name!r}: substrokes[{j}] ({sub.definition!r})"
-        mapped = _mapped_path(smap, shape, scale, tolerance)
+        mapped = _mapped_path(smap, shape, tolerance)
         if mapped is None:
             continue  # the main map squeezed it to nothing
         sub_path, u_main, along = mapped
         # a mirrored sub-stroke is applied at a negated width (its left becomes its right),
         # and so is every sub-stroke of a mirrored stroke: mirror images compose
-        signed = sub.sign * shape.width * width_at(width, u_main, main.thickness) \
-            / main.thickness
+        signed = sub.sign * shape.width * np.asarray(width_of(u_main), float) / main.thickness
         w = np.abs(signed)
         # width knots in the sub-stroke's own u, which runs backwards on a reversed one
         u_sub = 1.0 - along if sub.reverse else along
         knots = float(signed[0]) if np.ptp(signed) == 0 else np.column_stack([u_sub, signed])
-        target, level, named = _target(definition, sub, walk, _level, sub_path, w, where)
+        target, sub_level, named = _target(definition, sub, walk, level, sub_path, w, where)
         walk.applications += 1
         if walk.applications > MAX_APPLICATIONS:
             raise DocumentError(f"definition {definition.name!r}: more than "
@@ -185,7 +231,7 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
             walk.stack.append(target)
         try:
             out.extend(apply_composite(target, sub_path, library=walk.library, _walk=walk,
-                                       _level=level, **kwargs))
+                                       _level=sub_level, **kwargs))
         finally:
             if named:
                 walk.stack.pop()
@@ -193,8 +239,6 @@ def apply_composite(definition, path, *, width=None, shear=0.0, twist=0.0, rever
 
 
 def _shape(sub):
-    from linework.skeletal.anchoring import SubStrokeShape
-
     return SubStrokeShape(sub.ctrl, sub.is_line, sub.closed, sub.width, sub.shear)
 
 
@@ -215,8 +259,9 @@ def _target(definition, sub, walk, level, sub_path, widths, where):
     return definition, level + 1, False
 
 
-def _mapped_path(smap, shape, scale, tolerance):
-    """A sub-stroke's laid-out path through the main map, as a polyline :class:`Path`.
+def _mapped_path(smap, shape, tolerance):
+    """A sub-stroke's laid-out path (control points in the map's ``(u, v)``) through the main
+    map, as a polyline :class:`Path`.
 
     Returns
     -------
@@ -224,7 +269,7 @@ def _mapped_path(smap, shape, scale, tolerance):
         The deformed path, the main stroke's u at its vertices, and the vertices' position
         along the deformed path (0 to 1, by length).
     """
-    ctrl_uv = shape.ctrl / scale
+    ctrl_uv = shape.ctrl
     seg, t, pts, end = deform_segments(smap, ctrl_uv, shape.is_line, tolerance=0.5 * tolerance)
     c = ctrl_uv[seg]
     tt = t[:, None]
@@ -402,5 +447,5 @@ def aspect_of(definition, path_length, width=None):
                          mean_width(width, definition.thickness))
 
 
-__all__ = ["MAX_APPLICATIONS", "MAX_LEVELS", "apply_composite", "aspect_of", "flatten",
-           "resolve_name", "simplify_polyline", "width_at"]
+__all__ = ["MAX_APPLICATIONS", "MAX_LEVELS", "apply_composite", "apply_substrokes", "aspect_of",
+           "flatten", "resolve_name", "simplify_polyline", "width_at"]

@@ -44,8 +44,10 @@ FORMAT = "linework.skeletal-definition"
 VERSION = 2  # 2: item ids, sub-strokes, mode, anchoring, recursion, images, gradients
 MODES = ("deferred", "flattened")
 # what a definition file keeps of ``meta``: the marks' guides (``[g0, g1]``, the parts of the
-# picture before g0 and after g1 keep their shape) and key colour (for hue shift)
-_JSON_META = ("guides", "key_color")
+# picture before g0 and after g1 keep their shape), key colour (for hue shift) and pattern
+# tiles (``{"outer_corner": name, "inner_corner": ..., "start_tile": ..., "end_tile": ...,
+# "corner_angle": degrees}``: marks/skeletal_pattern.py)
+_JSON_META = ("guides", "key_color", "pattern")
 
 
 @dataclass

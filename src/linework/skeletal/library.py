@@ -19,6 +19,11 @@ brush      an irregular blob: a blunt, uneven start swelling and thinning to a p
            guides (0.1, 0.6): the start and the tip keep their shape
 rope       one slanted strand between two S-curves, L = 20: repeated along a stroke, a twisted
            rope
+chain      a pattern brush's side tile, L = 24, T = 10: a link seen flat (a stadium ring, even-odd
+           hole) and the halves of the next link seen edge on (thin bars at both ends, meeting
+           the neighbouring tiles'); ``meta["pattern"]`` names ``chain_corner`` as its outer and
+           inner corner tiles (``marks/skeletal_pattern.py``)
+chain_corner  a round ring, L = T = 10, with bar stubs at both ends: the chain's corner link
 ========== ======================================================================================
 """
 
@@ -85,12 +90,50 @@ def _rope():
     return _from_d("rope", d, 20, 10)
 
 
+def _stadium(x0, x1, half, n=16):
+    """A stadium's outline (two half circles of radius ``half`` joined by lines), CCW."""
+    a = np.linspace(-0.5 * math.pi, 0.5 * math.pi, n)
+    right = np.column_stack([x1 - half + half * np.cos(a), half * np.sin(a)])
+    left = np.column_stack([x0 + half - half * np.cos(a), -half * np.sin(a)])
+    return np.vstack([right, left])
+
+
+def _items(parts):
+    """Picture items of ``(path data, fill, fill rule)``."""
+    return [PictureItem(_subpaths_from_d(d), fill=fill, fill_rule=rule)
+            for d, fill, rule in parts]
+
+
+def _chain():
+    # the flat link: a ring 1..15 long, 9 wide, its hole 10 by 4; the edge-on link's halves
+    ring = _polygon_d(_stadium(1.0, 15.0, 4.5)) + " " + _polygon_d(_stadium(4.0, 12.0, 2.0))
+    bars = (_polygon_d([(0, -1.2), (3.5, -1.2), (3.5, 1.2), (0, 1.2)]) + " "
+            + _polygon_d([(12.5, -1.2), (24, -1.2), (24, 1.2), (12.5, 1.2)]))
+    out = StrokeDefinition(_items([(ring, "#000000", "evenodd"), (bars, "#303030", "nonzero")]),
+                           24.0, 10.0, name="chain")
+    out.meta["pattern"] = {"outer_corner": "chain_corner", "inner_corner": "chain_corner"}
+    return out
+
+
+def _chain_corner():
+    a = np.linspace(0.0, 2.0 * math.pi, 40, endpoint=False)
+    circle = np.column_stack([np.cos(a), np.sin(a)])
+    ring = _polygon_d(np.array([5.0, 0.0]) + 4.5 * circle) + " " + _polygon_d(
+        np.array([5.0, 0.0]) + 2.5 * circle)
+    stubs = (_polygon_d([(0, -1.2), (1.5, -1.2), (1.5, 1.2), (0, 1.2)]) + " "
+             + _polygon_d([(8.5, -1.2), (10, -1.2), (10, 1.2), (8.5, 1.2)]))
+    return StrokeDefinition(_items([(stubs, "#303030", "nonzero"), (ring, "#000000", "evenodd")]),
+                            10.0, 10.0, name="chain_corner")
+
+
 _BUILDERS = {
     "rectangle": _rectangle,
     "taper": _taper,
     "arrow": _arrow,
     "brush": _brush,
     "rope": _rope,
+    "chain": _chain,
+    "chain_corner": _chain_corner,
 }
 
 NAMES = tuple(_BUILDERS)

@@ -166,7 +166,7 @@ def _separable(smap):
 
 
 def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 255,
-                  colour_floor=0.5, max_vertices=1_000_000):
+                  colour_floor=0.5, max_vertices=1_000_000, columns=None):
     """A triangle mesh over a ``(u, v)`` rectangle, mapped, within ``tolerance`` of the map.
 
     Parameters
@@ -184,6 +184,9 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 
         Cell edges shorter than this on the page (page units) are not split for colour.
     max_vertices : int
         Refinement stops before the grid would exceed this (a safeguard for extreme input).
+    columns : ndarray of shape (C,), optional
+        ``u`` values the grid must have columns at (where what the mesh carries changes: the
+        ends of a mark's tiles, its guides), besides those it chooses.
 
     Returns
     -------
@@ -205,8 +208,9 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 
     span = (u1 - u0) * smap.length
     n0 = int(np.clip(math.ceil(span / max(0.25 * reach, 1e-300)), 1, 4096))
     brk = smap.breaks()
-    us = np.unique(np.concatenate([np.linspace(u0, u1, n0 + 1),
-                                   brk[(brk > u0) & (brk < u1)]]))
+    extra = np.zeros(0) if columns is None else np.asarray(columns, float).ravel()
+    us = np.unique(np.concatenate([np.linspace(u0, u1, n0 + 1), brk[(brk > u0) & (brk < u1)],
+                                   extra[(extra > u0) & (extra < u1)]]))
     vs = np.unique(np.array([v0, v1] + ([0.0] if v0 < 0.0 < v1 else [])))
     tol = tolerance / 3.0
 

@@ -30,8 +30,9 @@ def drawing_picture(item, height, sampling=None):
     ----------
     item : DeformedImage or DeformedShading
         Page coordinates (SVG's: y down).
-    height : float
-        The page height: y is flipped up.
+    height : float or None
+        The page height: y is flipped up; None keeps the coordinates as they are (items
+        already in Freestyle coordinates, as the skeletal marks' are).
     sampling : {"mipmap", "linear", "nearest"}, optional
         Overrides an image's own sampling (for comparisons).
 
@@ -44,7 +45,8 @@ def drawing_picture(item, height, sampling=None):
 
     def up(xy):
         out = np.array(xy, dtype=float).reshape(-1, 2)
-        out[:, 1] = height - out[:, 1]
+        if height is not None:
+            out[:, 1] = height - out[:, 1]
         return out
 
     outline = [up(pl) for pl in item.polylines if len(pl)]
