@@ -62,7 +62,8 @@ def pattern_mark(**kw):
 
 def roles(s, tolerance=0.1):
     (w,) = _prepare([s], ["s"], tolerance)[1]
-    return [(t.role, float(t.s[0]), float(t.s[-1])) for t in w.placement.tiles], w
+    return sorted(((t.role, float(t.s[0]), float(t.s[-1])) for t in w.placement.tiles),
+                  key=lambda r: r[1]), w
 
 
 def corner_turn(pts, s):

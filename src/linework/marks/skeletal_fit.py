@@ -100,8 +100,9 @@ class Tile:
     Attributes
     ----------
     tpl : Template
-    s : ndarray of shape (len(tpl.knots),)
-        Arc length along the run where each of the template's knots lands (non-decreasing).
+    s : ndarray of shape (len(tpl.knots),) or (n, len(tpl.knots))
+        Arc length along the run where each of the template's knots lands (non-decreasing);
+        2-d for ``n`` tiles of one template at once (:meth:`rows` gives them one by one).
     role : str
         ``"side"`` (the mark's own definition) or a pattern tile's role (``"outer_corner"``,
         ``"inner_corner"``, ``"start"``, ``"end"``).
@@ -111,8 +112,15 @@ class Tile:
     s: np.ndarray
     role: str = "side"
 
+    def rows(self):
+        """The tiles one by one (a 1-d ``s`` each)."""
+        if np.ndim(self.s) == 1:
+            return [self]
+        return [Tile(self.tpl, row, self.role) for row in self.s]
+
     def to_s(self, u, zone):
-        """Arc length of template parameters ``u`` in pieces ``zone`` (arrays alike)."""
+        """Arc length of template parameters ``u`` in pieces ``zone`` (arrays alike; one
+        tile: a 1-d ``s``)."""
         k = np.asarray(self.tpl.knots, float)
         z = np.asarray(zone, np.int64)
         du = k[z + 1] - k[z]
@@ -132,28 +140,39 @@ class Placement:
     sub : ndarray of shape (K,), int
         Sub-paths numbered from 0 for this run, tile after tile.
     sub_closed : ndarray of shape (S,), bool
-    tiles : list of Tile
-    sub_base : ndarray of shape (len(tiles),), int
-        The first sub-path of each tile.
+    given : list of Tile
+        The tiles as given (some may hold many rows).
     groups : list of (Template, list of ndarray)
         Each template used (in order of first use) and, per picture item of it, the run's
-        sub-paths of that item over all the tiles that use it: one fill per item and template.
+        sub-paths of that item over all the tiles that use it, tile after tile: one fill per
+        item and template.
     """
 
     ctrl: np.ndarray
     is_line: np.ndarray
     sub: np.ndarray
     sub_closed: np.ndarray
-    tiles: list
-    sub_base: np.ndarray
+    given: list
     groups: list
+
+    @property
+    def tiles(self):
+        """Every tile on its own (1-d ``s``), template by template in the order of
+        ``groups``, each template's in the order of its sub-paths."""
+        got = self.__dict__.get("_tiles")
+        if got is None:
+            by_tpl = {}
+            for t in self.given:
+                by_tpl.setdefault(id(t.tpl), []).extend(t.rows())
+            got = self.__dict__["_tiles"] = [t for ts in by_tpl.values() for t in ts]
+        return got
 
     @property
     def extent(self):
         """The largest extent left and right over the tiles' templates."""
-        if not self.tiles:
+        if not self.given:
             return (0.5, 0.5)
-        e = np.array([t.tpl.extent for t in self.tiles])
+        e = np.array([t.tpl.extent for t in self.given])
         return (float(e[:, 0].max()), float(e[:, 1].max()))
 
 
@@ -413,17 +432,25 @@ def placement(tiles):
     -------
     Placement
     """
+    if len(tiles) == 1 and np.size(tiles[0].s) == 2:
+        # one tile, one piece (stretch): the common case, in a few array operations
+        t = tiles[0]
+        tpl = t.tpl
+        s0, s1 = np.ravel(t.s).tolist()
+        c = tpl.ctrl.copy()
+        c[..., 0] = s0 + c[..., 0] * (s1 - s0)
+        return Placement(c, tpl.is_line, tpl.sub, tpl.sub_closed, [t],
+                         [(tpl, tpl.item_subs)])  # fmt: skip
     by_tpl = {}
     for i, t in enumerate(tiles):
         by_tpl.setdefault(id(t.tpl), []).append(i)
     ctrls, lines, subs, closed, groups = [], [], [], [], []
-    sub_base = np.zeros(len(tiles), np.int64)
     base = 0
     for ids in by_tpl.values():
         tpl = tiles[ids[0]].tpl
-        n, nsub = len(ids), len(tpl.sub_closed)
+        s_at = np.concatenate([np.atleast_2d(tiles[i].s) for i in ids])  # (n, Z + 1)
+        n, nsub = len(s_at), len(tpl.sub_closed)
         knots = np.asarray(tpl.knots, float)
-        s_at = np.stack([tiles[i].s for i in ids])  # (n, Z + 1)
         z = tpl.zone
         du = knots[z + 1] - knots[z]
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -436,16 +463,14 @@ def placement(tiles):
         lines.append(np.tile(tpl.is_line, n))
         subs.append((first[:, None] + tpl.sub[None, :]).reshape(-1))
         closed.append(np.tile(tpl.sub_closed, n))
-        sub_base[ids] = first
         groups.append((tpl, [(first[:, None] + mine[None, :]).reshape(-1)
                              for mine in tpl.item_subs]))
         base += n * nsub
     if not ctrls:
-        z0 = np.zeros(0, np.int64)
-        return Placement(np.zeros((0, 4, 2)), np.zeros(0, bool), z0, np.zeros(0, bool), [],
-                         z0, [])  # fmt: skip
+        return Placement(np.zeros((0, 4, 2)), np.zeros(0, bool), np.zeros(0, np.int64),
+                         np.zeros(0, bool), [], [])  # fmt: skip
     return Placement(np.concatenate(ctrls), np.concatenate(lines), np.concatenate(subs),
-                     np.concatenate(closed), list(tiles), sub_base, groups)  # fmt: skip
+                     np.concatenate(closed), list(tiles), groups)  # fmt: skip
 
 
 def check_fit(mark, definition, where):

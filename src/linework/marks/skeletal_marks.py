@@ -414,16 +414,17 @@ def _run_tiles(st, p, wd, s_full, closed, may_roll=True):
     from linework.marks import skeletal_pattern as pat
 
     length = float(s_full[-1])
+    if st.fit == "stretch":
+        return _spans_to_tiles(st, [("side", 0.0, length)], s_full, wd), None
     wmean = _mean_width(s_full, wd, 0.0, length)
     if st.fit == "guides":
         return [guide_tile(st.definition, st.guides, length, wmean)], None
-    if st.fit != "repeat":
-        return [span_tile(st.definition, 0.0, length, wmean)], None
     pattern, rolled = st.pattern, None
     if pattern is None:
         starts, sizes = tiles(length, st.repeat, st.gap, st.remainder)
-        return [span_tile(st.definition, a, a + b, _mean_width(s_full, wd, a, a + b))
-                for a, b in zip(starts.tolist(), sizes.tolist(), strict=True)], None
+        return _spans_to_tiles(st, [("side", a, a + b) for a, b in
+                                    zip(starts.tolist(), sizes.tolist(), strict=True)],
+                               s_full, wd), None
     cs, ct = np.zeros(0), np.zeros(0)
     if pattern.corners:
         corner_defs = [d for r, d in pattern.tiles.items() if r.endswith("corner")]
@@ -435,11 +436,25 @@ def _run_tiles(st, p, wd, s_full, closed, may_roll=True):
                 return [], s_new
     spans = pat.pattern_spans(length, closed, cs, ct, pattern, wmean, st.repeat, st.gap,
                               st.remainder)  # fmt: skip
-    out = []
+    return _spans_to_tiles(st, spans, s_full, wd), rolled
+
+
+def _spans_to_tiles(st, spans, s_full, wd):
+    """``(role, s0, s1)`` spans as tiles: each a whole application of its definition, laid
+    out for its own aspect factor where the definition is anchored (one template shared by
+    all the tiles of an unanchored one)."""
+    from linework.marks.skeletal_fit import Tile, drawn_form
+
+    out, rows = [], {}
     for role, a, b in spans:
-        definition = st.definition if role == "side" else pattern.tiles[role]
-        out.append(span_tile(definition, a, b, _mean_width(s_full, wd, a, b), role))
-    return out, rolled
+        definition = st.definition if role == "side" else st.pattern.tiles[role]
+        if drawn_form(definition)[0].anchoring:
+            out.append(span_tile(definition, a, b, _mean_width(s_full, wd, a, b), role))
+        else:
+            rows.setdefault(role, (definition, []))[1].append((a, b))
+    # the tiles of an unanchored definition: one template, all their spans at once
+    out += [Tile(template(d), np.array(ab, float), role) for role, (d, ab) in rows.items()]
+    return out
 
 
 def _prepare(strokes, wheres, tolerance):
@@ -495,10 +510,13 @@ def _prepare(strokes, wheres, tolerance):
 
 def _settings_extent(st):
     """The widest extent of a mark's definitions (its own and its pattern tiles')."""
-    defs = [st.definition] + ([] if st.pattern is None else list(st.pattern.tiles.values()))
-    e = np.array([template(d, st.guides if d is st.definition else None).extent
-                  for d in defs])
-    return float(e[:, 0].max()), float(e[:, 1].max())
+    got = st.__dict__.get("_extent")
+    if got is None:
+        defs = [st.definition] + ([] if st.pattern is None else list(st.pattern.tiles.values()))
+        e = np.array([template(d, st.guides if d is st.definition else None).extent
+                      for d in defs])
+        got = st.__dict__["_extent"] = (float(e[:, 0].max()), float(e[:, 1].max()))
+    return got
 
 
 def _extent_ok(st):
