@@ -28,5 +28,6 @@ render japanese_brush -s styles/issue6_japanese_brush.py
 render pencil_construction -s styles/issue6_pencil_construction.py
 render technical -s styles/issue6_technical_hidden.py -s styles/issue6_technical_silhouettes.py
 render rope_outline -s styles/skeletal_rope_outline.py
+render chain_pattern -s styles/skeletal_chain_pattern.py
 render fig11_japanese_brush -s styles/fig11_1_big_brush.py -s styles/fig11_2_small_brush.py
 render fig14_long_silhouettes -s styles/fig14_6_long_silhouettes.py

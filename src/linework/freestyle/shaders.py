@@ -1326,9 +1326,10 @@ class SkeletalStrokeShader(StrokeShader):
     Parameters
     ----------
     definition : str or os.PathLike
-        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``, or
-        a name of the starter library; see ``linework.skeletal.library``) or a definition
-        JSON file (``StrokeDefinition.save``).
+        A built-in definition (``rectangle``, ``taper``, ``arrow``, ``brush``, ``rope``,
+        ``chain``, ``chain_corner``, or a name of the starter library; see
+        ``linework.skeletal.library``) or a definition JSON file (``StrokeDefinition.save``).
+        Its images and gradients, anchored parts and sub-strokes are drawn too.
     fit : {"stretch", "guides", "repeat"}
         ``stretch``: the picture over the whole stroke; ``guides``: only the part between
         the two guides stretches, the ends keep their shape (in proportion to the width);

@@ -22,7 +22,15 @@ parametric coordinates, ``u`` along (0 to 1) and ``v`` across in reference thick
     ``remainder``: ``"stretch"`` lengthens the last tile to ``P + r``; ``"space"`` keeps every
     tile ``P`` long and spreads ``r`` evenly over the gaps, so that the first tile starts at
     the run's start and the last ends at its end (one tile alone is centred). A run shorter
-    than one tile gets one tile as long as the run.
+    than one tile gets one tile as long as the run. Pattern tiles (corners, start, end:
+    ``skeletal_pattern.py``) take their own spans and the side tiles fill the rest.
+
+Every tile is a whole application of its definition (:class:`Tile`): an anchored definition
+is laid out for the tile's aspect factor (``skeletal/anchoring.py``) before it is flattened
+into a :class:`Template`, whose sub-stroke paths come along for ``skeletal_substrokes.py``; a
+``mode="flattened"`` definition has its sub-strokes applied first (``compose.flatten``).
+:func:`placement` puts all of a run's tiles into one batch of segments, the tiles of one
+template in one array operation.
 """
 
 from __future__ import annotations

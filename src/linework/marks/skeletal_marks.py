@@ -11,7 +11,15 @@ The mark's keys: ``definition`` (a library name or a definition JSON file); ``fi
 (tile length, drawing pixels), ``gap`` (pixels between tiles) and ``remainder``
 (``"stretch"`` or ``"space"``): see ``skeletal_fit.py``; ``colorize`` (``"tints"``,
 ``"none"``, ``"tints_and_shades"``, ``"hue_shift"``) with an optional ``key_color``: see
-``skeletal_colour.py``.
+``skeletal_colour.py``; with ``fit="repeat"``, pattern tiles ``outer_corner``,
+``inner_corner``, ``start_tile``, ``end_tile`` and ``corner_angle``: see
+``skeletal_pattern.py``.
+
+Each tile of the fit is a whole application of its definition: anchored parts laid out for
+its aspect factor, sub-strokes applied along their deformed paths through the mark's map
+(``skeletal_substrokes.py``), images and gradients drawn as meshes through that map
+(``skeletal_pictures.py``) and returned among the fills as ``DrawingPicture``s, which the back
+ends draw as documents' pictures.
 
 The geometry, per visible run of the stroke:
 

@@ -42,6 +42,7 @@ from collections import OrderedDict
 import numpy as np
 
 MARGIN = 1.0  # output units the mesh reaches past the outline for the anti-aliased clip
+MIN_STEP = 4.0  # output units: the first mesh columns at most this close (see _initial_step)
 _TINTED = OrderedDict()  # (id(pixels), mode, rgb8, key) -> (weak ref to pixels, tinted)
 _TINTED_SIZE = 64
 
@@ -160,6 +161,14 @@ def _definition_points(w, t, u_map, v, start, length, definition):
     return np.column_stack([u * definition.length, v * definition.thickness])
 
 
+def _initial_step(w):
+    """Output units between a mark's first mesh columns: a quarter of the run's picture reach
+    (as documents), but at least ``MIN_STEP`` (a thin mark would get columns a fraction of a
+    pixel apart, for a map that is smooth between the backbone's vertices, which are columns
+    anyway)."""
+    return max(0.25 * float(w.run.width.max()) * max(w.extent), MIN_STEP)
+
+
 def _blocks(uv, spans):
     """The grid cut into one block per span: (vertex ids, triangles in the block's ids)."""
     us = np.unique(uv[:, 0])
@@ -237,7 +246,8 @@ def _mesh_over(smap, w, tiles_g, members, sp, inner, vrange, start, definition, 
 
     uv, xy, _tri = adaptive_grid(smap, (float(sp[:, 0].min()), float(sp[:, 1].max()), *vrange),
                                  tolerance, colour=colour if refine else None,
-                                 columns=np.concatenate([sp.ravel(), inner]))  # fmt: skip
+                                 columns=np.concatenate([sp.ravel(), inner]),
+                                 initial_step=_initial_step(w))  # fmt: skip
     pos, tris, vals, n = [], [], [], 0
     for k, (ids, t) in zip(members, _blocks(uv, sp), strict=True):
         if not len(t):

@@ -14,7 +14,8 @@ pixel per drawing pixel, PNG in a data URI); its outline stays a vector path in 
 so that an illustrator can still edit or recolour it. A stroke with a skeletal mark is its
 deformed picture's filled paths (all of a drawing's marks made together), a group when it has
 several, a fill whose colour varies along the mark cut into pieces of one colour along the
-ribs.
+ribs, an image or a gradient in it a raster tile clipped by its vector outline (as a
+document's pictures).
 
 With ``centerlines=True`` (pen plotters) a stroke is its centre line with a constant
 ``stroke-width`` (the mean width) and the mean colour, without its texture; within each

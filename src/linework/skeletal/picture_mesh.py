@@ -166,7 +166,7 @@ def _separable(smap):
 
 
 def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 255,
-                  colour_floor=0.5, max_vertices=1_000_000, columns=None):
+                  colour_floor=0.5, max_vertices=1_000_000, columns=None, initial_step=None):
     """A triangle mesh over a ``(u, v)`` rectangle, mapped, within ``tolerance`` of the map.
 
     Parameters
@@ -187,6 +187,11 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 
     columns : ndarray of shape (C,), optional
         ``u`` values the grid must have columns at (where what the mesh carries changes: the
         ends of a mark's tiles, its guides), besides those it chooses.
+    initial_step : float, optional
+        Page units between the first columns (default: a quarter of the picture's reach,
+        what a general path needs to catch kinks the refinement could step over). On a
+        polyline every kink of the map is at a break; the skeletal marks, whose pictures are
+        thin and long, start coarser and let the refinement add what the map needs.
 
     Returns
     -------
@@ -206,7 +211,8 @@ def adaptive_grid(smap, box, tolerance=0.1, colour=None, colour_tolerance=2.0 / 
     u0, u1, v0, v1 = (float(b) for b in box)
     _, reach = _reach(smap)
     span = (u1 - u0) * smap.length
-    n0 = int(np.clip(math.ceil(span / max(0.25 * reach, 1e-300)), 1, 4096))
+    step = 0.25 * reach if initial_step is None else float(initial_step)
+    n0 = int(np.clip(math.ceil(span / max(step, 1e-300)), 1, 4096))
     brk = smap.breaks()
     extra = np.zeros(0) if columns is None else np.asarray(columns, float).ravel()
     us = np.unique(np.concatenate([np.linspace(u0, u1, n0 + 1), brk[(brk > u0) & (brk < u1)],
