@@ -393,3 +393,17 @@ def test_higher_order_definition_with_an_unknown_substroke_is_a_render_error():
                mark={"type": "skeletal", "definition": d, "fit": "repeat", "repeat": 50.0})
     with pytest.raises(RenderError, match="stroke 7: skeletal mark: .*no_such_thing"):
         mark_fills(s, where="stroke 7")
+
+
+def test_the_example_figure_script_runs(tmp_path):
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).resolve().parents[1] / "examples" / "skeletal_mark_parts.py"
+    spec = importlib.util.spec_from_file_location("skeletal_mark_parts", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    mod.main([str(tmp_path)])
+    assert (tmp_path / "marks_parts.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    svg = (tmp_path / "marks_parts.svg").read_text()
+    assert svg.count("<image ") >= 4  # the brush images and the gradients' tiles

@@ -194,3 +194,21 @@ def test_degenerate_strokes_with_pictures(pts):
     render_pixels(dr)
     drawing_to_svg(dr)
     render_pdf(dr)
+
+
+def test_image_through_guides_keeps_head_and_tail():
+    """Guides (0.2, 0.8) on a 100 x 10 image along a 300 px stroke 10 wide: the first and
+    last 20 texel columns keep their size, the middle 60 stretch over 260 px."""
+    px = np.zeros((10, 100, 4), np.uint8)
+    px[..., 3] = 255
+    d = StrokeDefinition.from_image(px)
+    pts = np.column_stack([np.linspace(0, 300, 31), np.full(31, 40.0)])
+    mark = {"type": "skeletal", "definition": d, "fit": "guides", "guides": [0.2, 0.8],
+            "colorize": "none"}
+    (pic,) = mark_fills(stroke(pts, 10.0, mark=mark))
+    x, tx = pic.positions[:, 0], pic.tex[:, 0]
+    want = np.interp(x, [0, 20, 280, 300], [0, 20, 80, 100], left=np.nan, right=np.nan)
+    inside = (x >= 0) & (x <= 300)
+    np.testing.assert_allclose(tx[inside], want[inside], atol=1e-6)
+    # the guides are columns of the mesh (the texel map has a kink there)
+    assert np.isclose(x, 20).any() and np.isclose(x, 280).any()

@@ -385,7 +385,10 @@ _SETTINGS = {}
 
 def _settings(mark, where):
     """:func:`check_mark`, remembered for marks seen before (a style gives many strokes one)."""
-    if not isinstance(mark.get("definition"), str):  # a definition itself: cheap to check
+    from linework.marks.skeletal_pattern import ROLES
+
+    refs = [mark.get("definition")] + [mark[r] for r in ROLES if mark.get(r) is not None]
+    if not all(isinstance(r, str) for r in refs):  # definitions themselves: cheap to check
         return check_mark(mark, where)
     try:
         key = repr(sorted(mark.items()))
@@ -401,10 +404,12 @@ def _settings(mark, where):
 
 
 def _fresh(mark):
-    """Whether a definition file named by the mark is unchanged since it was resolved."""
+    """Whether the definition files named by the mark (its own, its pattern tiles') are
+    unchanged since they were resolved."""
+    from linework.marks.skeletal_pattern import ROLES
     from linework.skeletal.library import is_cached
 
-    return is_cached(mark["definition"])
+    return all(is_cached(mark[k]) for k in ("definition", *ROLES) if mark.get(k) is not None)
 
 
 def _mean_width(s, width, s0, s1):
