@@ -426,6 +426,11 @@ def guide_tile(definition, guides, length, width):
     return Tile(template(definition, guides), np.array([0.0, head, length - tail, length]))
 
 
+def _repeat(a, n):
+    """``np.tile(a, n)`` of a 1-d array, without its Python overhead; ``a`` itself for 1."""
+    return a if n == 1 else np.broadcast_to(a, (n, len(a))).reshape(-1)
+
+
 def placement(tiles):
     """The tiles' segments fitted along their run, ``u`` replaced by arc length.
 
@@ -456,27 +461,35 @@ def placement(tiles):
     base = 0
     for ids in by_tpl.values():
         tpl = tiles[ids[0]].tpl
-        s_at = np.concatenate([np.atleast_2d(tiles[i].s) for i in ids])  # (n, Z + 1)
+        s_at = (np.atleast_2d(tiles[ids[0]].s) if len(ids) == 1
+                else np.concatenate([np.atleast_2d(tiles[i].s) for i in ids]))  # (n, Z + 1)
         n, nsub = len(s_at), len(tpl.sub_closed)
-        knots = np.asarray(tpl.knots, float)
-        z = tpl.zone
-        du = knots[z + 1] - knots[z]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            slope = np.where(du > 0, (s_at[:, z + 1] - s_at[:, z]) / du, 0.0)  # (n, K)
-        c = np.broadcast_to(tpl.ctrl, (n, *tpl.ctrl.shape)).copy()
-        c[..., 0] = s_at[:, z][:, :, None] + (tpl.ctrl[None, :, :, 0]
-                                              - knots[z][None, :, None]) * slope[:, :, None]
+        c = np.empty((n, *tpl.ctrl.shape))
+        c[...] = tpl.ctrl
+        if len(tpl.knots) == 2:  # one piece: u in [0, 1] onto each tile's [s0, s1]
+            c[..., 0] = s_at[:, :1, None] + tpl.ctrl[None, :, :, 0] * (s_at[:, 1:] - s_at[:, :1])[
+                :, :, None]  # fmt: skip
+        else:
+            knots = np.asarray(tpl.knots, float)
+            z = tpl.zone
+            du = knots[z + 1] - knots[z]
+            safe = np.where(du > 0, du, 1.0)
+            slope = np.where(du > 0, (s_at[:, z + 1] - s_at[:, z]) / safe, 0.0)  # (n, K)
+            c[..., 0] = s_at[:, z][:, :, None] + (tpl.ctrl[None, :, :, 0]
+                                                  - knots[z][None, :, None]) * slope[:, :, None]
         first = base + np.arange(n) * nsub
         ctrls.append(c.reshape(-1, 4, 2))
-        lines.append(np.tile(tpl.is_line, n))
+        lines.append(_repeat(tpl.is_line, n))
         subs.append((first[:, None] + tpl.sub[None, :]).reshape(-1))
-        closed.append(np.tile(tpl.sub_closed, n))
+        closed.append(_repeat(tpl.sub_closed, n))
         groups.append((tpl, [(first[:, None] + mine[None, :]).reshape(-1)
                              for mine in tpl.item_subs]))
         base += n * nsub
     if not ctrls:
         return Placement(np.zeros((0, 4, 2)), np.zeros(0, bool), np.zeros(0, np.int64),
                          np.zeros(0, bool), [], [])  # fmt: skip
+    if len(ctrls) == 1:
+        return Placement(ctrls[0], lines[0], subs[0], closed[0], list(tiles), groups)
     return Placement(np.concatenate(ctrls), np.concatenate(lines), np.concatenate(subs),
                      np.concatenate(closed), list(tiles), groups)  # fmt: skip
 

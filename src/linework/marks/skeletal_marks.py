@@ -425,20 +425,25 @@ def _run_tiles(st, p, wd, s_full, closed, may_roll=True):
     those of the loop started there, which the caller makes with ``may_roll=False``):
     ``(tiles, s_new or None)``."""
     from linework.marks import skeletal_pattern as pat
+    from linework.marks.skeletal_fit import Tile, drawn_form
 
     length = float(s_full[-1])
     if st.fit == "stretch":
         return _spans_to_tiles(st, [("side", 0.0, length)], s_full, wd), None
-    wmean = _mean_width(s_full, wd, 0.0, length)
     if st.fit == "guides":
+        wmean = _mean_width(s_full, wd, 0.0, length)
         return [guide_tile(st.definition, st.guides, length, wmean)], None
     pattern, rolled = st.pattern, None
     if pattern is None:
         starts, sizes = tiles(length, st.repeat, st.gap, st.remainder)
+        if not drawn_form(st.definition)[0].anchoring:  # one template: the spans as an array
+            return [Tile(template(st.definition), np.column_stack([starts, starts + sizes]))], \
+                None
         return _spans_to_tiles(st, [("side", a, a + b) for a, b in
                                     zip(starts.tolist(), sizes.tolist(), strict=True)],
                                s_full, wd), None
     cs, ct = np.zeros(0), np.zeros(0)
+    wmean = _mean_width(s_full, wd, 0.0, length)
     if pattern.corners:
         corner_defs = [d for r, d in pattern.tiles.items() if r.endswith("corner")]
         radius = 0.5 * max(pat.tile_length(d, wmean) for d in corner_defs)
