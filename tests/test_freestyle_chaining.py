@@ -41,7 +41,7 @@ def one_edge_vm():
     tri = trimesh.Trimesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]], process=False)
     scene = make_scene([inline(tri, "tri")], eye=(0.3, 0.3, 3), target=(0.3, 0.3, 0), up=(0, 1, 0))
     vm = build_viewmap(scene)
-    assert vm.n_viewedges == 1  # its border is one closed ViewEdge
+    assert vm.n_viewedges == 3  # its border: a closed line, a ViewEdge per mesh edge
     return vm
 
 
@@ -115,7 +115,9 @@ def test_silhouette_chains_pass_t_vertices_through_the_mate(torus_vm, make):
     for c in ctx.chains:
         for e0, e1, v in steps(vm, c):
             vertex = ViewVertex.make(vm, v)
-            if isinstance(vertex, TVertex):
+            if isinstance(vertex, TVertex) and not np.all(vm.ve_vertices[e0] == v):
+                # (a piece of a line that crosses itself here meets the vertex twice: which
+                # end the chain came through decides, and get_mate cannot know it)
                 crossings += 1
                 assert vertex.get_mate(ViewEdge(vm, e0)) == ViewEdge(vm, e1)
     assert crossings >= 2
@@ -182,8 +184,11 @@ def test_sketchy_rounds_must_be_positive():
 
 def test_make_sketchy_turns_back_where_a_line_ends(one_edge_vm, cube_vm):
     ctx = run_chaining(one_edge_vm, ci.pySketchyChainSilhouetteIterator(3))
-    # a closed line goes round again, the same way
-    assert ctx.chains[0]._edges == [(0, True)] * 3
+    # a closed line goes round again, the same way, until its first edge has had 3 rounds
+    assert len(ctx.chains) == 1
+    first = ctx.chains[0]._edges[:3]
+    assert sorted(e for e, _ in first) == [0, 1, 2]
+    assert ctx.chains[0]._edges == first * 3
     ctx = run_chaining(cube_vm, ci.pySketchyChainSilhouetteIterator(3))
     turns = [
         (a, b)
@@ -246,8 +251,9 @@ def test_fill_occlusions_bridges_short_gaps_only(torus_vm):
 
 def test_chain_length_of_a_closed_line_is_its_perimeter(one_edge_vm, cube_vm):
     ve = ViewEdge(one_edge_vm, 0)
-    assert ci.get_chain_length(ve, True) == pytest.approx(ve.length_2d)
-    assert ci.get_chain_length(ve, False) == pytest.approx(ve.length_2d)
+    perimeter = one_edge_vm.viewedge_lengths2d.sum()
+    assert ci.get_chain_length(ve, True) == pytest.approx(perimeter)
+    assert ci.get_chain_length(ve, False) == pytest.approx(perimeter)
     # the cube's outline: its silhouette edges, each counted once
     vm = cube_vm
     sil = np.nonzero(vm.ve_nature & int(ci.Nature.SILHOUETTE))[0]

@@ -258,8 +258,8 @@ def test_point_predicates():
     assert P.pyHigherNumberOfTurnsUP1D(0, 1.0)(s) and not P.pyHigherNumberOfTurnsUP1D(1, 1.0)(s)
 
 
-def test_back_tvertex_and_vertex_nature_on_the_cube(cube):
-    vm = cube
+def test_back_tvertex_and_vertex_nature_on_two_balls(balls):
+    vm = balls
     tv = np.flatnonzero(vm.vv_nature & N.T_VERTEX)
     assert len(tv)
     with using_context(StyleContext(vm)):

@@ -196,21 +196,35 @@ class Middle(UnaryPredicate0D):
 v = QuantitativeInvisibilityUP1D(0)
 Operators.select(v)
 Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(v))
-Operators.recursive_split(pyInverseCurvature2DAngleF0D(), Middle(), pyHigherLengthUP1D(30), 2)
+SPLIT
 Operators.create(TrueUP1D(), [])
 """
+SPLIT = "Operators.recursive_split(pyInverseCurvature2DAngleF0D(), Middle(), STOP, 2)"
 
 
 def test_recursive_split_of_split_chains_keeps_the_geometry(box_vm):
-    """Pieces of pieces are resampled from points inside FEdges: they must stay on the line."""
-    layers, _ = run_style_modules_from_source(box_vm, SPLIT_MODULE)
-    strokes = layers[-1].strokes
-    lengths = np.array([s.length_2d for s in strokes])
-    assert len(strokes) > 4
-    assert lengths.max() <= 30.0 + 1e-6  # every piece was split down to the limit
+    """Pieces of pieces are resampled from points inside FEdges: they must stay on the line.
+
+    The 1D predicate says when to stop (as in Blender): a chain of 30 px or less is kept, and
+    a chain is cut only where neither half would be that short."""
+    whole, _ = run_style_modules_from_source(box_vm, SPLIT_MODULE.replace("SPLIT", ""))
+    stop = "NotUP1D(pyHigherLengthUP1D(30))"
+    layers, _ = run_style_modules_from_source(
+        box_vm, SPLIT_MODULE.replace("SPLIT", SPLIT.replace("STOP", stop))
+    )
+    chains = np.array([s.length_2d for s in whole[-1].strokes])
+    lengths = np.array([s.length_2d for s in layers[-1].strokes])
+    assert len(lengths) > len(chains) >= 4
+    # every piece a cut made is longer than the limit; shorter ones are chains left whole
+    short = np.sort(lengths[lengths <= 30.0])
+    assert np.allclose(short, np.sort(chains[chains <= 30.0]))
     # the pieces partition the chains: their lengths add up to the chains' length
-    visible = box_vm.ve_qi == 0
-    assert lengths.sum() == pytest.approx(box_vm.viewedge_lengths2d[visible].sum(), rel=1e-6)
+    assert lengths.sum() == pytest.approx(chains.sum(), rel=1e-6)
+    # a stopping predicate that holds for every chain leaves them whole
+    kept, _ = run_style_modules_from_source(
+        box_vm, SPLIT_MODULE.replace("SPLIT", SPLIT.replace("STOP", "TrueUP1D()"))
+    )
+    assert sorted(s.length_2d for s in kept[-1].strokes) == pytest.approx(sorted(chains))
 
 
 SEQUENTIAL_MODULE = """

@@ -55,14 +55,18 @@ def test_cube_has_twelve_creases_nine_visible():
     scene = make_scene([inline(box, "cube")], eye=(3.1, -4.3, 2.7))
     vm = build_viewmap(scene)
     crease = (vm.fe_nature & N.CREASE) != 0
-    # hidden edges cross visible ones in the image (T-vertices), so count unit edges by length
     assert length3d(vm, crease) == pytest.approx(12.0)
     assert length3d(vm, crease & (vm.fe_qi == 0)) == pytest.approx(9.0)
     # a generic view: the 6 outline edges are silhouettes too, all visible
     sil = (vm.fe_nature & N.SILHOUETTE) != 0
     assert length3d(vm, sil) == pytest.approx(6.0)
     assert np.all(vm.fe_qi[sil] == 0)
-    assert vm.counts()["tvertices"] > 0
+    # the hidden edges cross visible creases in the image, but a crease hides nothing: as in
+    # Freestyle, only crossings with a silhouette or border make TVertices
+    assert vm.counts()["tvertices"] == 0
+    # as in Freestyle, every edge of a sharp line is a ViewEdge of its own
+    assert vm.n_viewedges == 12
+    assert np.all(np.diff(vm.ve_offsets) == 1)
 
 
 def test_hidden_part_of_back_sphere_has_qi_two_and_front_occluder():
@@ -86,16 +90,20 @@ def test_hidden_part_of_back_sphere_has_qi_two_and_front_occluder():
     assert 1 in set(vm.ve_occludee[front_sil].tolist())
 
 
-def torus_scene():
+def torus_scene(eye=(2.5, -3.5, 3.0)):
     t = trimesh.creation.torus(1.0, 0.35, major_sections=96, minor_sections=48)
-    return make_scene([inline(t, "torus")], eye=(2.5, -3.5, 3.0), smooth=True)
+    return make_scene([inline(t, "torus")], eye=eye, smooth=True)
 
 
 def test_oblique_torus_has_t_vertices_and_cusps():
     vm = build_viewmap(torus_scene())
     counts = vm.counts()
     assert counts["tvertices"] >= 2
-    assert counts["cusps"] >= 2
+    # from above, the inner silhouette's swallowtails are too shallow for Freestyle's cusp
+    # test (the cosine must pass 0.1 the other way); seen lower they are not
+    assert counts["cusps"] == 0
+    low = build_viewmap(torus_scene(eye=(3.0, -3.5, 1.0)))
+    assert low.counts()["cusps"] == 4
     # each TVertex has a front and a back SVertex, the front one nearer the eye
     tv = np.nonzero(vm.vv_nature & N.T_VERTEX)[0]
     front, back = vm.vv_svertices[tv, 0], vm.vv_svertices[tv, 1]

@@ -192,12 +192,23 @@ def _first_nature(edge):
 _AMBIGUOUS = object()  # more than one way on: the natural rules stop there
 
 
+def _key(ve):
+    """A ViewEdge's Id as a tuple: Blender's Python chaining iterators tell edges apart by Id,
+    and Ids repeat (:mod:`linework.viewmap.creation`), so an edge with the current edge's Id
+    counts as the current edge there."""
+    ids = getattr(ve._vm, "ve_id", None)
+    if ids is None:
+        return (-1, ve._i)
+    return (int(ids[ve._i, 0]), int(ids[ve._i, 1]))
+
+
 def _by_priority(current, candidates, skip_current):
     """Natural continuation at a non-T vertex, with priorities between natures.
 
     The candidates sharing the current edge's first nature (in :data:`NATURES` order) are
     looked at in order; one that also carries a nature of higher priority ends the search
     (the line of higher priority takes the vertex); a second match makes it ambiguous.
+    ``skip_current`` passes over the candidates with the current edge's Id.
 
     Returns
     -------
@@ -207,8 +218,9 @@ def _by_priority(current, candidates, skip_current):
     if not bit:
         return None
     winner = None
+    current_key = _key(current)
     for ve, _ in candidates:
-        if skip_current and ve == current:
+        if skip_current and _key(ve) == current_key:
             continue
         nature = int(ve.nature)
         if not nature & bit:
@@ -238,13 +250,37 @@ def _single_of_nature(current, candidates):
     return ve, not incoming
 
 
-def _mate_among(vertex, current, candidates):
-    """At a TVertex: the candidate that continues the current line, with its orientation."""
-    mate = vertex.get_mate(current)
-    if mate is None:
+def _mate_among(vertex, current, candidates, by_id=False, leaving_by_last=None):
+    """At a TVertex: the candidate that continues the current line, with its orientation.
+
+    ``by_id`` takes the first candidate with the mate's Id (the mate as
+    :meth:`TVertex.get_mate` gives it), as Blender's Python iterators find it
+    (``find_matching_vertex``): where Ids repeat that may be another edge, even the current
+    one. Otherwise, given ``leaving_by_last`` (whether the chain leaves the current edge
+    through its last ViewVertex), the mate is the edge on the same SVertex as the end the
+    chain arrives by, which differs from ``get_mate`` only for an edge that meets the vertex at
+    both ends.
+    """
+    if by_id or leaving_by_last is None:
+        mate = vertex.get_mate(current)
+        if mate is None:
+            return None, False
+        if by_id:
+            mate_key = _key(mate)
+            for ve, incoming in candidates:
+                if _key(ve) == mate_key:
+                    return ve, not incoming
+            return None, False
+        for ve, incoming in candidates:
+            if ve == mate:
+                return ve, not incoming
         return None, False
+    around = vertex._vm.edges_around(vertex._i)
+    mine = next((s for e, inc, s in around if e == current._i and inc == leaving_by_last), None)
     for ve, incoming in candidates:
-        if ve == mate:
+        if (ve._i, incoming) == (current._i, leaving_by_last):
+            continue
+        if any(e == ve._i and inc == incoming and s == mine for e, inc, s in around):
             return ve, not incoming
     return None, False
 
@@ -282,7 +318,9 @@ class ChainSilhouetteIterator(ChainingIterator):
         vertex = self.next_vertex
         candidates = _candidates(it)
         if isinstance(vertex, TVertex):
-            return _mate_among(vertex, self.current_edge, candidates)[0]
+            leaving_by_last = self.orientation == self.is_incrementing
+            return _mate_among(vertex, self.current_edge, candidates,
+                               leaving_by_last=leaving_by_last)[0]  # fmt: skip
         # the current edge is visited, so never among the candidates
         return _single_of_nature(self.current_edge, candidates)[0]
 
@@ -378,7 +416,7 @@ class pyChainSilhouetteIterator(ChainingIterator):
         vertex = self.next_vertex
         candidates = _candidates(it)
         if isinstance(vertex, TVertex):
-            return _mate_among(vertex, self.current_edge, candidates)[0]
+            return _mate_among(vertex, self.current_edge, candidates, by_id=True)[0]
         winner = _by_priority(self.current_edge, candidates, skip_current=False)
         return None if winner is _AMBIGUOUS else winner
 
@@ -415,7 +453,7 @@ class pyChainSilhouetteGenericIterator(ChainingIterator):
             self._held.add(current._i)
         candidates = _candidates(it)
         if isinstance(vertex, TVertex):
-            winner = _mate_among(vertex, current, candidates)[0]
+            winner = _mate_among(vertex, current, candidates, by_id=True)[0]
         else:
             # the current edge may be a candidate when visits are allowed: never turn back on it
             winner = _by_priority(current, candidates, skip_current=True)
@@ -597,7 +635,8 @@ class pySketchyChainSilhouetteIterator(_Rounds, ChainingIterator):
         vertex = self.next_vertex
         candidates = _candidates(it)
         if isinstance(vertex, TVertex):
-            return self.make_sketchy(_mate_among(vertex, self.current_edge, candidates)[0])
+            mate = _mate_among(vertex, self.current_edge, candidates, by_id=True)[0]
+            return self.make_sketchy(mate)
         winner = _by_priority(self.current_edge, candidates, skip_current=True)
         return self.make_sketchy(None if winner is _AMBIGUOUS else winner)
 
@@ -607,7 +646,8 @@ class pySketchyChainingIterator(_Rounds, ChainingIterator):
 
     The last candidate other than the current edge is taken; where there is none the chain
     turns back along the current edge. It stops once the next edge has been chained
-    ``nRounds`` times, so every ViewEdge gives several overlapping strokes.
+    ``nRounds`` times, so every ViewEdge gives several overlapping strokes. As in Blender,
+    edges are told apart by Id, so a candidate with the current edge's Id is passed over.
 
     Parameters
     ----------
@@ -629,12 +669,13 @@ class pySketchyChainingIterator(_Rounds, ChainingIterator):
 
     def traverse(self, it):
         current = self.current_edge
+        current_key = _key(current)
         candidates = _candidates(it)
-        if not any(ve == current for ve, _ in candidates):
+        if not any(_key(ve) == current_key for ve, _ in candidates):
             return None  # the chain left the selection: nothing to turn back on
         winner = None
         for ve, _ in candidates:
-            if ve != current:
+            if _key(ve) != current_key:  # an edge with the current edge's Id counts as it
                 winner = ve
         return self._take(current if winner is None else winner)
 
@@ -673,7 +714,7 @@ class _FillGaps(ChainingIterator):
         vertex = self.next_vertex
         candidates = _candidates(it)
         if isinstance(vertex, TVertex):
-            winner, orientation = _mate_among(vertex, self.current_edge, candidates)
+            winner, orientation = _mate_among(vertex, self.current_edge, candidates, by_id=True)
         else:
             winner, orientation = _single_of_nature(self.current_edge, candidates)
         if winner is None or not self._hidden(winner):

@@ -476,13 +476,19 @@ class TVertex(ViewVertex):
         return None
 
     def get_mate(self, viewedge):
-        """The ViewEdge that continues ``viewedge``'s line through this vertex."""
+        """The ViewEdge that continues ``viewedge``'s line through this vertex.
+
+        An edge that meets the vertex on both lines (a piece of a line that crosses itself
+        here) is taken on the front line, as Freestyle does.
+        """
         around = self._around()
-        mine = [s for e, _, s in around if e == viewedge._i]
+        mine = {s for e, _, s in around if e == viewedge._i}
         if not mine:
             return None
+        front = int(self._vm.vv_svertices[self._i, 0])
+        s0 = front if front in mine else next(iter(mine))
         for e, _, s in around:
-            if s == mine[0] and e != viewedge._i:
+            if s == s0 and e != viewedge._i:
                 return ViewEdge(self._vm, e)
         return None
 
@@ -634,6 +640,9 @@ class ViewEdge(_ElementView, Interface1D):
 
     @property
     def id(self):
+        ids = getattr(self._vm, "ve_id", None)
+        if ids is not None:
+            return Id(int(ids[self._i, 0]), int(ids[self._i, 1]))
         return Id(_shape_id(self._vm, int(self._vm.ve_shape[self._i])), self._i)
 
     @property

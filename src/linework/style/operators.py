@@ -275,9 +275,12 @@ def recursive_split(func, *args):
     """Split chains recursively at the point where a 0D function is smallest.
 
     Forms: ``recursive_split(func, pred_1d, sampling=0.0)`` and
-    ``recursive_split(func, pred_0d, pred_1d, sampling=0.0)``: a chain is split while
-    ``pred_1d`` holds for it; the split point is an interior point where ``func`` is minimal
-    (and, with ``pred_0d``, where ``pred_0d`` holds).
+    ``recursive_split(func, pred_0d, pred_1d, sampling=0.0)``. ``pred_1d`` says when to stop:
+    a chain for which it holds is kept whole. Otherwise the chain, sampled every ``sampling``
+    pixels, is cut at the point (from its third to its last but one, and, with ``pred_0d``,
+    where ``pred_0d`` holds) where ``func`` is smallest, the first of equal ones, unless
+    ``pred_1d`` holds for one of the two halves; both halves are then split in turn. A half
+    keeps the chain's own vertices up to the cut, and the cut point, as in Freestyle.
     """
     ctx = current_context()
     numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
@@ -289,34 +292,71 @@ def recursive_split(func, *args):
         out = []
 
         def split(ch, depth):
-            if depth > 64 or not _call_predicate(pred1, ch):
-                out.append(ch)
-                return
+            # (the stopping predicate is known to fail for ``ch``)
             seq = _points_of(ch, sampling)
-            n = len(seq)
-            best_k = _arg_min_inside(func, pred0, seq)
-            if best_k is None:
+            whole = ch._sequence()
+            if depth > 64 or len(whole) < 2 or (len(whole) == 2 and sampling <= 0.0):
                 out.append(ch)
                 return
-            split(_sub_chain(ch, seq, 0, best_k), depth + 1)
-            split(_sub_chain(ch, seq, best_k, n - 1), depth + 1)
+            if whole.abscissa[-1] <= sampling:
+                out.append(ch)
+                return
+            best_k = _arg_min_inside(func, pred0, seq)
+            halves = None if best_k is None else _halves_at(ch, whole, seq, best_k)
+            if halves is None:
+                out.append(ch)
+                return
+            first, second = halves
+            if _call_predicate(pred1, first) or _call_predicate(pred1, second):
+                out.append(ch)  # one half would be short enough: keep the chain whole
+                return
+            split(first, depth + 1)
+            split(second, depth + 1)
 
         for ch in _active_chains(ctx):
-            split(ch, 0)
+            if _call_predicate(pred1, ch):
+                out.append(ch)
+            else:
+                split(ch, 0)
         ctx.active = out
         ctx.chains = out
 
 
+def _halves_at(chain, whole, seq, k):
+    """The two chains a chain is cut into at point ``k`` of its sampling ``seq``.
+
+    The first keeps the chain's vertices (``whole``) before the cut and the cut point, the
+    second the cut point and the vertices after it; None where no vertex follows the cut.
+    """
+    cut = seq.abscissa[k]
+    # the first vertex at or beyond the cut (Freestyle compares abscissae, not positions)
+    after = int(np.searchsorted(whole.abscissa, cut, side="left"))
+    after = max(after, 1)
+    if after >= len(whole):
+        return None
+
+    def part(lo, hi, cut_first):
+        arrays = []
+        for name in ("a", "b", "t"):
+            own, at_cut = getattr(whole, name)[lo:hi], getattr(seq, name)[k : k + 1]
+            arrays.append(np.r_[at_cut, own] if cut_first else np.r_[own, at_cut])
+        points = _PointSequence(chain._vm, *arrays)
+        return _sub_chain(chain, points, 0, len(points) - 1)
+
+    return part(0, after, False), part(after, len(whole), True)
+
+
 def _arg_min_inside(func, pred0, seq):
-    """The interior point of ``seq`` where ``func`` is smallest (the first of equals), among
-    those where ``pred0`` holds (all when None); None when there is none.
+    """The point of ``seq`` from its third to its last but one where ``func`` is smallest (the
+    first of equals), among those where ``pred0`` holds (all when None); None when there is
+    none (Freestyle never cuts next to a chain's first point).
 
     Built-in functions and predicates are evaluated over all points at once.
     """
     from linework.freestyle.functions import _Geom, _is_vectorised
     from linework.style.iterators import Interface0DIterator
 
-    k = np.arange(1, len(seq) - 1, dtype=np.int64)
+    k = np.arange(2, len(seq) - 1, dtype=np.int64)
     if len(k) == 0:
         return None
     holds = getattr(pred0, "_holds", None)

@@ -17,6 +17,7 @@ import numpy as np
 from linework.errors import ViewMapError
 from linework.geometry.arrays import dot, normalize
 from linework.viewmap import nature as N
+from linework.viewmap.creation import first_corner, freestyle_order
 from linework.viewmap.crossings import segment_crossings
 from linework.viewmap.features import (
     border_edge_mask,
@@ -265,6 +266,7 @@ def assemble_viewmap(scene, segments, curvature=None):
     # SVertices
     ids, first = _unique_keys(segments.keys.reshape(-1, 3))
     fe_v = ids.reshape(m, 2)
+    sv_key = segments.keys.reshape(-1, 3)[first]
     sv_point3d = segments.points.reshape(-1, 3)[first]
     sv_normal = segments.normals.reshape(-1, 3)[first]
     if curvature is not None:
@@ -291,13 +293,23 @@ def assemble_viewmap(scene, segments, curvature=None):
         )
         m = len(fe_v)
 
-    # 2D crossings: split both FEdges, the nearer one gives the TVertex's front SVertex
+    # 2D crossings: split both FEdges, the nearer one gives the TVertex's front SVertex. As
+    # in Freestyle, only crossings with a silhouette or a border count: where two lines on
+    # surfaces (creases, say) cross in the image, neither hides the other there
     sv_point2d = camera.project(sv_point3d) if len(sv_point3d) else np.zeros((0, 3))
     p2 = sv_point2d[:, :2]
     ci, cj, ti, tj = segment_crossings(p2[fe_v[:, 0]], p2[fe_v[:, 1]], exclude=fe_v)
+    outline = (fe_nature & (N.SILHOUETTE | N.BORDER)) != 0
+    occluding = outline[ci] | outline[cj]
+    ci, cj, ti, tj = ci[occluding], cj[occluding], ti[occluding], tj[occluding]
     n_sv = len(sv_point3d)
     k = len(ci)
     t_pairs = np.zeros((0, 2), np.int64)
+    # the FEdges before cutting, and where each cut SVertex lies on them (Freestyle's order)
+    parent_v, parent_smooth, parent_faces = fe_v.copy(), fe_smooth.copy(), fe_faces.copy()
+    parent_nature = fe_nature.copy()
+    fe_parent = np.arange(m)
+    sv_cut, sv_cut_t = np.full(n_sv, -1, np.int64), np.zeros(n_sv)
     if k:
         depth = camera.depth(sv_point3d)
         new_points, new_normals, new_shape, new_depth = [], [], [], []
@@ -334,8 +346,21 @@ def assemble_viewmap(scene, segments, curvature=None):
         parent = all_fe[:-1][piece]
         fe_v = np.stack([all_sv[:-1][piece], all_sv[1:][piece]], axis=1)
         fe_nature, fe_faces, fe_smooth = fe_nature[parent], fe_faces[parent], fe_smooth[parent]
+        fe_parent = parent
+        sv_cut = np.concatenate([sv_cut, cut_fe])
+        sv_cut_t = np.concatenate([sv_cut_t, cut_t])
+        sv_key = np.concatenate([sv_key, np.zeros((2 * k, 3), sv_key.dtype)])
         m = len(fe_v)
         sv_point2d = camera.project(sv_point3d)
+
+    # a closed loop of smooth lines is opened where Freestyle's walk over the faces found it
+    dup = _smooth_loop_starts(fe_v, fe_smooth, fe_faces[:, 0], len(sv_point3d))
+    if len(dup):
+        fe_v = _open_loops(fe_v, dup, len(sv_point3d))
+        sv_point3d, sv_normal, sv_shape, sv_k, sv_dirs, sv_point2d, sv_cut, sv_cut_t = (
+            np.concatenate([x, x[dup]])
+            for x in (sv_point3d, sv_normal, sv_shape, sv_k, sv_dirs, sv_point2d, sv_cut, sv_cut_t)
+        )
     n_sv = len(sv_point3d)
 
     # incidence of SVertices
@@ -360,6 +385,12 @@ def assemble_viewmap(scene, segments, curvature=None):
     brk = degree != 2
     brk[t_pairs.ravel()] = True
     brk |= cusp
+    # Freestyle makes one ViewEdge of every mesh edge of a sharp line (crease, border, polygonal
+    # silhouette …): a ViewVertex at each mesh vertex along it
+    sharp_sv = np.zeros(n_sv, bool)
+    sharp_sv[fe_v[~fe_smooth].ravel()] = True
+    sharp_sv[t_pairs.ravel()] = False
+    brk |= sharp_sv
     two = np.nonzero(degree == 2)[0]
     if len(two):
         f1, f2 = inc_fe[inc_ptr[two]], inc_fe[inc_ptr[two] + 1]
@@ -377,6 +408,13 @@ def assemble_viewmap(scene, segments, curvature=None):
     rev = reversed_fe
     fe_v[rev] = fe_v[rev][:, ::-1]
     fe_faces[rev] = fe_faces[rev][:, ::-1]
+    # ViewEdges in the order Freestyle makes them, with its Ids
+    line_key = _line_keys(mesh, parent_v, parent_smooth, parent_faces, parent_nature, sv_shape,
+                          sv_key)  # fmt: skip
+    order, ve_ids = freestyle_order(chains, fe_v, rev, fe_parent, parent_v, sv_cut, sv_cut_t,
+                                    cusp, line_key, sv_point2d[:, :2])  # fmt: skip
+    chains = [chains[i] for i in order.tolist()]
+    ve_ids = ve_ids[order]
     ve_fedges = np.concatenate(chains) if chains else np.zeros(0, np.int64)
     ve_offsets = np.r_[0, np.cumsum([len(c) for c in chains])].astype(np.int64)
     n_ve = len(chains)
@@ -409,33 +447,30 @@ def assemble_viewmap(scene, segments, curvature=None):
     if np.any(ve_vertices < 0):
         raise ViewMapError("internal error: a ViewEdge ends at no ViewVertex")
 
-    # adjacency: edges around each vertex, counter-clockwise by their direction there
+    # adjacency: edges around each vertex, counter-clockwise by the direction of each
+    # ViewEdge's FEdge at the vertex (along the ViewEdge: an incoming edge points at the
+    # vertex), from just above the +x axis round to it, as Freestyle orders them
     p2 = sv_point2d[:, :2]
     dir_a = p2[fe_v[first_fe, 1]] - p2[sv_a]
-    dir_b = p2[fe_v[last_fe, 0]] - p2[sv_b]
+    dir_b = p2[sv_b] - p2[fe_v[last_fe, 0]]
     inc_vv = np.concatenate([ve_vertices[:, 0], ve_vertices[:, 1]])
     inc_edge = np.concatenate([np.arange(n_ve), np.arange(n_ve)])
     inc_in = np.concatenate([np.zeros(n_ve, bool), np.ones(n_ve, bool)])
     inc_svx = np.concatenate([sv_a, sv_b])
-    d = np.concatenate([dir_a, dir_b])
-    angle = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
-    order = np.lexsort((angle, inc_vv))
+    order = np.lexsort((inc_in, _turn_from_x_axis(np.concatenate([dir_a, dir_b])), inc_vv))
     n_vv = len(vv_nature)
     vv_edge_offsets = np.r_[0, np.cumsum(np.bincount(inc_vv, minlength=n_vv))].astype(np.int64)
 
-    # per-ViewEdge visibility: the QI most of its length has, which all its FEdges then take
-    p2 = sv_point2d[:, :2]
-    weight = np.linalg.norm(p2[fe_v[:, 1]] - p2[fe_v[:, 0]], axis=1) + 1e-9
-    ve_qi = _vote(fe_viewedge, fe_qi.astype(np.int64), weight, n_ve)
+    # per-ViewEdge visibility, by Freestyle's majority rule, which all its FEdges then take
+    occludee = np.where(
+        vis.occludee_face >= 0, mesh.face_object[np.maximum(vis.occludee_face, 0)], -1
+    )
+    ve_qi, ve_occludee = _majority_visibility(ve_fedges, ve_offsets, fe_qi, occludee)
     agrees = fe_qi == ve_qi[fe_viewedge] if m else np.zeros(0, bool)
     fe_qi = ve_qi[fe_viewedge].astype(np.int32) if m else fe_qi
     ve_nature = fe_nature[first_fe] if n_ve else np.zeros(0, np.int64)
     ve_shape = sv_shape[sv_a] if n_ve else np.zeros(0, np.int32)
     occ_shapes, occ_offsets = _occluder_shapes(mesh, vis, fe_viewedge, n_ve, agrees)
-    occludee = np.where(
-        vis.occludee_face >= 0, mesh.face_object[np.maximum(vis.occludee_face, 0)], -1
-    )
-    ve_occludee = _vote(fe_viewedge, occludee + 1, weight, n_ve) - 1
     # a depth discontinuity: the surface behind is farther than a few pixel footprints
     if n_ve:
         foot = camera.pixel_footprint(mid[first_fe])
@@ -468,6 +503,7 @@ def assemble_viewmap(scene, segments, curvature=None):
         ve_occludee=ve_occludee.astype(np.int64),
         ve_depth_discontinuity=ve_depth_discontinuity,
         ve_time_stamp=np.zeros(n_ve, np.int64),
+        ve_id=ve_ids,
         vv_nature=vv_nature,
         vv_svertices=vv_svertices,
         vv_edge_offsets=vv_edge_offsets,
@@ -485,8 +521,14 @@ def _cusps(camera, points, normals, fe_v, fe_smooth, fe_nature, degree, inc_ptr,
     """SVertices where a smooth silhouette turns back on itself in the image.
 
     Along a silhouette oriented with the front-facing side on its left, the view vector lies
-    in the tangent plane; ``(AB × n) · v`` changes sign where it crosses the tangent (a cusp),
-    between the visible convex part and the hidden concave part.
+    in the tangent plane; the cosine between the unit ``AB × n`` and the unit view vector
+    changes sign where the line crosses the tangent (a cusp), between the visible convex part
+    and the hidden concave part. As in Freestyle, each line is walked from its start with a
+    state taken from the sign on its first FEdge, and the state flips only where the cosine
+    passes beyond 0.1 the other way (so that a line grazing the tangent does not flicker); the
+    cusp is the start of the FEdge where it flips. ``n`` is the normal at the FEdge's end (at
+    the line's first FEdge, the sum of the normals at both ends), as Freestyle's smooth FEdges
+    carry it.
 
     Returns
     -------
@@ -494,23 +536,157 @@ def _cusps(camera, points, normals, fe_v, fe_smooth, fe_nature, degree, inc_ptr,
     """
     n_sv = len(points)
     out = np.zeros(n_sv, bool)
-    smooth_sil = fe_smooth & ((fe_nature & N.SILHOUETTE) != 0)
-    if not smooth_sil.any():
+    sil = np.nonzero(fe_smooth & ((fe_nature & N.SILHOUETTE) != 0))[0]
+    if len(sil) == 0:
         return out
-    a, b = fe_v[:, 0], fe_v[:, 1]
-    mid = 0.5 * (points[a] + points[b])
-    n = normalize(normals[a] + normals[b])
-    v = camera.view_vectors(mid)
-    side = dot(np.cross(points[b] - points[a], n), v)
-    two = np.nonzero(degree == 2)[0]
-    f1, f2 = inc_fe[inc_ptr[two]], inc_fe[inc_ptr[two] + 1]
-    e1, e2 = inc_end[inc_ptr[two]], inc_end[inc_ptr[two] + 1]
-    both = smooth_sil[f1] & smooth_sil[f2]
-    # orientation-consistent comparison: one FEdge must end where the other starts
-    consistent = e1 != e2
-    s1, s2 = side[f1], np.where(consistent, side[f2], -side[f2])
-    out[two[both & (np.sign(s1) * np.sign(s2) < 0)]] = True
+    # the lines: runs of smooth silhouette FEdges between SVertices that do not join two
+    sub_v = fe_v[sil]
+    sub_inc = sub_v.ravel()
+    sub_order = np.argsort(sub_inc, kind="stable")
+    sub_degree = np.bincount(sub_inc, minlength=n_sv)
+    sub_ptr = np.r_[0, np.cumsum(sub_degree)]
+    lines, reversed_fe, _ = _chain(sub_v, sub_degree != 2, sub_ptr, sub_order // 2, sub_order % 2)
+    walk = np.concatenate(lines)
+    flip = reversed_fe[walk]
+    a = np.where(flip, sub_v[walk, 1], sub_v[walk, 0])
+    b = np.where(flip, sub_v[walk, 0], sub_v[walk, 1])
+    first = np.zeros(len(walk), bool)
+    first[np.r_[0, np.cumsum([len(c) for c in lines])[:-1]]] = True
+    n = np.where(first[:, None], normals[a] + normals[b], normals[b])
+    across = normalize(np.cross(points[b] - points[a], n))
+    cosine = dot(across, -camera.view_vectors(0.5 * (points[a] + points[b])))
+    # +1 / -1 where the cosine decides the state, 0 where the state carries on
+    mark = np.where(cosine > 0.1, 1, np.where(cosine < -0.1, -1, 0))
+    mark[first] = np.where(cosine[first] > 0.0, 1, -1)
+    last_mark = np.maximum.accumulate(np.where(mark != 0, np.arange(len(walk)), 0))
+    state = mark[last_mark]
+    flips = np.r_[False, state[1:] != state[:-1]] & ~first
+    out[a[flips]] = True
     return out
+
+
+def _line_keys(mesh, parent_v, parent_smooth, parent_faces, parent_nature, sv_shape, sv_key):
+    """Sort keys of the lines Freestyle makes first (see :mod:`linework.viewmap.creation`).
+
+    Per object, smooth lines by the first face they cross, then sharp ones by where their
+    mesh edge first comes up in the faces (lines on no mesh edge last).
+
+    Returns
+    -------
+    ndarray of shape (P, 4), int64
+        (object, 0 smooth / 1 sharp, face or position, nature) of each FEdge before cutting.
+    """
+    p = len(parent_v)
+    out = np.zeros((p, 4), np.int64)
+    if p == 0:
+        return out
+    out[:, 0] = sv_shape[parent_v[:, 0]]
+    out[:, 1] = ~parent_smooth
+    out[:, 3] = parent_nature
+    out[:, 2] = np.where(parent_smooth, parent_faces[:, 0], 0)
+    sharp = np.nonzero(~parent_smooth)[0]
+    if len(sharp):
+        ka, kb = sv_key[parent_v[sharp, 0]], sv_key[parent_v[sharp, 1]]
+        on_vertices = (ka[:, 0] == KEY_VERTEX) & (kb[:, 0] == KEY_VERTEX)
+        where = first_corner(mesh.faces, parent_faces[sharp], ka[:, 1], kb[:, 1])
+        beyond = 3 * len(mesh.faces) + sharp  # not along a mesh edge: after the others
+        out[sharp, 2] = np.where(on_vertices & (where < 3 * len(mesh.faces)), where, beyond)
+    return out
+
+
+def _turn_from_x_axis(d):
+    """Angles of 2D directions in (0, 2π], rounded to 1e-9 so that the two halves of an FEdge
+    cut at a crossing tie (the outgoing half then comes first, as in Freestyle).
+
+    Parameters
+    ----------
+    d : ndarray of shape (k, 2)
+
+    Returns
+    -------
+    ndarray of shape (k,)
+    """
+    if len(d) == 0:
+        return np.zeros(0)
+    angle = np.arctan2(d[:, 1], d[:, 0])
+    angle = np.where(angle <= 0.0, angle + 2.0 * np.pi, angle)
+    return np.round(angle, 9)
+
+
+def _smooth_loop_starts(fe_v, fe_smooth, fe_face, n_sv):
+    """The SVertex at which each closed loop of smooth FEdges begins.
+
+    Freestyle builds smooth lines by walking from face to face, starting from the first face
+    (in the mesh's order) that a line crosses; on a closed loop the walk comes back to that
+    face and stops, so the loop is a line from the point where it enters its first face round
+    to the same point, with a ViewVertex at each end. A loop here is a connected set of
+    smooth FEdges whose SVertices all join exactly two FEdges; a loop whose FEdges do not
+    follow one another head to tail is left closed.
+
+    Parameters
+    ----------
+    fe_v : ndarray of shape (M, 2)
+        SVertex ids of each FEdge (smooth ones oriented along their line).
+    fe_smooth : ndarray of shape (M,), bool
+    fe_face : ndarray of shape (M,)
+        The face a smooth FEdge lies in.
+    n_sv : int
+        Number of SVertices.
+
+    Returns
+    -------
+    ndarray of shape (L,), int64
+        One SVertex per loop, where the loop enters the lowest-numbered face it crosses.
+    """
+    smooth = np.nonzero(fe_smooth)[0]
+    if len(smooth) == 0:
+        return np.zeros(0, np.int64)
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    degree = np.bincount(fe_v.ravel(), minlength=n_sv)
+    e = fe_v[smooth]
+    graph = coo_matrix((np.ones(len(e)), (e[:, 0], e[:, 1])), shape=(n_sv, n_sv))
+    _, label = connected_components(graph, directed=False)
+    n_label = int(label.max()) + 1
+    fe_label = label[e[:, 0]]
+    n_fe = np.bincount(fe_label, minlength=n_label)
+    used = np.unique(e.ravel())
+    n_used = np.bincount(label[used], minlength=n_label)
+    bad = np.bincount(label[used], weights=degree[used] != 2, minlength=n_label)
+    starts_once = np.bincount(e[:, 0], minlength=n_sv) == 1
+    tail_to_head = np.bincount(label[used], weights=~starts_once[used], minlength=n_label)
+    closed = (n_fe == n_used) & (bad == 0) & (tail_to_head == 0) & (n_fe > 0)
+    keep = closed[fe_label]
+    if not keep.any():
+        return np.zeros(0, np.int64)
+    loop_fe, loop_label = smooth[keep], fe_label[keep]
+    # the FEdge ending where each loop FEdge starts: a face's line may be cut in pieces (at
+    # crossings), and the walk enters the face at the piece whose predecessor lies elsewhere
+    prev = np.full(n_sv, -1, np.int64)
+    prev[fe_v[loop_fe, 1]] = loop_fe
+    before = prev[fe_v[loop_fe, 0]]
+    same_face = fe_face[before] == fe_face[loop_fe]
+    order = np.lexsort((same_face, fe_face[loop_fe], loop_label))
+    first = np.r_[True, loop_label[order][1:] != loop_label[order][:-1]]
+    return fe_v[loop_fe[order[first]], 0].astype(np.int64)
+
+
+def _open_loops(fe_v, starts, n_sv):
+    """Give each loop a second SVertex at its start: the FEdge that closed it ends there.
+
+    The new SVertices are numbered ``n_sv, n_sv + 1, …`` in the order of ``starts``.
+
+    Returns
+    -------
+    ndarray of shape (M, 2)
+    """
+    fe_v = fe_v.copy()
+    new_id = np.full(n_sv, -1, np.int64)
+    new_id[starts] = n_sv + np.arange(len(starts))
+    ends = new_id[fe_v[:, 1]] >= 0
+    fe_v[ends, 1] = new_id[fe_v[ends, 1]]
+    return fe_v
 
 
 def _chain(fe_v, brk, inc_ptr, inc_fe, inc_end):
@@ -569,26 +745,61 @@ def _chain(fe_v, brk, inc_ptr, inc_fe, inc_end):
     )
 
 
-def _vote(group, value, weight, n):
-    """Per group, the value with the largest total weight (ties: the smallest value).
+def _majority_visibility(ve_fedges, ve_offsets, fe_qi, fe_occludee):
+    """QI and occludee of each ViewEdge from its FEdges', as Freestyle takes them.
+
+    With ``h = ceil(n / 2)`` for a ViewEdge of ``n`` FEdges, its FEdges are looked at in
+    order until one QI has come up ``h`` times (or all are seen); the ViewEdge's QI is the
+    smallest value that ``h`` of those seen are at or below (an upper median). Its occludee
+    is the object behind the first of them that has one, if more than half of them have one.
 
     Parameters
     ----------
-    group : ndarray of shape (M,), int
-    value : ndarray of shape (M,), non-negative int
-    weight : ndarray of shape (M,)
-    n : int
-        Number of groups.
+    ve_fedges, ve_offsets : ndarray
+        The FEdges of each ViewEdge in order (ragged).
+    fe_qi : ndarray of shape (M,)
+    fe_occludee : ndarray of shape (M,)
+        Object behind each FEdge, -1 for none.
 
     Returns
     -------
-    ndarray of shape (n,), int64
+    qi, occludee : ndarray of shape (n,), int64
     """
-    if n == 0 or len(group) == 0:
-        return np.zeros(n, np.int64)
-    k = int(value.max()) + 1
-    total = np.bincount(group * k + value, weights=weight, minlength=n * k).reshape(n, k)
-    return np.argmax(total, axis=1).astype(np.int64)
+    n_ve = len(ve_offsets) - 1
+    if n_ve <= 0 or len(ve_fedges) == 0:
+        return np.zeros(max(n_ve, 0), np.int64), np.full(max(n_ve, 0), -1, np.int64)
+    counts = np.diff(ve_offsets)
+    ve = np.repeat(np.arange(n_ve), counts)
+    pos = np.arange(len(ve_fedges)) - ve_offsets[ve]
+    q = np.asarray(fe_qi, np.int64)[ve_fedges]
+    half = (counts + 1) // 2
+    # how often each FEdge's QI has come up on its ViewEdge so far (itself included)
+    by = np.lexsort((pos, q, ve))
+    group_start = np.r_[True, (ve[by][1:] != ve[by][:-1]) | (q[by][1:] != q[by][:-1])]
+    start_at = np.maximum.accumulate(np.where(group_start, np.arange(len(by)), 0))
+    seen = np.empty(len(by), np.int64)
+    seen[by] = np.arange(len(by)) - start_at + 1
+    # the FEdges looked at: up to the first where a QI reaches h
+    stop = np.full(n_ve, np.iinfo(np.int64).max)
+    reached = seen >= half[ve]
+    np.minimum.at(stop, ve[reached], pos[reached])
+    looked = pos <= stop[ve]
+    # the h-th smallest QI among them
+    lv, lq = ve[looked], q[looked]
+    srt = np.lexsort((lq, lv))
+    first = np.searchsorted(lv[srt], np.arange(n_ve))
+    qi = lq[srt][first + half - 1]
+    # the occludee: the first looked-at FEdge's that has one, if more than half have one
+    occ = np.asarray(fe_occludee, np.int64)[ve_fedges]
+    n_looked = np.bincount(lv, minlength=n_ve)
+    has = looked & (occ >= 0)
+    n_has = np.bincount(ve[has], minlength=n_ve)
+    first_has = np.full(n_ve, np.iinfo(np.int64).max)
+    np.minimum.at(first_has, ve[has], pos[has])
+    occludee = np.full(n_ve, -1, np.int64)
+    keep = 2 * n_has > n_looked
+    occludee[keep] = occ[ve_offsets[:-1][keep] + first_has[keep]]
+    return qi.astype(np.int64), occludee
 
 
 def _occluder_shapes(mesh, vis, fe_viewedge, n_ve, use=None):

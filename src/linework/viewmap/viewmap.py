@@ -61,6 +61,9 @@ class ViewMap:
         Silhouettes and borders: what lies behind is far off (or is the background).
     ve_time_stamp : ndarray of shape (n,)
         Chaining time stamps (0 = never chained).
+    ve_id : ndarray of shape (n, 2)
+        Freestyle's Ids (line, piece): not unique where a line has cusps and crossings
+        (:mod:`linework.viewmap.creation`); None: (object, index).
 
     ViewVertices (V)
 
@@ -121,6 +124,7 @@ class ViewMap:
     vv_edges: np.ndarray
     vv_edge_incoming: np.ndarray
     vv_edge_svertex: np.ndarray
+    ve_id: np.ndarray = None
     fe_occludee: np.ndarray = None
     fe_occludee_distance: np.ndarray = None
     sv_curvature: np.ndarray = None

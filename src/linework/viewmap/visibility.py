@@ -134,8 +134,17 @@ def fedge_visibility(mesh, camera, midpoints, own_faces, occludee_mask=None, smo
             own = np.zeros(len(live), bool)
             hit = f >= 0
             if hit.any():
-                # behind the line, the faces around it are its own surface, not an occludee
-                own[hit] = _touching(mesh, own_faces[idx[live[hit]]], f[hit])
+                # behind the line its own faces are not an occludee; behind a smooth line,
+                # whose ray grazes the polygons, neither are the faces around its face (as
+                # in Freestyle, which looks past a sharp line's own faces only)
+                own_hit = own_faces[idx[live[hit]]]
+                near = (f[hit] == own_hit[:, 0]) | (f[hit] == own_hit[:, 1])
+                if smooth is None:
+                    near |= _touching(mesh, own_hit, f[hit])
+                else:
+                    sm = np.asarray(smooth)[idx[live[hit]]]
+                    near[sm] |= _touching(mesh, own_hit[sm], f[hit][sm])
+                own[hit] = near
             done = ~own
             occludee_face[idx[live[done]]] = f[done]
             remaining[live[done]] = np.where(f[done] >= 0, offset[live[done]] + tt[done], np.inf)
