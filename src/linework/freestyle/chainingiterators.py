@@ -196,10 +196,8 @@ def _key(ve):
     """A ViewEdge's Id as a tuple: Blender's Python chaining iterators tell edges apart by Id,
     and Ids repeat (:mod:`linework.viewmap.creation`), so an edge with the current edge's Id
     counts as the current edge there."""
-    ids = getattr(ve._vm, "ve_id", None)
-    if ids is None:
-        return (-1, ve._i)
-    return (int(ids[ve._i, 0]), int(ids[ve._i, 1]))
+    keys = getattr(ve._vm, "ve_id_keys", None)
+    return (-1, ve._i) if keys is None else keys[ve._i]
 
 
 def _by_priority(current, candidates, skip_current):

@@ -625,7 +625,11 @@ class FEdgeSmooth(FEdge):
 
 
 class ViewEdge(_ElementView, Interface1D):
-    """A maximal run of FEdges of one nature and one visibility between two ViewVertices."""
+    """A run of FEdges of one nature and one visibility between two ViewVertices.
+
+    Its ``id`` is Freestyle's (line, piece), which repeats where a line has cusps and
+    crossings (:mod:`linework.viewmap.creation`).
+    """
 
     __slots__ = ("_vm", "_i")
 

@@ -371,9 +371,7 @@ def assemble_viewmap(scene, segments, curvature=None):
     inc_fe = inc_order // 2
     inc_end = inc_order % 2
 
-    cusp = _cusps(
-        camera, sv_point3d, sv_normal, fe_v, fe_smooth, fe_nature, degree, inc_ptr, inc_fe, inc_end
-    )
+    cusp = _cusps(camera, sv_point3d, sv_normal, fe_v, fe_smooth, fe_nature)
 
     # visibility of every FEdge
     mid = 0.5 * (sv_point3d[fe_v[:, 0]] + sv_point3d[fe_v[:, 1]]) if m else np.zeros((0, 3))
@@ -517,7 +515,7 @@ def assemble_viewmap(scene, segments, curvature=None):
     )
 
 
-def _cusps(camera, points, normals, fe_v, fe_smooth, fe_nature, degree, inc_ptr, inc_fe, inc_end):
+def _cusps(camera, points, normals, fe_v, fe_smooth, fe_nature):
     """SVertices where a smooth silhouette turns back on itself in the image.
 
     Along a silhouette oriented with the front-facing side on its left, the view vector lies

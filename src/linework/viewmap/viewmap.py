@@ -4,10 +4,11 @@ Everything is stored as numpy arrays (struct of arrays, ragged lists as offsets)
 API builds light views (``ViewEdge``, ``SVertex`` …) over them.
 
 Vocabulary (Freestyle's): an **SVertex** is a point of a feature line; an **FEdge** joins two
-SVertices; a **ViewEdge** is a maximal run of FEdges of one nature and one visibility between
-two **ViewVertices**, which are either **TVertices** (two lines crossing in the image, one in
-front of the other: a front and a back SVertex) or **NonTVertices** (lines meeting at a point of
-the surface, cusps, or the start of a closed loop).
+SVertices; a **ViewEdge** is a run of FEdges of one nature and one visibility between two
+**ViewVertices**, which are either **TVertices** (two lines crossing in the image, one in front
+of the other: a front and a back SVertex) or **NonTVertices** (lines meeting at a point of the
+surface, cusps, every mesh vertex along a sharp line, and the two ends of a closed smooth line,
+at one point). Topology, order and Ids are Freestyle's (:mod:`linework.viewmap.creation`).
 """
 
 from __future__ import annotations
@@ -215,6 +216,14 @@ class ViewMap:
     def occluders_of(self, i):
         """Object indices in front of ViewEdge ``i``, ndarray."""
         return self.ve_occluders[self.ve_occluder_offsets[i] : self.ve_occluder_offsets[i + 1]]
+
+    @cached_property
+    def ve_id_keys(self):
+        """The ViewEdges' Ids as ``(first, second)`` tuples (None without ``ve_id``): chaining
+        iterators compare them at every step."""
+        if self.ve_id is None:
+            return None
+        return [tuple(row) for row in self.ve_id.tolist()]
 
     def edges_around(self, v):
         """(viewedge, incoming, svertex) triples around ViewVertex ``v``, CCW (a new list)."""
