@@ -15,9 +15,11 @@ from linework.freestyle import chainingiterators as ci
 from linework.freestyle.predicates import (
     NotUP1D,
     QuantitativeInvisibilityUP1D,
+    TrueUP0D,
     pyBackTVertexUP0D,
     pyVertexNatureUP0D,
 )
+from linework.freestyle.types import UnaryPredicate0D
 from linework.style.context import StyleContext, using_context
 from linework.style.elements import Nature
 from linework.style.operators import Operators
@@ -130,6 +132,24 @@ def test_sequential_split_starts_a_piece_at_every_mesh_vertex(square):
     lengths = np.sort([p.length_2d for p in pieces])
     assert len(lengths) == 4
     assert lengths / lengths[0] == pytest.approx([1, 2, 3, 4], rel=1e-6)
+
+
+class _Always(UnaryPredicate0D):
+    """A user's predicate (no array form): the operator asks it point by point."""
+
+    def __call__(self, inter):
+        return True
+
+
+@pytest.mark.parametrize("stop", [TrueUP0D(), _Always()], ids=["built-in", "user"])
+def test_a_piece_runs_at_least_two_points_before_it_may_stop(square, stop):
+    # Freestyle puts the point after a piece's start in it unasked, then asks the stopping
+    # predicate from the next one: stopping everywhere gives pieces of two sides (one at the
+    # end), one from every NonTVertex
+    split = (pyVertexNatureUP0D(Nature.NON_T_VERTEX), stop, 0)
+    pieces = chain_qi0(square, ci.ChainSilhouetteIterator(), split)
+    lengths = np.array([p.length_2d for p in pieces])
+    assert lengths / lengths.min() == pytest.approx([2, 2, 2, 1], rel=1e-6)
 
 
 def test_first_corner_of_mesh_edges():

@@ -216,11 +216,13 @@ def sequential_split(*args):
                     out.append(_sub_chain(ch, seq, lo, hi))
             else:
                 start_pred, stop_pred = preds
-                # as Blender documents it: the chain's first point always starts a piece
+                # as Blender documents it: the chain's first point always starts a piece;
+                # as Freestyle walks, a piece holds at least the point after its start, so the
+                # stopping predicate is first asked at the second point after it
                 starts = [0] + _points_where(start_pred, seq, 1, n - 1)
                 if hasattr(stop_pred, "_holds"):
-                    stops = _points_where(stop_pred, seq, 1, n)
-                    after = [bisect.bisect_right(stops, s) for s in starts]
+                    stops = _points_where(stop_pred, seq, 2, n)
+                    after = [bisect.bisect_right(stops, s + 1) for s in starts]
                     ends = [stops[j] if j < len(stops) else n - 1 for j in after]
                 else:  # asked point by point from each start, as Freestyle does
                     ends = [_first_stop(stop_pred, seq, s) for s in starts]
@@ -231,10 +233,10 @@ def sequential_split(*args):
 
 
 def _first_stop(pred, seq, start):
-    """The first point after ``start`` where ``pred`` holds, else the last point."""
+    """The first point from the second after ``start`` where ``pred`` holds, else the last."""
     from linework.style.iterators import Interface0DIterator
 
-    for k in range(start + 1, len(seq)):
+    for k in range(start + 2, len(seq)):
         if _call_predicate(pred, Interface0DIterator(seq, position=k)):
             return k
     return len(seq) - 1
