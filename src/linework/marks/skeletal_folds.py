@@ -85,51 +85,76 @@ def convex_overlap(p, q, eps):
     return np.all(gap < -eps, axis=1)
 
 
+def _gaps(p, q, ax, ay):
+    """How far point sets lie apart along axes (negative: they overlap by that much).
+
+    Parameters
+    ----------
+    p, q : ndarray of shape (A, M, 2) and (B, M, 2)
+        Point-major (the min and max over a set's points are then elementwise over whole
+        arrays: numpy reduces a short last axis slowly).
+    ax, ay : ndarray of shape (M,) or (K, M)
+        Unit axes, by component.
+
+    Returns
+    -------
+    ndarray of shape (M,) or (K, M)
+    """
+    if ax.ndim == 2:
+        p, q = p[:, None], q[:, None]
+    pp = p[..., 0] * ax + p[..., 1] * ay
+    qq = q[..., 0] * ax + q[..., 1] * ay
+    return np.maximum(pp.min(axis=0) - qq.max(axis=0), qq.min(axis=0) - pp.max(axis=0))
+
+
 def _overlap(g, x, y, p, q, eps):
     """:func:`convex_overlap` of sets ``p`` (from segment ``x``) and ``q`` (segment ``y``).
 
-    First, one direction at a time, the lines that separate them in most cases: across the
-    end ribs of the two segments (the bisectors at their joints: a fan lies on one side of
-    each of its end ribs' lines), then along the segments; only the pairs none of these
-    separates get the full test.
+    ``p`` and ``q`` are point-major, shape (5, M, 2). First the lines that separate them in
+    most cases: across the end rib of ``x`` (the bisector at its end joint: a fan lies on one
+    side of each of its end ribs' lines; this one alone separates almost every pair), then,
+    for the rest, across the other end ribs, along the segments and across them (a fan lies
+    on one side of its segment); only the pairs none of these separates get the full test.
+    Any axis may serve: the smallest overlap of two convex sets over all directions is
+    reached across one of their edges, which the full test tries, so the answer is the full
+    test's whatever lines are tried first.
     """
     out = np.zeros(len(x), bool)
-    live = np.arange(len(x))
-    for axis in (lambda k: g["across1"][x[k]], lambda k: g["across0"][y[k]],
-                 lambda k: g["across0"][x[k]], lambda k: g["across1"][y[k]],
-                 lambda k: g["t"][x[k]], lambda k: g["t"][y[k]]):
-        if len(live) == 0:
-            return out
-        ax = axis(live)
-        pp = np.einsum("mpk,mk->mp", p[live], ax)
-        qq = np.einsum("mqk,mk->mq", q[live], ax)
-        gap = np.maximum(pp.min(axis=1) - qq.max(axis=1), qq.min(axis=1) - pp.max(axis=1))
-        live = live[gap < -eps]
+    live = np.flatnonzero(_gaps(p, q, g["across1"][x, 0], g["across1"][x, 1]) < -eps)
+    if len(live) == 0:
+        return out
+    xl, yl = x[live], y[live]
+    axes = np.stack([g["across0"][yl], g["across0"][xl], g["across1"][yl], g["t"][xl],
+                     g["t"][yl], g["n"][xl], g["n"][yl]])  # fmt: skip
+    gap = _gaps(p[:, live], q[:, live], axes[..., 0], axes[..., 1])
+    live = live[np.all(gap < -eps, axis=0)]
     if len(live):
-        out[live] = convex_overlap(p[live], q[live], eps)
+        out[live] = convex_overlap(p[:, live].transpose(1, 0, 2),
+                                   q[:, live].transpose(1, 0, 2), eps)  # fmt: skip
     return out
 
 
 def _segment_distance(a0, a1, b0, b1):
     """Smallest distance between segments ``a0-a1`` and ``b0-b1``, all of shape (M, 2)."""
-
-    def point_seg(p, s0, s1):
-        d = s1 - s0
-        den = d[:, 0] ** 2 + d[:, 1] ** 2
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = ((p[:, 0] - s0[:, 0]) * d[:, 0] + (p[:, 1] - s0[:, 1]) * d[:, 1]) / den
-        t = np.where(den > 0, np.clip(t, 0.0, 1.0), 0.0)
-        return np.hypot(p[:, 0] - s0[:, 0] - t * d[:, 0], p[:, 1] - s0[:, 1] - t * d[:, 1])
-
-    def cross(u, v):
-        return u[:, 0] * v[:, 1] - u[:, 1] * v[:, 0]
-
-    da, db = a1 - a0, b1 - b0
-    o1, o2 = cross(da, b0 - a0), cross(da, b1 - a0)
-    o3, o4 = cross(db, a0 - b0), cross(db, a1 - b0)
+    # each end to the other segment: the four point-segment distances as one stack
+    p = np.stack([a0, a1, b0, b1])
+    s0 = np.stack([b0, b0, a0, a0])
+    d = np.stack([b1 - b0, b1 - b0, a1 - a0, a1 - a0])
+    px, py = p[..., 0] - s0[..., 0], p[..., 1] - s0[..., 1]
+    dx, dy = d[..., 0], d[..., 1]
+    den = dx**2 + dy**2
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = (px * dx + py * dy) / den
+    t = np.where(den > 0, np.clip(t, 0.0, 1.0), 0.0)
+    each = np.hypot(px - t * dx, py - t * dy)
+    dist = np.minimum(np.minimum(each[0], each[1]), np.minimum(each[2], each[3]))
+    # segments that cross are at distance 0
+    da, db = d[2], d[0]
+    o1 = da[:, 0] * (b0 - a0)[:, 1] - da[:, 1] * (b0 - a0)[:, 0]
+    o2 = da[:, 0] * (b1 - a0)[:, 1] - da[:, 1] * (b1 - a0)[:, 0]
+    o3 = db[:, 0] * (a0 - b0)[:, 1] - db[:, 1] * (a0 - b0)[:, 0]
+    o4 = db[:, 0] * (a1 - b0)[:, 1] - db[:, 1] * (a1 - b0)[:, 0]
     meet = (o1 * o2 <= 0) & (o3 * o4 <= 0) & ((o1 != 0) | (o2 != 0))
-    dist = np.minimum(np.minimum(point_seg(a0, b0, b1), point_seg(a1, b0, b1)),
-                      np.minimum(point_seg(b0, a0, a1), point_seg(b1, a0, a1)))
     return np.where(meet, 0.0, dist)
 
 
@@ -149,7 +174,7 @@ def _segments(runs, extents):
     s0 = np.cumsum(seg_len) - seg_len
     s0 -= s0[seg_first][run_of]
     # the runs shifted apart in x (for the k-d search): each past the previous one's extent
-    span = np.array([float(np.ptp(r.points[:, 0])) + 1.0 for r in runs])
+    span = np.maximum.reduceat(pts[:, 0], vstart) - np.minimum.reduceat(pts[:, 0], vstart) + 1.0
     g = {"a": a, "b": b, "run": run_of, "i": index, "m": m[run_of],
          "closed": np.array([r.closed for r in runs], bool)[run_of], "s0": s0,
          "shift": (np.cumsum(span) - span)[run_of]}  # fmt: skip
@@ -177,28 +202,30 @@ def _segments(runs, extents):
     free_start[nxt[free_end]] = True
     keff = (tau0 - tau1) / g["len"]
     ext = extents[g["run"]]
-    depth = {}
-    for col, side, kappa in ((0, "l", np.maximum(keff, 0.0)), (1, "r", np.maximum(-keff, 0.0))):
-        # compression at both ends (the width there), then the joint factors: the smaller of
-        # the two pieces' compressions at a shared vertex
-        with np.errstate(divide="ignore"):
-            inv = np.where(kappa > 0, 1.0 / kappa, np.inf)
-        da, db = wa * ext[:, col], wb * ext[:, col]
-        ca, cb = np.minimum(1.0, inv / da), np.minimum(1.0, inv / db)
-        f0 = np.where(free_start, 1.0, np.minimum(cb[prv], ca) / ca)
-        f1 = np.where(free_end, 1.0, np.minimum(ca[nxt], cb) / cb)
-        big = np.minimum(np.maximum(da, db), inv)
-        # the ribs' common point: in front on the concave side (at 1 / κ), behind otherwise
-        with np.errstate(divide="ignore"):
-            behind = np.where((kappa == 0) & (keff != 0), 1.0 / np.abs(keff), np.inf)
-        depth[side] = (big * f0, big * f1, big * np.maximum(f0, f1), inv, behind)
-    g.update(t=t, n=nrm, tau0=tau0, tau1=tau1, keff=keff, depth=depth,
+    # both sides at once (row 0 left, row 1 right): the concave side's curvature
+    kappa = np.stack([np.maximum(keff, 0.0), np.maximum(-keff, 0.0)])
+    # compression at both ends (the width there), then the joint factors: the smaller of
+    # the two pieces' compressions at a shared vertex
+    with np.errstate(divide="ignore"):
+        inv = np.where(kappa > 0, 1.0 / kappa, np.inf)
+    da, db = wa * ext.T, wb * ext.T
+    ca, cb = np.minimum(1.0, inv / da), np.minimum(1.0, inv / db)
+    f0 = np.where(free_start, 1.0, np.minimum(cb[:, prv], ca) / ca)
+    f1 = np.where(free_end, 1.0, np.minimum(ca[:, nxt], cb) / cb)
+    big = np.minimum(np.maximum(da, db), inv)
+    # the ribs' common point: in front on the concave side (at 1 / κ), behind otherwise
+    with np.errstate(divide="ignore"):
+        behind = np.where((kappa == 0) & (keff != 0), 1.0 / np.abs(keff), np.inf)
+    # per side (2, S): depths at the ends and at most, the common point in front and behind
+    g.update(d0=big * f0, d1=big * f1, dmax=big * np.maximum(f0, f1), front=inv,
+             behind=behind)  # fmt: skip
+    g.update(t=t, n=nrm, tau0=tau0, tau1=tau1, keff=keff,
              r0=nrm + tau0[:, None] * t, r1=nrm + tau1[:, None] * t,
              rmax=np.sqrt(1.0 + np.maximum(tau0**2, tau1**2)))  # fmt: skip
     for name, r in (("across0", g["r0"]), ("across1", g["r1"])):
         ln = np.hypot(r[:, 0], r[:, 1])
         g[name] = np.stack([-r[:, 1] / ln, r[:, 0] / ln], axis=1)
-    g["reach1"] = np.maximum(depth["l"][2], depth["r"][2]) * g["rmax"]
+    g["reach1"] = np.maximum(g["dmax"][0], g["dmax"][1]) * g["rmax"]
     g["reach2"] = 2.0 * g["reach1"]
     g["next"] = np.where(free_end, -1, nxt)
     return g
@@ -231,30 +258,38 @@ def _convex_excess(g0, g1, behind):
     return np.where(over > 0, 1.5 * over, 0.0)
 
 
-def _fans(g, idx, side, scale):
-    """Points whose hull holds the ribs of segments ``idx`` on one side, shape (M, 5, 2).
+def _all_fans(g):
+    """Points whose hulls hold the ribs of every segment, shape (2, 2, 5, S, 2).
 
-    ``side`` is +1 (left) or -1 (right); ``scale`` 1 for the ribs, 2 for the rays cast to
-    twice their reach (see the module docstring).
+    Indexed ``[side, scale, point, segment]``: side 0 the left, 1 the right; scale 0 the
+    ribs, 1 the rays cast to twice their reach (see the module docstring); point-major, as
+    :func:`_overlap` takes them.
     """
-    g0, g1, gmax, front, behind = (d[idx] for d in g["depth"]["l" if side > 0 else "r"])
-    g0, g1, gmax = scale * g0, scale * g1, scale * gmax
-    a, b = g["a"][idx], g["b"][idx]
-    r0, r1 = side * g["r0"][idx], side * g["r1"][idx]
+    scale = np.array([1.0, 2.0])[None, :, None]
+    g0, g1, gmax = scale * g["d0"][:, None], scale * g["d1"][:, None], scale * g["dmax"][:, None]
+    front = np.broadcast_to(g["front"][:, None], g0.shape)
+    behind = np.broadcast_to(g["behind"][:, None], g0.shape)
+    a, b = g["a"], g["b"]
+    side = np.array([1.0, -1.0])[:, None, None, None]
+    r0, r1 = side * g["r0"], side * g["r1"]
     # on the concave side the ribs converge: the straight edge between the end depths bounds
     # them while they stay short of their common point; past it the largest depth does (with
     # the common point itself); on the convex side the edge pushed out where needed
     concave = np.isfinite(front)
-    short = concave & (gmax <= front)
-    past = concave & ~short
-    push = np.zeros(len(idx))
-    some = np.flatnonzero(~concave & (g0 != g1))  # equal end depths: the edge is exact
-    if len(some):
+    past = concave & ~(gmax <= front)
+    push = np.zeros(g0.shape)
+    some = ~concave & (g0 != g1)  # equal end depths: the edge is exact
+    if some.any():
         push[some] = _convex_excess(g0[some], g1[some], behind[some])
-    d0 = np.where(past, gmax, g0 + push)[:, None]
-    d1 = np.where(past, gmax, g1 + push)[:, None]
-    centre = np.where(past[:, None], a + np.where(past, front, 0.0)[:, None] * r0, a)
-    return np.stack([a, b, b + d1 * r1, a + d0 * r0, centre], axis=1)
+    d0 = np.where(past, gmax, g0 + push)[..., None]
+    d1 = np.where(past, gmax, g1 + push)[..., None]
+    out = np.empty((2, 2, 5, len(a), 2))
+    out[:, :, 0] = a
+    out[:, :, 1] = b
+    out[:, :, 2] = b + d1 * r1
+    out[:, :, 3] = a + d0 * r0
+    out[:, :, 4] = np.where(past[..., None], a + np.where(past, front, 0.0)[..., None] * r0, a)
+    return out
 
 
 def _candidates(g):
@@ -289,15 +324,25 @@ def _candidates(g):
     i_near = np.repeat(np.arange(nseg), cnt)
     j_near = i_near + 2 + np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
     pairs_i, pairs_j = [i_near], [j_near]
-    for first in np.flatnonzero(g["closed"] & (g["i"] == 0)):
-        # a loop's end is near its start along the loop: pair them directly
-        idx = np.arange(first, first + g["m"][first])
-        total = g["s0"][idx[-1]] + g["len"][idx[-1]]
-        k = idx[g["s0"][idx] <= r_wide]
-        k2 = idx[g["s0"][idx] + g["len"][idx] >= total - r_wide]
-        ii, jj = np.meshgrid(k, k2, indexing="ij")
-        pairs_i.append(ii.ravel())
-        pairs_j.append(jj.ravel())
+    loops = np.flatnonzero(g["closed"] & (g["i"] == 0))
+    if len(loops):
+        # a loop's end is near its start along the loop: pair them directly (every segment
+        # starting within r_wide of the seam with every one ending within r_wide before it)
+        m = g["m"][loops]
+        which = np.repeat(np.arange(len(loops)), m)
+        idx = loops[which] + np.arange(m.sum()) - np.repeat(np.cumsum(m) - m, m)
+        last = loops + m - 1
+        total = (g["s0"][last] + g["len"][last])[which]
+        head = g["s0"][idx] <= r_wide
+        tail = g["s0"][idx] + g["len"][idx] >= total - r_wide
+        k, k_loop = idx[head], which[head]
+        k2 = idx[tail]
+        n2 = np.bincount(which[tail], minlength=len(loops))
+        first2 = np.cumsum(n2) - n2
+        cnt2 = n2[k_loop]
+        pairs_i.append(np.repeat(k, cnt2))
+        pairs_j.append(k2[np.repeat(first2[k_loop], cnt2) + np.arange(cnt2.sum())
+                          - np.repeat(np.cumsum(cnt2) - cnt2, cnt2)])  # fmt: skip
     # far along the run, near in space
     n = np.maximum(1, np.ceil(g["len"] / h)).astype(np.int64)
     seg = np.repeat(np.arange(nseg), n)
@@ -354,8 +399,7 @@ def needs_fold_avoidance(runs, extents):
     dist = _segment_distance(g["a"][i], g["b"][i], g["a"][j], g["b"][j])
     near = dist <= g["reach2"][i] + g["reach2"][j]
     i, j, neighbours, dist = i[near], j[near], neighbours[near], dist[near]
-    everyone = np.arange(len(g["len"]))
-    fans = {(side, k): _fans(g, everyone, side, k) for side in (1.0, -1.0) for k in (1.0, 2.0)}
+    fans = _all_fans(g)  # [side, scale]
     tests_x, tests_y, tests_p, tests_q, tests_row = [], [], [], [], []
 
     def test(rows, x, y, p, q):
@@ -366,17 +410,13 @@ def needs_fold_avoidance(runs, extents):
         tests_row.append(rows)
 
     # every segment as a point set of the fans' size (its end repeated)
-    as_set = np.stack([g["a"], g["b"], g["b"], g["b"], g["b"]], axis=1)
-
-    def seg_points(y):
-        return as_set[y]
-
+    as_set = np.stack([g["a"], g["b"], g["b"], g["b"], g["b"]])
     # stage 2: fans of segments that are not neighbours
     sel = np.flatnonzero(~neighbours & (dist <= g["reach1"][i] + g["reach1"][j]))
     x, y = i[sel], j[sel]
-    for si in (1.0, -1.0):
-        for sj in (1.0, -1.0):
-            test(sel, x, y, fans[si, 1.0][x], fans[sj, 1.0][y])
+    for si in (0, 1):
+        for sj in (0, 1):
+            test(sel, x, y, fans[si, 0][:, x], fans[sj, 0][:, y])
     # stage 1: doubled fans against segments far enough along the run
     ds = g["s0"][j] + g["len"][j] - g["s0"][i]
     loop = g["closed"][i]
@@ -390,20 +430,20 @@ def needs_fold_avoidance(runs, extents):
     for x_of, y_of in ((i, j), (j, i)):
         sel = np.flatnonzero(cast & (dist <= g["reach2"][x_of]))
         x, y = x_of[sel], y_of[sel]
-        for side in (1.0, -1.0):
-            test(sel, x, y, fans[side, 2.0][x], seg_points(y))
+        for side in (0, 1):
+            test(sel, x, y, fans[side, 1][:, x], as_set[:, y])
     # stage 1 for neighbours: only the doubled fan's part beyond the centre of curvature
     for x_of, y_of in ((i, j), (j, i)):
-        for side in (1.0, -1.0):
-            _, _, gmax, hcc, _ = (d[x_of] for d in g["depth"]["l" if side > 0 else "r"])
-            sel = np.flatnonzero(neighbours & (2.0 * gmax > hcc))
+        for side in (0, 1):
+            sel = np.flatnonzero(neighbours & (2.0 * g["dmax"][side, x_of] > g["front"][side,
+                                                                                      x_of]))
             x, y = x_of[sel], y_of[sel]
-            # the far corners and the centre of curvature (the first two repeated)
-            tri = fans[side, 2.0][x][:, [2, 3, 4, 4, 4]]
-            test(sel, x, y, tri, seg_points(y))
+            # the far corners and the centre of curvature (the last repeated)
+            tri = fans[side, 1][[2, 3, 4, 4, 4]][:, x]
+            test(sel, x, y, tri, as_set[:, y])
     rows = np.concatenate(tests_row)
     hit = _overlap(g, np.concatenate(tests_x), np.concatenate(tests_y),
-                   np.concatenate(tests_p), np.concatenate(tests_q), eps)
+                   np.concatenate(tests_p, axis=1), np.concatenate(tests_q, axis=1), eps)
     bad = np.zeros(len(i), bool)
     bad[rows[hit]] = True
     flag[np.unique(g["run"][i[bad]])] = True
