@@ -67,27 +67,35 @@ def vertex_normals(points, offsets, closed):
         return np.where(norm[:, None] > 1e-9, mean / norm[:, None], fallback)
 
 
-def _dp(points, reach, offsets, eps, closed):
-    """Douglas–Peucker on the map's points: the arrays and the result as
-    :func:`simplify`'s (``closed`` given)."""
+def _blocks(points, reach, offsets, closed, block):
+    """What Douglas–Peucker starts from: the map's normals and arc lengths, the kept ends and
+    block boundaries, and the blocks (intervals of at most ``block`` segments).
+
+    Returns
+    -------
+    geo : tuple
+        Per vertex: the points, their normals and the reach along them (``own``), by
+        component, then arc length and whether a free end starts or ends there.
+    keep : ndarray of shape (V,), bool
+    starts, ends : ndarray of shape (B,), int
+        The blocks' first and last vertices.
+    """
     normal = vertex_normals(points, offsets, closed)
     own = reach[:, None] * normal
     s = np.zeros(len(points))
     if len(points) > 1:
         s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
     keep = np.zeros(len(points), bool)
-    if len(points) == 0:
-        return keep
     nonempty = offsets[1:] > offsets[:-1]
     starts, ends = offsets[:-1][nonempty], offsets[1:][nonempty] - 1
     keep[starts] = True
     keep[ends] = True
-    # start from blocks of BLOCK vertices (a few more vertices kept on long straight runs)
+    # start from blocks of `block` vertices (a few more vertices kept on long straight runs)
     size = ends - starts
-    nblk = np.maximum(1, -(-size // BLOCK))
+    nblk = np.maximum(1, -(-size // block))
     blk = np.repeat(np.arange(len(starts)), nblk)
     step = np.arange(len(blk)) - np.repeat(np.cumsum(nblk) - nblk, nblk)
-    cut = starts[blk] + step * BLOCK
+    cut = starts[blk] + step * block
     keep[cut] = True
     free_start = np.zeros(len(points), bool)
     free_end = np.zeros(len(points), bool)
@@ -96,6 +104,84 @@ def _dp(points, reach, offsets, eps, closed):
     starts, ends = cut, np.r_[cut[1:], 0]
     last_blk = np.r_[blk[1:] != blk[:-1], True]
     ends[last_blk] = offsets[1:][nonempty] - 1
+    geo = (points[:, 0].copy(), points[:, 1].copy(), normal[:, 0].copy(), normal[:, 1].copy(),
+           own[:, 0].copy(), own[:, 1].copy(), s, free_start, free_end)
+    return geo, keep, starts, ends
+
+
+def _splits(reach, geo, eps, starts, ends, iv, idx, first):
+    """Whether Douglas–Peucker splits each interval and at which vertex.
+
+    Parameters
+    ----------
+    geo : tuple
+        As :func:`_blocks` gives it.
+    starts, ends : ndarray of shape (I,), int
+        The intervals' end vertices (each with a vertex between them).
+    iv, idx : ndarray of shape (K,), int
+        Every vertex strictly inside an interval: its interval and itself, grouped by
+        interval (``first[k]`` is interval ``k``'s first).
+
+    Returns
+    -------
+    split : ndarray of shape (I,), bool
+    mid : ndarray of shape (I,), int
+        The vertex to split at (meaningful where ``split``).
+    """
+    px, py, nx, ny, ox, oy, s, free_start, free_end = geo
+    # per interval: its chord, its normal and its end ribs (a free end's is the chord's); in
+    # components (gathering 1-d arrays is cheaper than rows of 2-d ones)
+    ax, ay = px[starts], py[starts]
+    dx, dy = px[ends] - ax, py[ends] - ay
+    ln = np.hypot(dx, dy)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ncx, ncy = -dy / ln, dx / ln
+    has = ln > 0
+    nsx, nsy, nex, ney = nx[starts], ny[starts], nx[ends], ny[ends]
+    ncx, ncy = np.where(has, ncx, nsx), np.where(has, ncy, nsy)
+    fs, fe = free_start[starts], free_end[ends]
+    nax, nay = np.where(fs, ncx, nsx), np.where(fs, ncy, nsy)
+    dnx, dny = np.where(fe, ncx, nex) - nax, np.where(fe, ncy, ney) - nay
+    s0 = s[starts]
+    span = s[ends] - s0
+    inv = np.divide(1.0, span, out=np.zeros_like(span), where=span > 0)
+    r0 = reach[starts]
+    r1 = reach[ends]
+    dr = r1 - r0
+    # per vertex inside: where the map puts its three points, against where they are
+    sig = (s[idx] - s0[iv]) * inv[iv]
+    ribx, riby = nax[iv] + sig * dnx[iv], nay[iv] + sig * dny[iv]
+    comp = ribx * ncx[iv] + riby * ncy[iv]
+    scale = (r0[iv] + sig * dr[iv]) / np.where(np.abs(comp) > 1e-9, comp, 1.0)
+    e0x = ax[iv] + sig * dx[iv] - px[idx]  # the backbone point
+    e0y = ay[iv] + sig * dy[iv] - py[idx]
+    e1x = scale * ribx - ox[idx]  # the tips, from there: c ± e1 - (p ± own)
+    e1y = scale * riby - oy[idx]
+    # the worse tip: |e0 ± e1|^2 = |e0|^2 + |e1|^2 ± 2 e0.e1
+    err = np.sqrt((e0x * e0x + e0y * e0y) + (e1x * e1x + e1y * e1y)
+                  + 2.0 * np.abs(e0x * e1x + e0y * e1y))  # fmt: skip
+    worst = np.maximum.reduceat(err, first)
+    # at a free end the map's end rib is the chord's normal: its tip must stay near the end
+    # vertex's own (else keep the vertex next to the end, making the chord its own)
+    head = fs & (r0 * np.hypot(ncx - nsx, ncy - nsy) > eps)
+    tail = fe & (r1 * np.hypot(ncx - nex, ncy - ney) > eps)
+    # the farthest vertex of each interval (the first one at its maximum), or the one next
+    # to a free end whose rib is off
+    at_max = np.flatnonzero(err == worst[iv])
+    lead = at_max[np.r_[True, iv[at_max[1:]] != iv[at_max[:-1]]]]
+    mid = idx[lead]
+    mid = np.where(tail, ends - 1, mid)
+    mid = np.where(head, starts + 1, mid)
+    return (worst > eps) | head | tail, mid
+
+
+def _dp(points, reach, offsets, eps, closed):
+    """Douglas–Peucker on the map's points, one level of the recursion at a time for all
+    blocks together: the arrays and the result as :func:`simplify`'s (``closed`` given)."""
+    keep = np.zeros(len(points), bool)
+    if len(points) == 0:
+        return keep
+    geo, keep, starts, ends = _blocks(points, reach, offsets, closed, BLOCK)
     for _level in range(MAX_LEVELS):
         cnt = ends - starts - 1
         live = cnt > 0
@@ -105,46 +191,10 @@ def _dp(points, reach, offsets, eps, closed):
         first = np.cumsum(cnt) - cnt
         iv = np.repeat(np.arange(len(starts)), cnt)
         idx = starts[iv] + 1 + np.arange(len(iv)) - first[iv]
-        # per interval: its chord, its normal and its end ribs (a free end's is the chord's)
-        a = points[starts]
-        d = points[ends] - a
-        ln = np.hypot(d[:, 0], d[:, 1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            nc = np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None]
-        nc = np.where(ln[:, None] > 0, nc, normal[starts])
-        na = np.where(free_start[starts][:, None], nc, normal[starts])
-        dn = np.where(free_end[ends][:, None], nc, normal[ends]) - na
-        s0 = s[starts]
-        span = s[ends] - s0
-        inv = np.divide(1.0, span, out=np.zeros_like(span), where=span > 0)
-        r0 = reach[starts]
-        dr = reach[ends] - r0
-        # per dropped vertex: where the map puts its three points, against where they are
-        sig = (s[idx] - s0[iv]) * inv[iv]
-        rib = na[iv] + sig[:, None] * dn[iv]
-        ncv = nc[iv]
-        comp = rib[:, 0] * ncv[:, 0] + rib[:, 1] * ncv[:, 1]
-        scale = (r0[iv] + sig * dr[iv]) / np.where(np.abs(comp) > 1e-9, comp, 1.0)
-        e0 = a[iv] + sig[:, None] * d[iv] - points[idx]  # the backbone point
-        e1 = scale[:, None] * rib - own[idx]  # the tips, from there: c ± e1 - (p ± own)
-        # the worse tip: |e0 ± e1|^2 = |e0|^2 + |e1|^2 ± 2 e0.e1
-        err = np.sqrt(np.einsum("ij,ij->i", e0, e0) + np.einsum("ij,ij->i", e1, e1)
-                      + 2.0 * np.abs(np.einsum("ij,ij->i", e0, e1)))  # fmt: skip
-        worst = np.maximum.reduceat(err, first)
-        # at a free end the map's end rib is the chord's normal: its tip must stay near the
-        # end vertex's own (else keep the vertex next to the end, making the chord its own)
-        head = free_start[starts] & (r0 * np.hypot(*(nc - normal[starts]).T) > eps)
-        tail = free_end[ends] & (reach[ends] * np.hypot(*(nc - normal[ends]).T) > eps)
-        split = (worst > eps) | head | tail
+        split, mid = _splits(reach, geo, eps, starts, ends, iv, idx, first)
         if not split.any():
             return keep
-        # the farthest vertex of each interval (the first one at its maximum), or the one
-        # next to a free end whose rib is off
-        at_max = np.flatnonzero(err == worst[iv])
-        lead = at_max[np.r_[True, iv[at_max[1:]] != iv[at_max[:-1]]]]
-        mid = idx[lead]
-        mid = np.where(tail, ends - 1, mid)
-        mid = np.where(head, starts + 1, mid)[split]
+        mid = mid[split]
         keep[mid] = True
         starts = np.r_[starts[split], mid]
         ends = np.r_[mid, ends[split]]
@@ -187,7 +237,9 @@ def compressed(points, reach, offsets, closed):
     r = np.maximum(reach[:-1], reach[1:])
     hot = np.flatnonzero(np.nan_to_num(kappa) * r > 1.0)
     # not across polylines (the pseudo segment from one polyline's end to the next start)
-    hot = hot[~np.isin(hot, last)]
+    is_last = np.zeros(v, bool)
+    is_last[last] = True
+    hot = hot[~is_last[hot]]
     for k in (-1, 0, 1, 2):
         out[np.clip(hot + k, 0, v - 1)] = True
     return out
