@@ -228,6 +228,8 @@ def _segments(runs, extents):
     g["reach1"] = np.maximum(g["dmax"][0], g["dmax"][1]) * g["rmax"]
     g["reach2"] = 2.0 * g["reach1"]
     g["next"] = np.where(free_end, -1, nxt)
+    g["cx"], g["cy"] = 0.5 * (a[:, 0] + b[:, 0]), 0.5 * (a[:, 1] + b[:, 1])
+    g["half"] = 0.5 * seg_len
     return g
 
 
@@ -395,9 +397,15 @@ def needs_fold_avoidance(runs, extents):
     i, j = _candidates(g)
     if len(i) == 0:
         return flag
+    # first a bound from the segments' midpoints (a segment lies within half its length of
+    # its midpoint): most pairs listed for being near along the run are far apart in space
+    reach = g["reach2"][i] + g["reach2"][j]
+    gap = np.hypot(g["cx"][i] - g["cx"][j], g["cy"][i] - g["cy"][j]) - g["half"][i] - g["half"][j]
+    maybe = gap <= reach * (1.0 + 1e-9) + eps
+    i, j, reach = i[maybe], j[maybe], reach[maybe]
     neighbours = (g["next"][i] == j) | (g["next"][j] == i)
     dist = _segment_distance(g["a"][i], g["b"][i], g["a"][j], g["b"][j])
-    near = dist <= g["reach2"][i] + g["reach2"][j]
+    near = dist <= reach
     i, j, neighbours, dist = i[near], j[near], neighbours[near], dist[near]
     fans = _all_fans(g)  # [side, scale]
     tests_x, tests_y, tests_p, tests_q, tests_row = [], [], [], [], []
