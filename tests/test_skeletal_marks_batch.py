@@ -106,6 +106,32 @@ def test_connectors_turn_little_and_run_long():
         assert turns.max() <= MAX_TURN + 1e-12
 
 
+def test_detours_for_many_junctions_are_connectors_one_by_one():
+    """The vectorised search takes the option connector takes, junction by junction (some
+    with nothing found: near the next start, turned back)."""
+    from linework.marks.skeletal_chain import _detours
+
+    rng = np.random.default_rng(12)
+    n = 300
+    end, start = rng.uniform(-40, 40, (n, 2)), rng.uniform(-40, 40, (n, 2))
+    start[:60] = end[:60] + rng.uniform(-3, 3, (60, 2))  # close: long pieces do not fit
+    ang = rng.uniform(0, 2 * np.pi, (n, 2))
+    leave = np.column_stack([np.cos(ang[:, 0]), np.sin(ang[:, 0])])
+    arrive = np.column_stack([np.cos(ang[:, 1]), np.sin(ang[:, 1])])
+    piece = rng.uniform(1, 20, n)
+    got = _detours(end, leave, start, arrive, piece)
+    kinds = set()
+    for k in range(n):
+        one = connector(end[k], leave[k], start[k], arrive[k], float(piece[k]))
+        assert (got[k] is None) == (one is None), k
+        if one is not None:
+            np.testing.assert_array_equal(got[k], one)
+        kinds.add(-1 if one is None else len(one))
+    assert kinds >= {2, 3, 4}  # the direct route, one and two side steps
+    assert _detours(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)),
+                    np.zeros(0)) == []  # fmt: skip
+
+
 def test_batch_marks_match_the_exact_map_of_each_stroke():
     """Many strokes at once, against apply_stroke on each stroke's exact backbone."""
     rng = np.random.default_rng(2)

@@ -148,9 +148,92 @@ def connector(end, leave, start, arrive, piece):
     return None
 
 
-def _direct_routes(verts, reach):
-    """The two corners of the direct connector from each run to the next, or None where the
-    direct route turns too much or is too short (all junctions at once)."""
+def _routes_ok(pts, piece):
+    """Whether routes have all pieces at least ``piece`` long and all turns within
+    ``MAX_TURN`` (what :func:`connector` asks of each of its options).
+
+    Parameters
+    ----------
+    pts : ndarray of shape (O, J, K, 2)
+        ``O`` routes for each of ``J`` junctions, ``K`` points each.
+    piece : ndarray of shape (J,)
+
+    Returns
+    -------
+    ndarray of shape (O, J), bool
+    """
+    d = np.diff(pts, axis=2)
+    ln = np.hypot(d[..., 0], d[..., 1])
+    long_enough = np.all(ln >= piece[:, None] * (1 - 1e-9), axis=2)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ux, uy = d[..., 0] / ln, d[..., 1] / ln
+    turn = np.abs(np.arctan2(ux[..., :-1] * uy[..., 1:] - uy[..., :-1] * ux[..., 1:],
+                             ux[..., :-1] * ux[..., 1:] + uy[..., :-1] * uy[..., 1:]))
+    return long_enough & np.all(turn <= MAX_TURN, axis=2)
+
+
+def _detours(end, leave, start, arrive, piece):
+    """:func:`connector` for many junctions at once: the same options in the same order, the
+    first that works taken, all tried together.
+
+    Parameters
+    ----------
+    end, leave, start, arrive : ndarray of shape (J, 2)
+    piece : ndarray of shape (J,)
+
+    Returns
+    -------
+    list of (ndarray of shape (K, 2) or None)
+    """
+    nj = len(end)
+    if nj == 0:
+        return []
+    p1 = end + piece[:, None] * leave
+    q1 = start - piece[:, None] * arrive
+    ax, ay, bx, by = leave[:, 0], leave[:, 1], arrive[:, 0], arrive[:, 1]
+    # the middle points of every option, in connector's order: none, then per side step one
+    # step off either tangent (four), then one off each (four)
+    ones, twos = [], []
+    order = [(0, 0)]  # (number of middle points, index among those): the direct route first
+    for far in (1.0, 2.0, 4.0):
+        st = far * piece
+        side_a = [np.column_stack([p1[:, 0] - sa * st * ay, p1[:, 1] + sa * st * ax])
+                  for sa in (1.0, -1.0)]  # fmt: skip
+        side_b = [np.column_stack([q1[:, 0] + sb * st * by, q1[:, 1] - sb * st * bx])
+                  for sb in (1.0, -1.0)]  # fmt: skip
+        for w in side_a + side_b:
+            order.append((1, len(ones)))
+            ones.append(w)
+        for w1 in side_a:
+            for w2 in side_b:
+                order.append((2, len(twos)))
+                twos.append((w1, w2))
+    ends_a = np.broadcast_to(end, (len(ones), nj, 2))
+    ends_b = np.broadcast_to(start, (len(ones), nj, 2))
+    p1s, q1s = np.broadcast_to(p1, ends_a.shape), np.broadcast_to(q1, ends_a.shape)
+    one_pts = np.stack([ends_a, p1s, np.stack(ones), q1s, ends_b], axis=2)
+    two_pts = np.stack([ends_a, p1s, np.stack([w for w, _ in twos]),
+                        np.stack([w for _, w in twos]), q1s, ends_b], axis=2)  # fmt: skip
+    zero_pts = np.stack([end, p1, q1, start], axis=1)[None]
+    ok = {0: _routes_ok(zero_pts, piece), 1: _routes_ok(one_pts, piece),
+          2: _routes_ok(two_pts, piece)}  # fmt: skip
+    good = np.stack([ok[n][k] for n, k in order])  # (options, J)
+    first = np.argmax(good, axis=0)
+    out = []
+    for j in range(nj):
+        if not good[first[j], j]:
+            out.append(None)
+            continue
+        n, k = order[first[j]]
+        pts = (zero_pts, one_pts, two_pts)[n]
+        out.append(pts[k, j, 1:-1].copy())
+    return out
+
+
+def _routes(verts, reach):
+    """The corners of the connector from each run to the next (None where no route of the
+    allowed shape was found): the direct route where it turns little enough and is long
+    enough, else :func:`connector`'s other options (all junctions at once)."""
     if len(verts) < 2:
         return []
     end = np.array([v[-1] for v, _ in verts[:-1]])
@@ -171,7 +254,12 @@ def _direct_routes(verts, reach):
 
     ok = (dist >= piece * (1 - 1e-9)) & (turn(leave, u) <= MAX_TURN) & (turn(u, arrive)
                                                                       <= MAX_TURN)
-    return [np.array([p1[k], q1[k]]) if ok[k] else None for k in range(len(ok))]
+    out = [np.array([p1[k], q1[k]]) if ok[k] else None for k in range(len(ok))]
+    other = np.flatnonzero(~ok)
+    for k, glue in zip(other, _detours(end[other], leave[other], start[other], arrive[other],
+                                       piece[other]), strict=True):  # fmt: skip
+        out[k] = glue
+    return out
 
 
 def _run_vertices(run):
@@ -216,17 +304,12 @@ def chain_runs(runs, reach):
                        list(members)))
 
     verts_all = [_run_vertices(run) for run in runs]
-    direct = _direct_routes(verts_all, reach)
-    prev = None
+    # a junction's connector depends on its two runs alone: all found at once
+    routes = _routes(verts_all, np.asarray(reach, float))
     for k, run in enumerate(runs):
         verts, lead = verts_all[k]
-        if prev is not None:
-            pverts, preach = prev
-            piece = CONNECTOR_REACH * max(preach, float(reach[k])) + 1.0
-            glue = direct[k - 1]
-            if glue is None:
-                glue = connector(pverts[-1], _unit(pverts[-1] - pverts[-2]), verts[0],
-                                 _unit(verts[1] - verts[0]), piece)
+        if k:
+            glue = routes[k - 1]
             if glue is None:
                 flush()
                 parts, widths, members, first, last = [], [], [], [], []
@@ -241,7 +324,6 @@ def chain_runs(runs, reach):
         widths.append(np.asarray(_run_widths(run), float))
         members.append(k)
         count += len(verts)
-        prev = (verts, float(reach[k]))
     if members:
         flush()
     return chains
