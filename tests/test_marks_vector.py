@@ -120,6 +120,21 @@ def test_svg_refuses_nan():
         drawing_to_svg(drawing([s]))
 
 
+def test_svg_refuses_nan_in_a_skeletal_mark():
+    """Skeletal strokes are checked together; a bad one is still named."""
+    import pytest
+
+    from linework.errors import RenderError
+
+    for name, index in (("points", (1, 0)), ("thickness", (0, 1)), ("alpha", (1,))):
+        strokes = [stroke([[10, 30], [70, 30]], 6) for _ in range(3)]
+        for s in strokes:
+            s.mark = {"type": "skeletal", "definition": "taper"}
+        getattr(strokes[2], name)[index] = np.nan
+        with pytest.raises(RenderError, match=f"stroke 2: non-finite {name}"):
+            drawing_to_svg(drawing(strokes))
+
+
 def test_pdf_draws_strokes_of_varying_colour():
     empty = len(render_pdf(drawing([])))
     s = stroke([[10, 30], [40, 35], [70, 30]], 10)

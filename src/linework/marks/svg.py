@@ -153,13 +153,14 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
     h = drawing.height
     # every piece of every stroke, so that all outlines are built in one call
     pts, th, offs, caps, end_caps, items = [], [], [0], [], [], []
+    skeletal = []
     for li, layer in enumerate(drawing.layers):
         for si, s in enumerate(layer.strokes):
             _check_kinds(s, f"layer {layer.name!r}, stroke {si}")
             _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
             cap = getattr(s, "cap", "butt")
             if is_skeletal(s):  # drawn from its deformed picture below
-                check_stroke(s, f"layer {layer.name!r}, stroke {si}")
+                skeletal.append(s)
                 continue
             if _uniform(s):
                 runs = visible_runs(s.visible)
@@ -192,11 +193,16 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
             np.array(end_caps, object),
         )
         poly[:, 1] = h - poly[:, 1]
+    if skeletal and not _all_finite(skeletal):
+        for layer in drawing.layers:  # the per-stroke check names the bad stroke
+            for si, s in enumerate(layer.strokes):
+                check_stroke(s, f"layer {layer.name!r}, stroke {si}")
     marks = _skeletal_fills(drawing)
     # The whole document is one format string, filled by one % with every coordinate: the
     # formatting then runs in C, not once per stroke. Literal text has its % doubled.
     out = [_esc(line) for line in _header(drawing)]
     coords = []  # coordinate arrays in document order (with skeletal marks)
+    up = []  # per array: whether it is a mark's, still y up
     kept = np.zeros(len(items), bool)
     k = 0
     n_masks = 0
@@ -205,7 +211,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
         out.extend(_esc(line) for line in _shapes_svg(layer, h, li))
         for si, s in enumerate(layer.strokes):
             if is_skeletal(s):
-                out.extend(_skeletal_svg(marks[li, si], s.medium, h, coords))
+                out.extend(_skeletal_svg(marks[li, si], s.medium, coords, up))
                 continue
             subs = []
             while k < len(items) and items[k][:2] == (li, si):
@@ -215,6 +221,7 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
                     kept[k] = True
                     if marks:  # interleaved with skeletal marks: in document order
                         coords.append(poly[poff[k] : poff[k + 1]])
+                        up.append(False)
                 k += 1
             if not subs:
                 continue
@@ -247,7 +254,19 @@ def drawing_to_svg(drawing, centerlines=False, paper=None, texture_resolution=1.
         return template % tuple(poly[np.repeat(kept, np.diff(poff))].reshape(-1).tolist())
     if not coords:
         return template % ()
-    return template % tuple(np.concatenate(coords).reshape(-1).tolist())
+    xy = np.concatenate(coords)
+    # the marks' coordinates, y up until here, flipped all at once
+    flip = np.repeat(np.array(up), [len(c) for c in coords])
+    xy[flip, 1] = h - xy[flip, 1]
+    return template % tuple(xy.reshape(-1).tolist())
+
+
+def _all_finite(strokes):
+    """Whether every number of the strokes' points, thickness, colour and alpha is finite
+    (one check over them all: the strokes' shapes are checked already)."""
+    return all(np.isfinite(np.concatenate([np.asarray(getattr(s, name), float).reshape(-1)
+                                           for s in strokes])).all()
+               for name in ("points", "thickness", "color", "alpha"))  # fmt: skip
 
 
 def _skeletal_fills(drawing):
@@ -264,9 +283,9 @@ def _skeletal_fills(drawing):
     return dict(zip(keys, drawing_mark_fills(strokes, TOLERANCE, wheres), strict=True))
 
 
-def _skeletal_svg(fills, medium, height, coords):
+def _skeletal_svg(fills, medium, coords, up):
     """SVG lines (format strings) of a skeletal mark's fills; their coordinates go to
-    ``coords``, y flipped.
+    ``coords`` as they are, y up (``up`` says so for each: the caller flips them all at once).
 
     One fill is one ``path`` with the medium's blend; several are a group carrying the blend,
     so that the picture's parts cover each other and the medium acts on the whole mark. A fill
@@ -277,10 +296,9 @@ def _skeletal_svg(fills, medium, height, coords):
     def path(f):
         d = []
         for poly in f.polygons:
-            xy = np.asarray(poly, float).copy()
-            xy[:, 1] = height - xy[:, 1]
-            coords.append(xy)
-            d.append("M" + _fmt(len(xy)) + "Z")
+            coords.append(poly)
+            up.append(True)
+            d.append("M" + _fmt(len(poly)) + "Z")
         opacity = f' fill-opacity="{f.alpha:.3f}"' if f.alpha < 1 else ""
         rule = ' fill-rule="evenodd"' if f.fill_rule == "evenodd" else ""
         return f'<path d="{"".join(d)}" fill="{_hex(f.rgb)}"{opacity}{rule}'
