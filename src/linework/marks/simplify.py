@@ -28,6 +28,15 @@ MAX_LEVELS = 200  # a spiral splits one vertex per level; beyond this, keep what
 BLOCK = 8  # every BLOCK-th vertex is kept: the recursion then goes a few levels deep only
 
 
+def _left_units(d, ln):
+    """Unit left normals of vectors ``d`` (shape (N, 2)) of lengths ``ln``; 0 for a zero one."""
+    out = np.zeros_like(d)
+    ok = ln > 0
+    np.divide(-d[:, 1], ln, out=out[:, 0], where=ok)
+    np.divide(d[:, 0], ln, out=out[:, 1], where=ok)
+    return out
+
+
 def vertex_normals(points, offsets, closed):
     """Unit left normals at the vertices: the mean of the adjacent segments' normals.
 
@@ -48,9 +57,7 @@ def vertex_normals(points, offsets, closed):
     d = np.zeros_like(points)
     d[:-1] = np.diff(points, axis=0)  # the segment leaving each vertex
     ln = np.hypot(d[:, 0], d[:, 1])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        n_out = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1) / ln[:, None],
-                         0.0)  # fmt: skip
+    n_out = _left_units(d, ln)
     n_out[last[last >= first]] = 0.0  # nothing leaves a polyline's last vertex
     n_in = np.zeros_like(n_out)
     n_in[1:] = n_out[:-1]
@@ -101,8 +108,8 @@ def _blocks(points, reach, offsets, closed, block):
     free_end = np.zeros(len(points), bool)
     free_start[starts[~closed[nonempty]]] = True
     free_end[ends[~closed[nonempty]]] = True
-    starts, ends = cut, np.r_[cut[1:], 0]
-    last_blk = np.r_[blk[1:] != blk[:-1], True]
+    starts, ends = cut, np.append(cut[1:], 0)
+    last_blk = np.append(blk[1:] != blk[:-1], True)
     ends[last_blk] = offsets[1:][nonempty] - 1
     geo = (points[:, 0].copy(), points[:, 1].copy(), normal[:, 0].copy(), normal[:, 1].copy(),
            own[:, 0].copy(), own[:, 1].copy(), s, free_start, free_end)
@@ -168,7 +175,7 @@ def _splits(reach, geo, eps, starts, ends, iv, idx, first):
     # the farthest vertex of each interval (the first one at its maximum), or the one next
     # to a free end whose rib is off
     at_max = np.flatnonzero(err == worst[iv])
-    lead = at_max[np.r_[True, iv[at_max[1:]] != iv[at_max[:-1]]]]
+    lead = at_max[np.concatenate([[True], iv[at_max[1:]] != iv[at_max[:-1]]])]
     mid = idx[lead]
     mid = np.where(tail, ends - 1, mid)
     mid = np.where(head, starts + 1, mid)
@@ -196,8 +203,8 @@ def _dp(points, reach, offsets, eps, closed):
             return keep
         mid = mid[split]
         keep[mid] = True
-        starts = np.r_[starts[split], mid]
-        ends = np.r_[mid, ends[split]]
+        starts = np.concatenate([starts[split], mid])
+        ends = np.concatenate([mid, ends[split]])
     keep[np.concatenate([np.arange(a, b) for a, b in zip(starts, ends, strict=True)]
                         + [np.zeros(0, np.int64)])] = True  # fmt: skip
     return keep
@@ -231,7 +238,7 @@ def compressed(points, reach, offsets, closed):
     seam = np.angle(np.exp(1j * (ang[first[loop]] - ang[last[loop] - 1])))
     turn[first[loop]] = seam
     turn[last[loop]] = seam
-    half = np.abs(np.tan(0.5 * np.clip(turn, -np.pi + 1e-6, np.pi - 1e-6)))
+    half = np.abs(np.tan(0.5 * np.minimum(np.maximum(turn, -np.pi + 1e-6), np.pi - 1e-6)))
     with np.errstate(divide="ignore", invalid="ignore"):
         kappa = (half[:-1] + half[1:]) / ln  # an upper bound of |κ_eff| per segment
     r = np.maximum(reach[:-1], reach[1:])
@@ -241,7 +248,7 @@ def compressed(points, reach, offsets, closed):
     is_last[last] = True
     hot = hot[~is_last[hot]]
     for k in (-1, 0, 1, 2):
-        out[np.clip(hot + k, 0, v - 1)] = True
+        out[np.minimum(np.maximum(hot + k, 0), v - 1)] = True
     return out
 
 
@@ -296,7 +303,10 @@ def simplify(points, reach, offsets, eps, closed=None):
         lin[1:-1] = np.abs(reach[:-2] + f * (reach[2:] - reach[:-2]) - reach[1:-1]) <= 1e-12 * (
             1.0 + np.abs(reach[1:-1]))
     flat = inner & straight & lin
-    drop = flat & np.r_[False, flat[:-1]] & np.r_[flat[1:], False] & ~forced
+    drop = flat & ~forced
+    drop[1:] &= flat[:-1]
+    drop[:-1] &= flat[1:]
+    drop[[0, -1]] = False
     rest = np.flatnonzero(~drop)
     sub_offsets = np.searchsorted(rest, offsets)
     keep = np.zeros(len(points), bool)
@@ -317,14 +327,12 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
     for _round in range(rounds):
         k = np.flatnonzero(keep)
         rk = run[k]
-        same_next = np.r_[rk[1:] == rk[:-1], False]
+        same_next = np.append(rk[1:] == rk[:-1], False)
         # the chord leaving each kept vertex (to the next kept one of its polyline)
         d = np.zeros((len(k), 2))
         d[same_next] = points[k[1:][same_next[:-1]]] - points[k[:-1][same_next[:-1]]]
         ln = np.hypot(d[:, 0], d[:, 1])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            n_out = np.where(ln[:, None] > 0, np.stack([-d[:, 1], d[:, 0]], axis=1)
-                             / ln[:, None], 0.0)  # fmt: skip
+        n_out = _left_units(d, ln)
         n_in = np.zeros_like(n_out)
         n_in[1:] = np.where(same_next[:-1, None], n_out[:-1], 0.0)
         # a loop's seam: its last chord comes in, its first goes out
@@ -344,14 +352,14 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         # the middle vertex of the longer chord beside it (a chord with no vertex between is
         # the original segment: nothing to add on that side)
         prev_k = np.where(bad > 0, k[np.maximum(bad - 1, 0)], k[bad])
-        prev_k = np.where(np.r_[False, same_next[:-1]][bad], prev_k, k[bad])
+        prev_k = np.where(same_next[np.maximum(bad - 1, 0)] & (bad > 0), prev_k, k[bad])
         next_k = np.where(same_next[bad], k[np.minimum(bad + 1, len(k) - 1)], k[bad])
         gap_in, gap_out = k[bad] - prev_k, next_k - k[bad]
         add = np.where(gap_out >= gap_in, k[bad] + gap_out // 2, k[bad] - gap_in // 2)
         add = add[np.maximum(gap_in, gap_out) > 1]
         if len(add) == 0:
             return keep
-        keep[np.clip(add, 0, v - 1)] = True
+        keep[np.minimum(np.maximum(add, 0), v - 1)] = True
     return keep
 
 

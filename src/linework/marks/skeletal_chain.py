@@ -30,7 +30,7 @@ runs and the connectors; runs that need it get their own map instead
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -50,22 +50,24 @@ class Run:
     width : ndarray of shape (M,)
         The mark's width at the vertices.
     closed : bool
+    s : ndarray of shape (M,), optional
+        Arc length at the vertices, if known (see :attr:`arclength`).
     """
 
     points: np.ndarray
     width: np.ndarray
     closed: bool = False
+    s: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def arclength(self):
-        """Arc length at the vertices, shape (M,) (computed once: do not move the points)."""
-        got = self.__dict__.get("_arclength")
-        if got is None:
+        """Arc length at the vertices, shape (M,): ``s`` where given (many runs' at once),
+        else computed once (do not move the points)."""
+        if self.s is None:
             d = np.diff(self.points, axis=0)
-            got = np.zeros(len(self.points))
-            np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=got[1:])
-            self.__dict__["_arclength"] = got
-        return got
+            self.s = np.zeros(len(self.points))
+            np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=self.s[1:])
+        return self.s
 
 
 @dataclass

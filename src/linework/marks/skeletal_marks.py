@@ -395,18 +395,26 @@ def _prepare(strokes, wheres, tolerance):
     sizes = np.diff(offsets)
     keep = simplify(pts, width * np.repeat(ext[owner], sizes), offsets,
                     SIMPLIFY_SHARE * tolerance, closed)
-    seg = np.r_[0.0, np.hypot(*np.diff(pts, axis=0).T)]
+    # a loop keeps at least 4 vertices
+    few = closed & (np.add.reduceat(keep, offsets[:-1]) < 4)
+    keep[np.repeat(few, sizes)] = True
+    # arc length along every run, before and after simplification, all at once
+    s_full_all = _run_arclength(pts, offsets)
+    n_kept = np.add.reduceat(keep, offsets[:-1])
+    kept_offsets = np.concatenate([[0], np.cumsum(n_kept)])
+    kept_pts = pts[keep]
+    s_kept_all = _run_arclength(kept_pts, kept_offsets)
+    kept_width = width[keep]
     work = []
     for m in range(len(owner)):
         lo, hi = offsets[m], offsets[m + 1]
+        klo, khi = kept_offsets[m], kept_offsets[m + 1]
         k = int(owner[m])
         kept = keep[lo:hi]
-        if closed[m] and kept.sum() < 4:
-            kept = np.ones(hi - lo, bool)
         st = settings[k]
         p, wd = pts[lo:hi], width[lo:hi]
-        s_full = np.cumsum(seg[lo:hi]) - seg[lo]
-        run = Run(p[kept], wd[kept], bool(closed[m]))
+        s_full = s_full_all[lo:hi]
+        run = Run(kept_pts[klo:khi], kept_width[klo:khi], bool(closed[m]), s_kept_all[klo:khi])
         w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd,
                      tpls[k])  # fmt: skip
         # fitted along the run's own length (tiles and guides at its arc lengths), then
@@ -419,6 +427,17 @@ def _prepare(strokes, wheres, tolerance):
         w.ctrl[..., 0] = np.interp(w.ctrl[..., 0], s_full[kept], run.arclength)
         work.append(w)
     return settings, work
+
+
+def _run_arclength(points, offsets):
+    """Arc length along each polyline from its first vertex, shape (V,) (polylines one after
+    the other, ``offsets`` of shape (R + 1,), none empty)."""
+    seg = np.zeros(len(points))
+    d = points[1:] - points[:-1]
+    seg[1:] = np.hypot(d[:, 0], d[:, 1])
+    seg[offsets[:-1]] = 0.0  # not across from the previous polyline's end
+    s = np.cumsum(seg)
+    return s - np.repeat(s[offsets[:-1]], np.diff(offsets))
 
 
 def _map(chain, extent, folds, tolerance):
@@ -503,9 +522,9 @@ def _fills_of_run(w, tolerance):
     tpl = w.tpl
     xy, along, offs = w.result
     nsub = len(tpl.sub_item)
-    uniform = (np.ptp(w.color, axis=0).max() < 0.5 / 255) and (np.ptp(w.alpha) < 0.5 / 1000)
-    # the run's vertices on the simplified backbone's length scale
-    s_mark = np.interp(w.s_full, w.s_full[w.kept], w.run.arclength)
+    c, a = w.color, w.alpha
+    uniform = bool((c.max(axis=0) - c.min(axis=0)).max() < 0.5 / 255) and bool(
+        a.max() - a.min() < 0.5 / 1000)
     # one colour: the stroke's own (a mean would add rounding); else the mean
     mean_rgb = w.color[:1] if uniform else w.color.mean(axis=0, keepdims=True)
     mean_alpha = float(w.alpha[0] if uniform else w.alpha.mean())
@@ -536,6 +555,8 @@ def _fills_of_run(w, tolerance):
         fill = MarkFill([p for p, _ in polys], _colorize_one(picture, mean_rgb[0], st),
                         mean_alpha * item.opacity, item.fill_rule, [a for _, a in polys])
         if not uniform:
+            # the run's vertices on the simplified backbone's length scale
+            s_mark = np.interp(w.s_full, w.s_full[w.kept], w.run.arclength)
             reach = w.width_full * max(tpl.extent)
             fill.shade = Shade(s_mark, colorize(picture, w.color, st.colorize, st.key),
                                w.alpha * item.opacity, w.points_full, reach)

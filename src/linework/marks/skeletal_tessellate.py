@@ -63,7 +63,7 @@ def flatten(ctrl, is_line, across, tolerance):
     d2 = np.maximum(np.hypot(*(scaled[:, 0] - 2 * scaled[:, 1] + scaled[:, 2]).T),
                     np.hypot(*(scaled[:, 1] - 2 * scaled[:, 2] + scaled[:, 3]).T))
     n = np.ceil(np.sqrt(0.75 * d2 / (FLATTEN_SHARE * tolerance)))
-    n = np.where(is_line, 1, np.clip(n, 1, MAX_FLATTEN)).astype(np.int64)
+    n = np.where(is_line, 1, np.minimum(np.maximum(n, 1), MAX_FLATTEN)).astype(np.int64)
     seg = np.repeat(np.arange(k), n)
     first = np.cumsum(n) - n
     t = (np.arange(len(seg)) - np.repeat(first, n)) / np.repeat(n, n)
@@ -81,7 +81,7 @@ def _chord_error(mid, a, b):
     ab = b - a
     den = np.einsum("ij,ij->i", ab, ab)
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.einsum("ij,ij->i", mid - a, ab) / den, 0.0, 1.0)
+        t = np.minimum(np.maximum(np.einsum("ij,ij->i", mid - a, ab) / den, 0.0), 1.0)
     t = np.where(den > 0, t, 0.0)
     d = mid - (a + t[:, None] * ab)
     return np.hypot(d[:, 0], d[:, 1])
@@ -125,20 +125,20 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     psub = sub[seg]
     # vertex ordinal within its sub-path: the key that orders everything inserted later
     sub_first = np.searchsorted(psub, np.arange(nsub))
-    count = np.diff(np.r_[sub_first, len(psub)])
+    count = np.diff(np.append(sub_first, len(psub)))
     key = (np.arange(len(psub)) - sub_first[psub]).astype(float)
     # open sub-paths end at their last segment's end point
     last_seg = np.searchsorted(sub, np.arange(nsub), side="right") - 1
     opened = np.flatnonzero(~np.asarray(closed, bool) & (count > 0))
     if len(opened):
         sv = np.vstack([sv, ctrl[last_seg[opened], 3]])
-        psub = np.r_[psub, opened]
-        key = np.r_[key, count[opened].astype(float)]
+        psub = np.concatenate([psub, opened])
+        key = np.concatenate([key, count[opened].astype(float)])
     order = np.lexsort((key, psub))
     sv, psub, key = sv[order], psub[order], key[order]
     # edges: each vertex to the next of its sub-path (a closed one back to its start)
     start = np.searchsorted(psub, np.arange(nsub))
-    stop = np.r_[start[1:], len(psub)]
+    stop = np.append(start[1:], len(psub))
     nxt = np.arange(1, len(psub) + 1)
     is_last = np.zeros(len(psub), bool)
     is_last[stop[stop > start] - 1] = True
@@ -159,18 +159,18 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         tb = (brk[i0[rep] + off] - a[rep, 0]) / (b[rep, 0] - a[rep, 0])
     cross = a[:, 1] * b[:, 1] < 0
     tv = a[cross, 1] / (a[cross, 1] - b[cross, 1])
-    fe = np.r_[rep, np.flatnonzero(cross)]
-    ft = np.r_[tb, tv]
+    fe = np.concatenate([rep, np.flatnonzero(cross)])
+    ft = np.concatenate([tb, tv])
     keep = (ft > 1e-12) & (ft < 1 - 1e-12)
     fe, ft = fe[keep], ft[keep]
     pts_sv = np.vstack([sv, a[fe] + ft[:, None] * (b[fe] - a[fe])])
-    pts_sub = np.r_[psub, psub[ea[fe]]]
-    pts_key = np.r_[key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])]
+    pts_sub = np.concatenate([psub, psub[ea[fe]]])
+    pts_key = np.concatenate([key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])])
     order = np.lexsort((pts_key, pts_sub))
     pts_sv, pts_sub, pts_key = pts_sv[order], pts_sub[order], pts_key[order]
     # intervals between consecutive points of a sub-path (a closed one's last back to first)
     start = np.searchsorted(pts_sub, np.arange(nsub))
-    stop = np.r_[start[1:], len(pts_sub)]
+    stop = np.append(start[1:], len(pts_sub))
     nxt = np.arange(1, len(pts_sub) + 1)
     is_last = np.zeros(len(pts_sub), bool)
     is_last[stop[stop > start] - 1] = True
@@ -180,7 +180,8 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     ib = nxt[ia]
     # the points and every interval's midpoint, mapped together
     m_sv = 0.5 * (pts_sv[ia] + pts_sv[ib])
-    both = smap.map_uv(np.r_[pts_sv[:, 0], m_sv[:, 0]] / length, np.r_[pts_sv[:, 1], m_sv[:, 1]])
+    both = smap.map_uv(np.concatenate([pts_sv[:, 0], m_sv[:, 0]]) / length,
+                      np.concatenate([pts_sv[:, 1], m_sv[:, 1]]))
     xy, m_xy = both[: len(pts_sv)], both[len(pts_sv) :]
     a_sv, b_sv = pts_sv[ia], pts_sv[ib]
     a_xy, b_xy = xy[ia], xy[ib]
@@ -202,7 +203,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         # mapped with the new vertices, so that the next round tests the parts straight away
         # (twice that: near round joints the image sweeps an arc unevenly in u)
         n = np.where(turn_ok[bad], np.ceil(2.0 * np.sqrt(err[bad] / (tolerance / 4.0))), 4.0)
-        n = np.clip(n, 2, 64).astype(np.int64)
+        n = np.minimum(np.maximum(n, 2), 64).astype(np.int64)
         size = 2 * n - 1  # points per failing interval: at f = t / (2 n), t = 1 .. 2n - 1
         gs = np.cumsum(size) - size
         k = np.repeat(np.arange(len(bad)), size)
@@ -225,8 +226,8 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         base = gs[part_of] + 2 * p
         top = len(q_xy) - 1
         ob = bad[part_of]
-        a_xy = np.where((p == 0)[:, None], a_xy[ob], q_xy[np.clip(base - 1, 0, top)])
-        b_xy = np.where((p == nn - 1)[:, None], b_xy[ob], q_xy[np.clip(base + 1, 0, top)])
+        a_xy = np.where((p == 0)[:, None], a_xy[ob], q_xy[np.maximum(base - 1, 0)])
+        b_xy = np.where((p == nn - 1)[:, None], b_xy[ob], q_xy[np.minimum(base + 1, top)])
         m_xy = q_xy[base]
         f0, f1 = p / nn, (p + 1) / nn
         a_sv, b_sv = (a_sv[ob] + f0[:, None] * (b_sv[ob] - a_sv[ob]),
