@@ -156,22 +156,22 @@ def _routes_ok(pts, piece):
 
     Parameters
     ----------
-    pts : ndarray of shape (O, J, K, 2)
-        ``O`` routes for each of ``J`` junctions, ``K`` points each.
+    pts : ndarray of shape (..., J, K, 2)
+        Routes for each of ``J`` junctions, ``K`` points each.
     piece : ndarray of shape (J,)
 
     Returns
     -------
-    ndarray of shape (O, J), bool
+    ndarray of shape (..., J), bool
     """
-    d = np.diff(pts, axis=2)
+    d = pts[..., 1:, :] - pts[..., :-1, :]
     ln = np.hypot(d[..., 0], d[..., 1])
-    long_enough = np.all(ln >= piece[:, None] * (1 - 1e-9), axis=2)
+    long_enough = np.all(ln >= piece[:, None] * (1 - 1e-9), axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):
         ux, uy = d[..., 0] / ln, d[..., 1] / ln
     turn = np.abs(np.arctan2(ux[..., :-1] * uy[..., 1:] - uy[..., :-1] * ux[..., 1:],
                              ux[..., :-1] * ux[..., 1:] + uy[..., :-1] * uy[..., 1:]))
-    return long_enough & np.all(turn <= MAX_TURN, axis=2)
+    return long_enough & np.all(turn <= MAX_TURN, axis=-1)
 
 
 def _detours(end, leave, start, arrive, piece):
@@ -193,42 +193,39 @@ def _detours(end, leave, start, arrive, piece):
     p1 = end + piece[:, None] * leave
     q1 = start - piece[:, None] * arrive
     ax, ay, bx, by = leave[:, 0], leave[:, 1], arrive[:, 0], arrive[:, 1]
-    # the middle points of every option, in connector's order: none, then per side step one
-    # step off either tangent (four), then one off each (four)
-    ones, twos = [], []
-    order = [(0, 0)]  # (number of middle points, index among those): the direct route first
-    for far in (1.0, 2.0, 4.0):
-        st = far * piece
-        side_a = [np.column_stack([p1[:, 0] - sa * st * ay, p1[:, 1] + sa * st * ax])
-                  for sa in (1.0, -1.0)]  # fmt: skip
-        side_b = [np.column_stack([q1[:, 0] + sb * st * by, q1[:, 1] - sb * st * bx])
-                  for sb in (1.0, -1.0)]  # fmt: skip
-        for w in side_a + side_b:
-            order.append((1, len(ones)))
-            ones.append(w)
-        for w1 in side_a:
-            for w2 in side_b:
-                order.append((2, len(twos)))
-                twos.append((w1, w2))
-    ends_a = np.broadcast_to(end, (len(ones), nj, 2))
-    ends_b = np.broadcast_to(start, (len(ones), nj, 2))
-    p1s, q1s = np.broadcast_to(p1, ends_a.shape), np.broadcast_to(q1, ends_a.shape)
-    one_pts = np.stack([ends_a, p1s, np.stack(ones), q1s, ends_b], axis=2)
-    two_pts = np.stack([ends_a, p1s, np.stack([w for w, _ in twos]),
-                        np.stack([w for _, w in twos]), q1s, ends_b], axis=2)  # fmt: skip
-    zero_pts = np.stack([end, p1, q1, start], axis=1)[None]
-    ok = {0: _routes_ok(zero_pts, piece), 1: _routes_ok(one_pts, piece),
-          2: _routes_ok(two_pts, piece)}  # fmt: skip
-    good = np.stack([ok[n][k] for n, k in order])  # (options, J)
+    # the side steps (side step, sign, junction): off the leaving tangent at p1 and off the
+    # arriving one at q1, as connector computes them
+    k = np.array([1.0, -1.0])[None, :, None] * (np.array([1.0, 2.0, 4.0])[:, None, None]
+                                                 * piece)  # fmt: skip
+    wa = np.stack([p1[:, 0] - k * ay, p1[:, 1] + k * ax], axis=-1)
+    wb = np.stack([q1[:, 0] + k * by, q1[:, 1] - k * bx], axis=-1)
+
+    def route(*mid):
+        """Routes end, p1, *mid, q1, start, shape (..., J, K, 2)."""
+        shape = np.broadcast_shapes(*(m.shape for m in mid))
+        parts = [end, p1, *mid, q1, start]
+        return np.stack([np.broadcast_to(x, shape) for x in parts], axis=-2)
+
+    # per side step, in connector's order: one step off either tangent (four: a+, a-, b+, b-),
+    # then one off each (four: a+b+, a+b-, a-b+, a-b-)
+    one = route(np.concatenate([wa, wb], axis=1))  # (3, 4, J, 5, 2)
+    two = route(np.repeat(wa, 2, axis=1), np.tile(wb, (1, 2, 1, 1)))  # (3, 4, J, 6, 2)
+    direct = route(np.broadcast_to(p1, (1, nj, 2)))[:, :, [0, 1, 3, 4]]  # (1, J, 4, 2)
+    good = np.concatenate([_routes_ok(direct, piece),
+                           np.concatenate([_routes_ok(one, piece), _routes_ok(two, piece)],
+                                          axis=1).reshape(24, nj)])  # fmt: skip
     first = np.argmax(good, axis=0)
     out = []
     for j in range(nj):
-        if not good[first[j], j]:
+        o = int(first[j])
+        if not good[o, j]:
             out.append(None)
-            continue
-        n, k = order[first[j]]
-        pts = (zero_pts, one_pts, two_pts)[n]
-        out.append(pts[k, j, 1:-1].copy())
+        elif o == 0:
+            out.append(np.array([p1[j], q1[j]]))
+        else:
+            far, pos = divmod(o - 1, 8)
+            pts = one[far, pos] if pos < 4 else two[far, pos - 4]
+            out.append(pts[j, 1:-1].copy())
     return out
 
 

@@ -458,22 +458,18 @@ def _deform_chain(chain, members, work, extent, folds, tolerance):
     from linework.marks.skeletal_tessellate import deform_polygons
 
     smap = _map(chain, extent, folds, tolerance)
-    ctrl, lines, sub, closed, across = [], [], [], [], []
-    base = 0
-    for j, k in enumerate(members):
-        w = work[k]
-        c = w.ctrl.copy()
-        c[..., 0] += chain.start[j]
-        ctrl.append(c)
-        lines.append(w.is_line)
-        sub.append(w.sub + base)
-        tpl_closed = w.tpl.sub_closed
-        closed.append(np.tile(tpl_closed, w.copies) if w.copies > 1 else tpl_closed)
-        across.append(np.full(len(c), float(w.run.width.max())))
-        base += len(tpl_closed) * w.copies
-    xy, along, offsets = deform_polygons(smap, np.concatenate(ctrl), np.concatenate(lines),
-                                         np.concatenate(sub), np.concatenate(closed),
-                                         np.concatenate(across), tolerance)  # fmt: skip
+    # every member's picture segments at once, moved to where its run starts on the chain
+    ws = [work[k] for k in members]
+    count = np.array([len(w.ctrl) for w in ws])
+    n_sub = np.array([len(w.tpl.sub_closed) * w.copies for w in ws])
+    ctrl = np.concatenate([w.ctrl for w in ws])
+    ctrl[..., 0] += np.repeat(chain.start, count)[:, None]
+    sub = np.concatenate([w.sub for w in ws]) + np.repeat(np.cumsum(n_sub) - n_sub, count)
+    closed = np.concatenate([np.tile(w.tpl.sub_closed, w.copies) if w.copies > 1
+                             else w.tpl.sub_closed for w in ws])  # fmt: skip
+    across = np.repeat([w.run.width.max() for w in ws], count).astype(float)
+    xy, along, offsets = deform_polygons(smap, ctrl, np.concatenate([w.is_line for w in ws]),
+                                         sub, closed, across, tolerance)  # fmt: skip
     base = 0
     for j, k in enumerate(members):
         w = work[k]
