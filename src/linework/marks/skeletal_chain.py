@@ -249,7 +249,8 @@ def _routes(verts, reach):
         u = d / dist[:, None]
 
     def turn(x, y):
-        return np.abs(np.arctan2(x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0], np.sum(x * y, axis=1)))
+        return np.abs(np.arctan2(x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0],
+                                 x[:, 0] * y[:, 0] + x[:, 1] * y[:, 1]))
 
     ok = (dist >= piece * (1 - 1e-9)) & (turn(leave, u) <= MAX_TURN) & (turn(u, arrive)
                                                                       <= MAX_TURN)

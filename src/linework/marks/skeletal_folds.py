@@ -189,7 +189,8 @@ def _segments(runs, extents):
     nxt[last] = np.flatnonzero(g["i"] == 0)[g["run"][last]]
     free_end = last & ~g["closed"]
     tb = t[nxt]
-    turn = np.arctan2(t[:, 0] * tb[:, 1] - t[:, 1] * tb[:, 0], np.einsum("ij,ij->i", t, tb))
+    turn = np.arctan2(t[:, 0] * tb[:, 1] - t[:, 1] * tb[:, 0],
+                      t[:, 0] * tb[:, 0] + t[:, 1] * tb[:, 1])
     turn = np.where(free_end, 0.0, np.clip(turn, -_MAX_TURN, _MAX_TURN))
     turn = np.where(np.abs(turn) < 1e-12, 0.0, turn)
     half = np.tan(0.5 * turn)

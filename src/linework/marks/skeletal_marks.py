@@ -283,6 +283,7 @@ class _RunWork:
     sub: np.ndarray = None
     copies: int = 1
     result: tuple = None
+    uniform: bool = True  # one colour and alpha all along (to the quantisation)
 
 
 def _all_runs(strokes):
@@ -321,7 +322,8 @@ def _all_runs(strokes):
 
     def drop_repeats(keep_mask):
         same = np.zeros(len(pts_k), bool)
-        same[1:] = np.all(pts_k[1:] == pts_k[:-1], axis=1) & (run_k[1:] == run_k[:-1])
+        same[1:] = ((pts_k[1:, 0] == pts_k[:-1, 0]) & (pts_k[1:, 1] == pts_k[:-1, 1])
+                    & (run_k[1:] == run_k[:-1]))  # fmt: skip
         return keep_mask & ~same
 
     sel = np.flatnonzero(vis)
@@ -350,7 +352,7 @@ def _all_runs(strokes):
     gap = np.hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
     closed = (count > 3) & (gap < 1e-6 * np.maximum(length, 1.0))
     pts_k[offsets[1:][closed] - 1] = pts_k[offsets[:-1][closed]]
-    width = np.maximum(th_k.sum(axis=1), _MIN_WIDTH)
+    width = np.maximum(th_k[:, 0] + th_k[:, 1], _MIN_WIDTH)
     return pts_k, width, col[sel], alp[sel], offsets, owner, closed
 
 
@@ -405,6 +407,11 @@ def _prepare(strokes, wheres, tolerance):
     kept_pts = pts[keep]
     s_kept_all = _run_arclength(kept_pts, kept_offsets)
     kept_width = width[keep]
+    # which runs have one colour and alpha (to the quantisation), all at once
+    first = offsets[:-1]
+    spread = np.maximum.reduceat(color, first) - np.minimum.reduceat(color, first)
+    uniform = (spread.max(axis=1) < 0.5 / 255) & (
+        np.maximum.reduceat(alpha, first) - np.minimum.reduceat(alpha, first) < 0.5 / 1000)
     work = []
     for m in range(len(owner)):
         lo, hi = offsets[m], offsets[m + 1]
@@ -416,7 +423,7 @@ def _prepare(strokes, wheres, tolerance):
         s_full = s_full_all[lo:hi]
         run = Run(kept_pts[klo:khi], kept_width[klo:khi], bool(closed[m]), s_kept_all[klo:khi])
         w = _RunWork(k, run, st, color[lo:hi], alpha[lo:hi], s_full, kept, p, wd,
-                     tpls[k])  # fmt: skip
+                     tpls[k], uniform=bool(uniform[m]))  # fmt: skip
         # fitted along the run's own length (tiles and guides at its arc lengths), then
         # carried onto the simplified backbone through its kept vertices (it is a hair
         # shorter where the sampling's jitter went: a picture point stays beside the point of
@@ -518,9 +525,7 @@ def _fills_of_run(w, tolerance):
     tpl = w.tpl
     xy, along, offs = w.result
     nsub = len(tpl.sub_item)
-    c, a = w.color, w.alpha
-    uniform = bool((c.max(axis=0) - c.min(axis=0)).max() < 0.5 / 255) and bool(
-        a.max() - a.min() < 0.5 / 1000)
+    uniform = w.uniform
     # one colour: the stroke's own (a mean would add rounding); else the mean
     mean_rgb = w.color[:1] if uniform else w.color.mean(axis=0, keepdims=True)
     mean_alpha = float(w.alpha[0] if uniform else w.alpha.mean())

@@ -79,9 +79,10 @@ def _bezier(c, t):
 
 def _chord_error(mid, a, b):
     ab = b - a
-    den = np.einsum("ij,ij->i", ab, ab)
+    den = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.minimum(np.maximum(np.einsum("ij,ij->i", mid - a, ab) / den, 0.0), 1.0)
+        am = mid - a
+        t = np.minimum(np.maximum((am[:, 0] * ab[:, 0] + am[:, 1] * ab[:, 1]) / den, 0.0), 1.0)
     t = np.where(den > 0, t, 0.0)
     d = mid - (a + t[:, None] * ab)
     return np.hypot(d[:, 0], d[:, 1])
@@ -193,7 +194,8 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         err = _chord_error(m_xy, a_xy, b_xy)
         h0 = m_xy - a_xy
         h1 = b_xy - m_xy
-        turn_ok = np.einsum("ij,ij->i", h0, h1) >= 0.7 * np.hypot(*h0.T) * np.hypot(*h1.T)
+        turn_ok = (h0[:, 0] * h1[:, 0] + h0[:, 1] * h1[:, 1]
+                   >= 0.7 * np.hypot(h0[:, 0], h0[:, 1]) * np.hypot(h1[:, 0], h1[:, 1]))
         short = np.hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
         bad = np.flatnonzero((err > tolerance / 3.0) | ~(turn_ok | short))
         if len(bad) == 0:
