@@ -274,7 +274,7 @@ def _run_vertices(run):
 def _run_widths(run):
     if not run.closed:
         return run.width
-    return np.r_[run.width[-3:-1], run.width, run.width[1:3]]
+    return np.concatenate([run.width[-3:-1], run.width, run.width[1:3]])
 
 
 def chain_runs(runs, reach):
@@ -298,7 +298,9 @@ def chain_runs(runs, reach):
     def flush():
         pts = np.concatenate(parts)
         w = np.concatenate(widths)
-        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
+        s = np.zeros(len(pts))
+        d = pts[1:] - pts[:-1]
+        np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=s[1:])
         has = ~np.isnan(w)
         chains.append((Chain(pts, np.column_stack([s[has], w[has]]), s[first], s[last] - s[first]),
                        list(members)))

@@ -249,15 +249,16 @@ def _convex_excess(g0, g1, behind):
     for ribs fanning out fast between very different end depths) the edge is pushed out by the
     largest excess on a grid of ``σ``, with a margin for between the grid's points.
     """
-    sig = _SIGMA[None, :]
-    a, b = g0[:, None], g1[:, None]
+    # the grid leading (shape (17, N)): the max over it is then elementwise over whole rows
+    sig = _SIGMA[:, None]
+    a, b = g0[None, :], g1[None, :]
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         geo = a ** (1.0 - sig) * b**sig
-        h = behind[:, None]
+        h = behind[None, :]
         edge = np.where(np.isfinite(h), h * (1.0 / ((1.0 - sig) / (1.0 + a / h)
                                                    + sig / (1.0 + b / h)) - 1.0),
                         (1.0 - sig) * a + sig * b)  # fmt: skip
-    over = np.nan_to_num(geo - edge, nan=0.0).max(axis=1)
+    over = np.nan_to_num(geo - edge, nan=0.0).max(axis=0)
     return np.where(over > 0, 1.5 * over, 0.0)
 
 

@@ -316,8 +316,8 @@ def _all_runs(strokes):
     vis = np.concatenate([np.asarray(s.visible, bool).reshape(-1) for s in strokes])
     stroke_of = np.repeat(np.arange(len(strokes)), n)
     # a run starts at a visible vertex after an invisible one or at a stroke's first vertex
-    new_stroke = np.r_[True, stroke_of[1:] != stroke_of[:-1]]
-    start = vis & (new_stroke | ~np.r_[False, vis[:-1]])
+    start = vis.copy()
+    start[1:] &= (stroke_of[1:] != stroke_of[:-1]) | ~vis[:-1]
     run_of = np.cumsum(start) - 1
 
     def drop_repeats(keep_mask):
@@ -338,16 +338,20 @@ def _all_runs(strokes):
         ok = drop_repeats(np.ones(len(sel), bool))
         sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
     # runs of at least two vertices
-    ids, first, count = np.unique(run_k, return_index=True, return_counts=True)
+    # (run_k is sorted: each run's vertices are together)
+    bounds = np.flatnonzero(run_k[1:] != run_k[:-1]) + 1
+    count = np.diff(np.concatenate([[0], bounds, [len(run_k)]])) if len(run_k) else bounds
     long_enough = count >= 2
     rows = np.repeat(long_enough, count)
     sel, pts_k, th_k, run_k = sel[rows], pts_k[rows], th_k[rows], run_k[rows]
     count = count[long_enough]
-    offsets = np.r_[0, np.cumsum(count)].astype(np.int64)
+    offsets = np.zeros(len(count) + 1, np.int64)
+    np.cumsum(count, out=offsets[1:])
     owner = stroke_of[sel[offsets[:-1]]]
     # a run that ends where it starts is a loop: its ends made one point
-    seg = np.hypot(*np.diff(pts_k, axis=0).T) if len(pts_k) > 1 else np.zeros(0)
-    cum = np.r_[0.0, np.cumsum(seg)]
+    d = pts_k[1:] - pts_k[:-1]
+    cum = np.zeros(len(pts_k))
+    np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=cum[1:])
     length = cum[offsets[1:] - 1] - cum[offsets[:-1]]
     gap = np.hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
     closed = (count > 3) & (gap < 1e-6 * np.maximum(length, 1.0))

@@ -46,7 +46,8 @@ def _fmt(n):
 
 
 def _hex(rgb):
-    r, g, b = (int(round(float(c) * 255)) for c in np.clip(rgb, 0, 1))
+    # plain floats: three numbers, where numpy's per-call cost would dominate
+    r, g, b = (int(round(min(max(float(c), 0.0), 1.0) * 255)) for c in rgb)
     return f"#{r:02x}{g:02x}{b:02x}"
 
 
