@@ -306,6 +306,61 @@ def test_convex_overlap():
     assert not convex_overlap(tri, sq + [1.1, 1.1], 1e-9)[0]  # beyond the hypotenuse
 
 
+def test_staged_separating_axes_give_the_full_test():
+    """The fold test's overlap: the lines tried first (any axes) never change the answer of
+    the full separating-axis test (random convex point sets, axes, near misses)."""
+    from linework.marks.skeletal_folds import _overlap
+
+    rng = np.random.default_rng(21)
+    m = 4000
+    p = rng.normal(0, 1, (m, 5, 2)) + rng.normal(0, 1, (m, 1, 2))
+    q = rng.normal(0, 1, (m, 5, 2)) * rng.uniform(0.1, 1, (m, 1, 1)) + rng.normal(0, 1, (m, 1, 2))
+    q[:50] = p[:50] + [3.0, 0.0]  # translated copies: apart, or touching along an axis
+    q[50:100, :3] = p[50:100, :3]  # sharing points
+    ang = rng.uniform(0, 2 * np.pi, (5, m))
+    unit = np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    g = {name: unit[k] for k, name in enumerate(("across0", "across1", "t", "n", "spare"))}
+    x, y = np.arange(m), np.arange(m)
+    got = _overlap(g, x, y, p.transpose(1, 0, 2), q.transpose(1, 0, 2), 1e-9)
+    np.testing.assert_array_equal(got, convex_overlap(p, q, 1e-9))
+    assert 0.2 < got.mean() < 0.8  # both answers tested
+
+
+def test_segment_distance_against_dense_samples():
+    from linework.marks.skeletal_folds import _segment_distance
+
+    rng = np.random.default_rng(22)
+    m = 200
+    a0, a1, b0, b1 = (rng.uniform(-5, 5, (m, 2)) for _ in range(4))
+    b1[:40] = b0[:40]  # a point
+    a1[40:80] = a0[40:80] + 0.3 * (b1[40:80] - b0[40:80])  # parallel
+    b0[80:120], b1[80:120] = a0[80:120] + [0.0, 1.0], a1[80:120] + [0.0, 1.0]  # parallel
+    got = _segment_distance(a0, a1, b0, b1)
+    t = np.linspace(0, 1, 201)[:, None, None]
+    pa, pb = a0 + t * (a1 - a0), b0 + t * (b1 - b0)  # (T, M, 2)
+    dense = np.hypot(*(pa[:, None] - pb[None]).transpose(3, 0, 1, 2)).min(axis=(0, 1))
+    assert np.all(got <= dense + 1e-12)
+    assert np.all(dense - got <= 0.05)  # samples 1/200 of a segment (at most 15) apart
+    assert np.sum(got == 0) > 10  # some cross
+
+
+def test_fold_test_on_many_runs_at_once_is_each_runs_own():
+    """Runs tested together (shifted apart, one k-d tree) get their answers alone."""
+    rng = np.random.default_rng(23)
+    runs, ext = [], []
+    for trial in range(40):
+        p, w = random_run(rng, trial % 4)
+        closed = trial % 5 == 0 and len(p) > 5
+        if closed:
+            p, w = np.vstack([p, p[:1]]), np.r_[w, w[:1]]
+        runs.append(Run(p * rng.uniform(0.5, 3), w, closed))
+        ext.append((rng.uniform(0.5, 1.0), rng.uniform(0.5, 1.0)))
+    together = needs_fold_avoidance(runs, np.array(ext))
+    alone = [needs_fold_avoidance([r], np.array([e]))[0] for r, e in zip(runs, ext, strict=True)]
+    np.testing.assert_array_equal(together, alone)
+    assert 5 < together.sum() < 35
+
+
 # -- simplification ------------------------------------------------------------------------------
 
 
@@ -355,6 +410,92 @@ def test_simplify_many_polylines_at_once():
     for k, part in enumerate(parts):
         alone = simplify(part, reach[offs[k] : offs[k + 1]], [0, len(part)], 0.05)
         np.testing.assert_array_equal(together[offs[k] : offs[k + 1]], alone)
+
+
+def _dp_one_by_one(p, reach, eps, closed=False):
+    """Douglas–Peucker on one polyline, one interval at a time (recursion on a stack), with
+    the map's error as simplify.py measures it: the reference for the vectorised levels."""
+    from linework.marks.simplify import BLOCK
+
+    n = vertex_normals(p, np.array([0, len(p)]), np.array([closed]))
+    s = arclength(p)
+    keep = np.zeros(len(p), bool)
+    keep[[0, -1]] = True
+    keep[0 : len(p) - 1 : BLOCK] = True
+    stack = [(a, min(a + BLOCK, len(p) - 1)) for a in range(0, len(p) - 1, BLOCK)]
+    while stack:
+        a, b = stack.pop()
+        if b - a < 2:
+            continue
+        d = p[b] - p[a]
+        ln = np.hypot(*d)
+        nc = np.array([-d[1], d[0]]) / ln if ln > 0 else n[a]
+        na = nc if (a == 0 and not closed) else n[a]
+        nb = nc if (b == len(p) - 1 and not closed) else n[b]
+        span = s[b] - s[a]
+        errs = []
+        for k in range(a + 1, b):
+            sig = (s[k] - s[a]) / span if span > 0 else 0.0
+            rib = na + sig * (nb - na)
+            comp = rib @ nc
+            scale = (reach[a] + sig * (reach[b] - reach[a])) / (comp if abs(comp) > 1e-9 else 1)
+            e0 = p[a] + sig * d - p[k]
+            e1 = scale * rib - reach[k] * n[k]
+            errs.append(np.sqrt(e0 @ e0 + e1 @ e1 + 2 * abs(e0 @ e1)))
+        head = a == 0 and not closed and reach[a] * np.hypot(*(nc - n[a])) > eps
+        tail = b == len(p) - 1 and not closed and reach[b] * np.hypot(*(nc - n[b])) > eps
+        if max(errs) > eps or head or tail:
+            mid = a + 1 + int(np.argmax(errs))
+            mid = b - 1 if tail else mid
+            mid = a + 1 if head else mid
+            keep[mid] = True
+            stack += [(a, mid), (mid, b)]
+    return keep
+
+
+def test_douglas_peucker_levels_are_the_recursion_one_interval_at_a_time():
+    from linework.marks.simplify import _dp
+
+    rng = np.random.default_rng(24)
+    parts, reach, closed = [], [], []
+    for k in range(30):
+        p = wavy(rng, n=int(rng.integers(3, 60)), scale=float(rng.uniform(5, 80)))
+        loop = k % 6 == 0 and len(p) > 4
+        if loop:
+            p = np.vstack([p, p[:1]])
+        parts.append(p)
+        reach.append(rng.uniform(0, 4) * np.ones(len(p)) + rng.uniform(0, 0.5, len(p)))
+        closed.append(loop)
+    offs = np.r_[0, np.cumsum([len(x) for x in parts])]
+    got = _dp(np.concatenate(parts), np.concatenate(reach), offs, 0.05, np.array(closed))
+    for k, p in enumerate(parts):
+        want = _dp_one_by_one(p, reach[k], 0.05, closed[k])
+        np.testing.assert_array_equal(got[offs[k] : offs[k + 1]], want, err_msg=str(k))
+
+
+def test_run_arc_lengths_all_at_once():
+    from linework.marks.skeletal_marks import _run_arclength
+
+    rng = np.random.default_rng(25)
+    parts = [rng.uniform(-50, 50, (int(rng.integers(1, 40)), 2)) for _ in range(12)]
+    offs = np.r_[0, np.cumsum([len(x) for x in parts])]
+    got = _run_arclength(np.concatenate(parts), offs)
+    for k, p in enumerate(parts):
+        np.testing.assert_allclose(got[offs[k] : offs[k + 1]], Run(p, np.ones(len(p))).arclength,
+                                   rtol=0, atol=1e-9)  # fmt: skip
+
+
+def test_marks_of_one_colour_and_of_varying_colour_together():
+    """Each run's colour test is its own (all runs' spreads are taken at once)."""
+    a = stroke([[0, 0], [40, 5], [80, 0]], 4)
+    b = stroke([[0, 20], [40, 25], [80, 20]], 4)
+    b.color[2] = [1.0, 0.0, 0.0]
+    c = stroke([[0, 40], [40, 45], [80, 40]], 4, alpha=[1.0, 1.0, 0.5])
+    for s in (a, b, c):
+        s.mark = {"type": "skeletal", "definition": "taper"}
+    fills = drawing_mark_fills([a, b, c])
+    assert [f.shade is None for f in fills[0]] == [True]
+    assert all(f.shade is not None for f in fills[1] + fills[2])
 
 
 # -- polygons within the tolerance ---------------------------------------------------------------
