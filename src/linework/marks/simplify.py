@@ -310,7 +310,7 @@ def simplify(points, reach, offsets, eps, closed=None):
     rest = np.flatnonzero(~drop)
     sub_offsets = np.searchsorted(rest, offsets)
     keep = np.zeros(len(points), bool)
-    keep[rest] = _dp(points[rest], reach[rest], sub_offsets, eps, closed)
+    keep[rest] = _dp(points.take(rest, axis=0), reach[rest], sub_offsets, eps, closed)
     keep |= forced
     _true_ribs(points, reach, offsets, closed, keep, eps)
     return keep
@@ -330,7 +330,8 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         same_next = np.append(rk[1:] == rk[:-1], False)
         # the chord leaving each kept vertex (to the next kept one of its polyline)
         d = np.zeros((len(k), 2))
-        d[same_next] = points[k[1:][same_next[:-1]]] - points[k[:-1][same_next[:-1]]]
+        nk = same_next[:-1]
+        d[same_next] = points.take(k[1:][nk], axis=0) - points.take(k[:-1][nk], axis=0)
         ln = np.hypot(d[:, 0], d[:, 1])
         n_out = _left_units(d, ln)
         n_in = np.zeros_like(n_out)
@@ -343,9 +344,10 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         n_out[pos_last[loop]] = n_out[pos_first[loop]]
         mean = n_in + n_out
         norm = np.hypot(mean[:, 0], mean[:, 1])
+        normal_k = normal.take(k, axis=0)
         with np.errstate(divide="ignore", invalid="ignore"):
-            rib = np.where(norm[:, None] > 1e-9, mean / norm[:, None], normal[k])
-        err = reach[k] * np.hypot(*(rib - normal[k]).T)
+            rib = np.where(norm[:, None] > 1e-9, mean / norm[:, None], normal_k)
+        err = reach[k] * np.hypot(*(rib - normal_k).T)
         bad = np.flatnonzero(err > eps)
         if len(bad) == 0:
             return keep

@@ -120,17 +120,19 @@ def _overlap(g, x, y, p, q, eps):
     test's whatever lines are tried first.
     """
     out = np.zeros(len(x), bool)
-    live = np.flatnonzero(_gaps(p, q, g["across1"][x, 0], g["across1"][x, 1]) < -eps)
+    live = np.flatnonzero(_gaps(p, q, g["across1"][:, 0][x], g["across1"][:, 1][x]) < -eps)
     if len(live) == 0:
         return out
     xl, yl = x[live], y[live]
-    axes = np.stack([g["across0"][yl], g["across0"][xl], g["across1"][yl], g["t"][xl],
-                     g["t"][yl], g["n"][xl], g["n"][yl]])  # fmt: skip
-    gap = _gaps(p[:, live], q[:, live], axes[..., 0], axes[..., 1])
-    live = live[np.all(gap < -eps, axis=0)]
-    if len(live):
-        out[live] = convex_overlap(p[:, live].transpose(1, 0, 2),
-                                   q[:, live].transpose(1, 0, 2), eps)  # fmt: skip
+    axes = np.stack([g["across0"].take(yl, axis=0), g["across0"].take(xl, axis=0),
+                     g["across1"].take(yl, axis=0), g["t"].take(xl, axis=0),
+                     g["t"].take(yl, axis=0), g["n"].take(xl, axis=0), g["n"].take(yl, axis=0)])
+    p, q = p.take(live, axis=1), q.take(live, axis=1)
+    gap = _gaps(p, q, axes[..., 0], axes[..., 1])
+    keep = np.all(gap < -eps, axis=0)
+    if keep.any():
+        out[live[keep]] = convex_overlap(p.compress(keep, axis=1).transpose(1, 0, 2),
+                                         q.compress(keep, axis=1).transpose(1, 0, 2), eps)
     return out
 
 
@@ -169,7 +171,7 @@ def _segments(runs, extents):
     seg_first = np.cumsum(m) - m
     index = np.arange(m.sum()) - seg_first[run_of]
     va = vstart[run_of] + index  # each segment's first vertex
-    a, b = pts[va], pts[va + 1]
+    a, b = pts.take(va, axis=0), pts.take(va + 1, axis=0)
     seg_len = np.hypot(*(b - a).T)
     s0 = np.cumsum(seg_len) - seg_len
     s0 -= s0[seg_first][run_of]
@@ -188,7 +190,7 @@ def _segments(runs, extents):
     last = g["i"] == g["m"] - 1
     nxt[last] = np.flatnonzero(g["i"] == 0)[g["run"][last]]
     free_end = last & ~g["closed"]
-    tb = t[nxt]
+    tb = t.take(nxt, axis=0)
     turn = np.arctan2(t[:, 0] * tb[:, 1] - t[:, 1] * tb[:, 0],
                       t[:, 0] * tb[:, 0] + t[:, 1] * tb[:, 1])
     turn = np.where(free_end, 0.0, np.clip(turn, -_MAX_TURN, _MAX_TURN))
@@ -202,7 +204,7 @@ def _segments(runs, extents):
     free_start = np.zeros(len(nxt), bool)
     free_start[nxt[free_end]] = True
     keff = (tau0 - tau1) / g["len"]
-    ext = extents[g["run"]]
+    ext = extents.take(g["run"], axis=0)
     # both sides at once (row 0 left, row 1 right): the concave side's curvature
     kappa = np.stack([np.maximum(keff, 0.0), np.maximum(-keff, 0.0)])
     # compression at both ends (the width there), then the joint factors: the smaller of
@@ -211,8 +213,8 @@ def _segments(runs, extents):
         inv = np.where(kappa > 0, 1.0 / kappa, np.inf)
     da, db = wa * ext.T, wb * ext.T
     ca, cb = np.minimum(1.0, inv / da), np.minimum(1.0, inv / db)
-    f0 = np.where(free_start, 1.0, np.minimum(cb[:, prv], ca) / ca)
-    f1 = np.where(free_end, 1.0, np.minimum(ca[:, nxt], cb) / cb)
+    f0 = np.where(free_start, 1.0, np.minimum(cb.take(prv, axis=1), ca) / ca)
+    f1 = np.where(free_end, 1.0, np.minimum(ca.take(nxt, axis=1), cb) / cb)
     big = np.minimum(np.maximum(da, db), inv)
     # the ribs' common point: in front on the concave side (at 1 / κ), behind otherwise
     with np.errstate(divide="ignore"):
@@ -351,7 +353,8 @@ def _candidates(g):
     n = np.maximum(1, np.ceil(g["len"] / h)).astype(np.int64)
     seg = np.repeat(np.arange(nseg), n)
     f = (np.arange(len(seg)) - np.repeat(np.cumsum(n) - n, n) + 0.5) / n[seg]
-    pts = g["a"][seg] + f[:, None] * (g["b"][seg] - g["a"][seg])
+    a_seg = g["a"].take(seg, axis=0)
+    pts = a_seg + f[:, None] * (g["b"].take(seg, axis=0) - a_seg)
     pts[:, 0] += g["shift"][seg] + g["run"][seg] * (r_wide + h + 1.0)
     ps = s_glob[seg] + f * g["len"][seg]
     tree = cKDTree(pts)
@@ -406,7 +409,8 @@ def needs_fold_avoidance(runs, extents):
     maybe = gap <= reach * (1.0 + 1e-9) + eps
     i, j, reach = i[maybe], j[maybe], reach[maybe]
     neighbours = (g["next"][i] == j) | (g["next"][j] == i)
-    dist = _segment_distance(g["a"][i], g["b"][i], g["a"][j], g["b"][j])
+    dist = _segment_distance(g["a"].take(i, axis=0), g["b"].take(i, axis=0),
+                             g["a"].take(j, axis=0), g["b"].take(j, axis=0))
     near = dist <= reach
     i, j, neighbours, dist = i[near], j[near], neighbours[near], dist[near]
     fans = _all_fans(g)  # [side, scale]
@@ -426,7 +430,7 @@ def needs_fold_avoidance(runs, extents):
     x, y = i[sel], j[sel]
     for si in (0, 1):
         for sj in (0, 1):
-            test(sel, x, y, fans[si, 0][:, x], fans[sj, 0][:, y])
+            test(sel, x, y, fans[si, 0].take(x, axis=1), fans[sj, 0].take(y, axis=1))
     # stage 1: doubled fans against segments far enough along the run
     ds = g["s0"][j] + g["len"][j] - g["s0"][i]
     loop = g["closed"][i]
@@ -441,7 +445,7 @@ def needs_fold_avoidance(runs, extents):
         sel = np.flatnonzero(cast & (dist <= g["reach2"][x_of]))
         x, y = x_of[sel], y_of[sel]
         for side in (0, 1):
-            test(sel, x, y, fans[side, 1][:, x], as_set[:, y])
+            test(sel, x, y, fans[side, 1].take(x, axis=1), as_set.take(y, axis=1))
     # stage 1 for neighbours: only the doubled fan's part beyond the centre of curvature
     for x_of, y_of in ((i, j), (j, i)):
         for side in (0, 1):
@@ -449,8 +453,8 @@ def needs_fold_avoidance(runs, extents):
                                                                                       x_of]))
             x, y = x_of[sel], y_of[sel]
             # the far corners and the centre of curvature (the last repeated)
-            tri = fans[side, 1][[2, 3, 4, 4, 4]][:, x]
-            test(sel, x, y, tri, as_set[:, y])
+            tri = fans[side, 1][[2, 3, 4, 4, 4]].take(x, axis=1)
+            test(sel, x, y, tri, as_set.take(y, axis=1))
     rows = np.concatenate(tests_row)
     hit = _overlap(g, np.concatenate(tests_x), np.concatenate(tests_y),
                    np.concatenate(tests_p, axis=1), np.concatenate(tests_q, axis=1), eps)

@@ -326,24 +326,27 @@ def _all_runs(strokes):
                     & (run_k[1:] == run_k[:-1]))  # fmt: skip
         return keep_mask & ~same
 
-    sel = np.flatnonzero(vis)
-    pts_k, th_k, run_k = pts[sel], th[sel], run_of[sel]
+    def subset(ok, *arrays):
+        # (most drawings drop nothing here: then no copies)
+        return arrays if ok.all() else tuple(x[ok] for x in arrays)
+
+    sel, pts_k, th_k, run_k = subset(vis, np.arange(len(vis)), pts, th, run_of)
     ok = drop_repeats(np.ones(len(sel), bool))
-    sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
+    sel, pts_k, th_k, run_k = subset(ok, sel, pts_k, th_k, run_k)
     shift = 0.5 * (th_k[:, 1] - th_k[:, 0])
     if np.any(np.abs(shift) > 1e-9):
         offs = np.searchsorted(run_k, np.arange(run_k[-1] + 2)) if len(run_k) else [0]
         normal = vertex_normals(pts_k, offs, np.zeros(len(offs) - 1, bool))
         pts_k = pts_k + shift[:, None] * normal
         ok = drop_repeats(np.ones(len(sel), bool))
-        sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
+        sel, pts_k, th_k, run_k = subset(ok, sel, pts_k, th_k, run_k)
     # runs of at least two vertices
     # (run_k is sorted: each run's vertices are together)
     bounds = np.flatnonzero(run_k[1:] != run_k[:-1]) + 1
     count = np.diff(np.concatenate([[0], bounds, [len(run_k)]])) if len(run_k) else bounds
     long_enough = count >= 2
     rows = np.repeat(long_enough, count)
-    sel, pts_k, th_k, run_k = sel[rows], pts_k[rows], th_k[rows], run_k[rows]
+    sel, pts_k, th_k, run_k = subset(rows, sel, pts_k, th_k, run_k)
     count = count[long_enough]
     offsets = np.zeros(len(count) + 1, np.int64)
     np.cumsum(count, out=offsets[1:])
@@ -357,7 +360,7 @@ def _all_runs(strokes):
     closed = (count > 3) & (gap < 1e-6 * np.maximum(length, 1.0))
     pts_k[offsets[1:][closed] - 1] = pts_k[offsets[:-1][closed]]
     width = np.maximum(th_k[:, 0] + th_k[:, 1], _MIN_WIDTH)
-    return pts_k, width, col[sel], alp[sel], offsets, owner, closed
+    return pts_k, width, col.take(sel, axis=0), alp[sel], offsets, owner, closed
 
 
 _SETTINGS = {}
@@ -408,7 +411,7 @@ def _prepare(strokes, wheres, tolerance):
     s_full_all = _run_arclength(pts, offsets)
     n_kept = np.add.reduceat(keep, offsets[:-1])
     kept_offsets = np.concatenate([[0], np.cumsum(n_kept)])
-    kept_pts = pts[keep]
+    kept_pts = pts.compress(keep, axis=0)
     s_kept_all = _run_arclength(kept_pts, kept_offsets)
     kept_width = width[keep]
     # which runs have one colour and alpha (to the quantisation), all at once

@@ -122,7 +122,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         return np.zeros((0, 2)), np.zeros(0), np.zeros(nsub + 1, np.int64)
     length = smap.length
     seg, t = flatten(ctrl, is_line, across, tolerance)
-    sv = _bezier(ctrl[seg], t)
+    sv = _bezier(ctrl.take(seg, axis=0), t)
     psub = sub[seg]
     # vertex ordinal within its sub-path: the key that orders everything inserted later
     sub_first = np.searchsorted(psub, np.arange(nsub))
@@ -132,11 +132,11 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     last_seg = np.searchsorted(sub, np.arange(nsub), side="right") - 1
     opened = np.flatnonzero(~np.asarray(closed, bool) & (count > 0))
     if len(opened):
-        sv = np.vstack([sv, ctrl[last_seg[opened], 3]])
+        sv = np.vstack([sv, ctrl[:, 3].take(last_seg[opened], axis=0)])
         psub = np.concatenate([psub, opened])
         key = np.concatenate([key, count[opened].astype(float)])
     order = np.lexsort((key, psub))
-    sv, psub, key = sv[order], psub[order], key[order]
+    sv, psub, key = sv.take(order, axis=0), psub[order], key[order]
     # edges: each vertex to the next of its sub-path (a closed one back to its start)
     start = np.searchsorted(psub, np.arange(nsub))
     stop = np.append(start[1:], len(psub))
@@ -147,7 +147,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     has_edge = ~is_last | np.asarray(closed, bool)[psub]
     ea = np.flatnonzero(has_edge)
     eb = nxt[ea]
-    a, b = sv[ea], sv[eb]
+    a, b = sv.take(ea, axis=0), sv.take(eb, axis=0)
     key_b = np.where(is_last[ea], key[ea] + 1.0, key[eb])
     # forced knots: backbone vertices and v = 0 crossings, exact on the straight chords
     brk = np.asarray(smap.path.piece_start[1:], float)
@@ -157,18 +157,21 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     rep = np.repeat(np.arange(len(ea)), cnt)
     off = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
     with np.errstate(divide="ignore", invalid="ignore"):
-        tb = (brk[i0[rep] + off] - a[rep, 0]) / (b[rep, 0] - a[rep, 0])
+        a_s = a[:, 0][rep]
+        tb = (brk[i0[rep] + off] - a_s) / (b[:, 0][rep] - a_s)
     cross = a[:, 1] * b[:, 1] < 0
-    tv = a[cross, 1] / (a[cross, 1] - b[cross, 1])
+    a_v = a[:, 1][cross]
+    tv = a_v / (a_v - b[:, 1][cross])
     fe = np.concatenate([rep, np.flatnonzero(cross)])
     ft = np.concatenate([tb, tv])
     keep = (ft > 1e-12) & (ft < 1 - 1e-12)
     fe, ft = fe[keep], ft[keep]
-    pts_sv = np.vstack([sv, a[fe] + ft[:, None] * (b[fe] - a[fe])])
+    a_fe = a.take(fe, axis=0)
+    pts_sv = np.vstack([sv, a_fe + ft[:, None] * (b.take(fe, axis=0) - a_fe)])
     pts_sub = np.concatenate([psub, psub[ea[fe]]])
     pts_key = np.concatenate([key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])])
     order = np.lexsort((pts_key, pts_sub))
-    pts_sv, pts_sub, pts_key = pts_sv[order], pts_sub[order], pts_key[order]
+    pts_sv, pts_sub, pts_key = pts_sv.take(order, axis=0), pts_sub[order], pts_key[order]
     # intervals between consecutive points of a sub-path (a closed one's last back to first)
     start = np.searchsorted(pts_sub, np.arange(nsub))
     stop = np.append(start[1:], len(pts_sub))
@@ -180,12 +183,12 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     ia = np.flatnonzero(has)
     ib = nxt[ia]
     # the points and every interval's midpoint, mapped together
-    m_sv = 0.5 * (pts_sv[ia] + pts_sv[ib])
+    a_sv, b_sv = pts_sv.take(ia, axis=0), pts_sv.take(ib, axis=0)
+    m_sv = 0.5 * (a_sv + b_sv)
     both = smap.map_uv(np.concatenate([pts_sv[:, 0], m_sv[:, 0]]) / length,
                       np.concatenate([pts_sv[:, 1], m_sv[:, 1]]))
     xy, m_xy = both[: len(pts_sv)], both[len(pts_sv) :]
-    a_sv, b_sv = pts_sv[ia], pts_sv[ib]
-    a_xy, b_xy = xy[ia], xy[ib]
+    a_xy, b_xy = xy.take(ia, axis=0), xy.take(ib, axis=0)
     a_key = pts_key[ia]
     b_key = np.where(is_last[ia], a_key + 1.0, pts_key[ib])
     a_sub = pts_sub[ia]
@@ -212,12 +215,13 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         t = np.arange(len(k)) - gs[k] + 1
         f = t / (2.0 * n[k])
         src = bad[k]
-        q_sv = a_sv[src] + f[:, None] * (b_sv[src] - a_sv[src])
+        a_src = a_sv.take(src, axis=0)
+        q_sv = a_src + f[:, None] * (b_sv.take(src, axis=0) - a_src)
         q_xy = smap.map_uv(q_sv[:, 0] / length, q_sv[:, 1])
         q_key = a_key[src] + f * (b_key[src] - a_key[src])
         vert = t % 2 == 0  # f = j / n: the new vertices; odd t: the parts' midpoints
-        new_sv.append(q_sv[vert])
-        new_xy.append(q_xy[vert])
+        new_sv.append(q_sv.compress(vert, axis=0))
+        new_xy.append(q_xy.compress(vert, axis=0))
         new_sub.append(a_sub[src[vert]])
         new_key.append(q_key[vert])
         # part p of a failing interval runs from f = p / n to (p + 1) / n; its midpoint is
@@ -228,12 +232,14 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         base = gs[part_of] + 2 * p
         top = len(q_xy) - 1
         ob = bad[part_of]
-        a_xy = np.where((p == 0)[:, None], a_xy[ob], q_xy[np.maximum(base - 1, 0)])
-        b_xy = np.where((p == nn - 1)[:, None], b_xy[ob], q_xy[np.minimum(base + 1, top)])
-        m_xy = q_xy[base]
+        a_xy = np.where((p == 0)[:, None], a_xy.take(ob, axis=0),
+                        q_xy.take(np.maximum(base - 1, 0), axis=0))
+        b_xy = np.where((p == nn - 1)[:, None], b_xy.take(ob, axis=0),
+                        q_xy.take(np.minimum(base + 1, top), axis=0))
+        m_xy = q_xy.take(base, axis=0)
         f0, f1 = p / nn, (p + 1) / nn
-        a_sv, b_sv = (a_sv[ob] + f0[:, None] * (b_sv[ob] - a_sv[ob]),
-                      a_sv[ob] + f1[:, None] * (b_sv[ob] - a_sv[ob]))
+        a_ob, d_ob = a_sv.take(ob, axis=0), b_sv.take(ob, axis=0) - a_sv.take(ob, axis=0)
+        a_sv, b_sv = a_ob + f0[:, None] * d_ob, a_ob + f1[:, None] * d_ob
         a_key, b_key = a_key[ob] + f0 * (b_key[ob] - a_key[ob]), a_key[ob] + f1 * (b_key[ob]
                                                                                   - a_key[ob])
         a_sub = a_sub[ob]
@@ -243,7 +249,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         pts_sub = np.concatenate(new_sub)
         pts_key = np.concatenate(new_key)
         order = np.lexsort((pts_key, pts_sub))
-        pts_sv, xy, pts_sub = pts_sv[order], xy[order], pts_sub[order]
+        pts_sv, xy, pts_sub = pts_sv.take(order, axis=0), xy.take(order, axis=0), pts_sub[order]
     offsets = np.searchsorted(pts_sub, np.arange(nsub + 1))
     return xy, pts_sv[:, 0], offsets
 
