@@ -70,22 +70,35 @@ def flatten(ctrl, is_line, across, tolerance):
     return seg, t
 
 
+# Row-wise 2-d arithmetic here goes by component (numpy broadcasts an (N, 1) factor over
+# (N, 2) rows several times slower than it runs two 1-d operations).
+
+
 def _bezier(c, t):
-    tt = t[:, None]
-    mt = 1.0 - tt
-    return (mt**3 * c[:, 0] + 3 * mt * mt * tt * c[:, 1] + 3 * mt * tt * tt * c[:, 2]
-            + tt**3 * c[:, 3])
+    mt = 1.0 - t
+    out = np.empty((len(t), 2))
+    for k in (0, 1):
+        out[:, k] = (mt**3 * c[:, 0, k] + 3 * mt * mt * t * c[:, 1, k]
+                     + 3 * mt * t * t * c[:, 2, k] + t**3 * c[:, 3, k])  # fmt: skip
+    return out
+
+
+def _lerp(a, f, b):
+    """``a + f (b - a)`` for rows ``a``, ``b`` of shape (N, 2) and factors ``f`` (N,)."""
+    out = np.empty_like(a)
+    for k in (0, 1):
+        out[:, k] = a[:, k] + f * (b[:, k] - a[:, k])
+    return out
 
 
 def _chord_error(mid, a, b):
-    ab = b - a
-    den = ab[:, 0] * ab[:, 0] + ab[:, 1] * ab[:, 1]
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    amx, amy = mid[:, 0] - a[:, 0], mid[:, 1] - a[:, 1]
+    den = abx * abx + aby * aby
     with np.errstate(divide="ignore", invalid="ignore"):
-        am = mid - a
-        t = np.minimum(np.maximum((am[:, 0] * ab[:, 0] + am[:, 1] * ab[:, 1]) / den, 0.0), 1.0)
+        t = np.minimum(np.maximum((amx * abx + amy * aby) / den, 0.0), 1.0)
     t = np.where(den > 0, t, 0.0)
-    d = mid - (a + t[:, None] * ab)
-    return np.hypot(d[:, 0], d[:, 1])
+    return np.hypot(mid[:, 0] - (a[:, 0] + t * abx), mid[:, 1] - (a[:, 1] + t * aby))
 
 
 def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
@@ -166,8 +179,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     ft = np.concatenate([tb, tv])
     keep = (ft > 1e-12) & (ft < 1 - 1e-12)
     fe, ft = fe[keep], ft[keep]
-    a_fe = a.take(fe, axis=0)
-    pts_sv = np.vstack([sv, a_fe + ft[:, None] * (b.take(fe, axis=0) - a_fe)])
+    pts_sv = np.vstack([sv, _lerp(a.take(fe, axis=0), ft, b.take(fe, axis=0))])
     pts_sub = np.concatenate([psub, psub[ea[fe]]])
     pts_key = np.concatenate([key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])])
     order = np.lexsort((pts_key, pts_sub))
@@ -215,8 +227,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         t = np.arange(len(k)) - gs[k] + 1
         f = t / (2.0 * n[k])
         src = bad[k]
-        a_src = a_sv.take(src, axis=0)
-        q_sv = a_src + f[:, None] * (b_sv.take(src, axis=0) - a_src)
+        q_sv = _lerp(a_sv.take(src, axis=0), f, b_sv.take(src, axis=0))
         q_xy = smap.map_uv(q_sv[:, 0] / length, q_sv[:, 1])
         q_key = a_key[src] + f * (b_key[src] - a_key[src])
         vert = t % 2 == 0  # f = j / n: the new vertices; odd t: the parts' midpoints
@@ -232,14 +243,16 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         base = gs[part_of] + 2 * p
         top = len(q_xy) - 1
         ob = bad[part_of]
-        a_xy = np.where((p == 0)[:, None], a_xy.take(ob, axis=0),
-                        q_xy.take(np.maximum(base - 1, 0), axis=0))
-        b_xy = np.where((p == nn - 1)[:, None], b_xy.take(ob, axis=0),
-                        q_xy.take(np.minimum(base + 1, top), axis=0))
+        a_xy_old, b_xy_old = a_xy, b_xy
+        # (the ends of the first and last parts are the failing interval's own)
+        a_xy = q_xy.take(np.maximum(base - 1, 0), axis=0)
+        a_xy[p == 0] = a_xy_old.take(ob[p == 0], axis=0)
+        b_xy = q_xy.take(np.minimum(base + 1, top), axis=0)
+        b_xy[p == nn - 1] = b_xy_old.take(ob[p == nn - 1], axis=0)
         m_xy = q_xy.take(base, axis=0)
         f0, f1 = p / nn, (p + 1) / nn
-        a_ob, d_ob = a_sv.take(ob, axis=0), b_sv.take(ob, axis=0) - a_sv.take(ob, axis=0)
-        a_sv, b_sv = a_ob + f0[:, None] * d_ob, a_ob + f1[:, None] * d_ob
+        a_ob, b_ob = a_sv.take(ob, axis=0), b_sv.take(ob, axis=0)
+        a_sv, b_sv = _lerp(a_ob, f0, b_ob), _lerp(a_ob, f1, b_ob)
         a_key, b_key = a_key[ob] + f0 * (b_key[ob] - a_key[ob]), a_key[ob] + f1 * (b_key[ob]
                                                                                   - a_key[ob])
         a_sub = a_sub[ob]
