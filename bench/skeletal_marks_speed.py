@@ -6,8 +6,9 @@
 The scene's view map is built and the style module (the default style unless ``--style``)
 run once; the drawing is then rendered to PNG and to SVG with plain marks and again with
 every stroke's ``mark`` set to the skeletal ``--definition`` (what ``SkeletalStrokeShader``
-sets), plain and skeletal calls interleaved. Prints the medians of ``--runs`` of each, and
-the skeletal / plain ratio per format (issue 6's target: at most 3).
+sets), plain and skeletal calls interleaved. Prints the medians of ``--runs`` of each, the
+skeletal / plain ratio per format (issue 6's target: at most 3) and the median of that ratio
+call by call ("paired").
 """
 
 from __future__ import annotations
@@ -27,7 +28,9 @@ from linework.viewmap.build import build_viewmap
 
 def median_times(fns, runs):
     """Median wall time of ``runs`` calls of each of ``fns``, interleaved (after a warm-up
-    call of each), so that a machine's changing load falls on all of them alike."""
+    call of each), so that a machine's changing load falls on all of them alike; and the
+    median of the second's time over the first's, call by call (the two calls of a round run
+    back to back, under the same load: steadier on a busy machine)."""
     for fn in fns:
         fn()
     times = [[] for _ in fns]
@@ -36,7 +39,8 @@ def median_times(fns, runs):
             t0 = time.perf_counter()
             fn()
             out.append(time.perf_counter() - t0)
-    return [statistics.median(t) for t in times]
+    paired = statistics.median(b / a for a, b in zip(times[0], times[1], strict=True))
+    return [statistics.median(t) for t in times], paired
 
 
 def main(argv=None):
@@ -65,11 +69,12 @@ def main(argv=None):
     n_vertices = sum(len(s.points) for layer in plain.layers for s in layer.strokes)
     print(f"{args.scene}: {plain.n_strokes} strokes, {n_vertices} vertices, "
           f"{plain.width}x{plain.height}; mark {mark}")  # fmt: skip
-    print(f"{'':10}{'plain':>10}{'skeletal':>10}{'ratio':>8}")
+    print(f"{'':10}{'plain':>10}{'skeletal':>10}{'ratio':>8}{'paired':>8}")
     for name, fn in (("PNG", render_png), ("SVG", drawing_to_svg)):
-        t_plain, t_skel = median_times([lambda fn=fn: fn(plain), lambda fn=fn: fn(skeletal)],
-                                       args.runs)  # fmt: skip
-        print(f"{name:10}{t_plain * 1e3:>8.1f}ms{t_skel * 1e3:>8.1f}ms{t_skel / t_plain:>7.2f}x")
+        (t_plain, t_skel), paired = median_times(
+            [lambda fn=fn: fn(plain), lambda fn=fn: fn(skeletal)], args.runs)
+        print(f"{name:10}{t_plain * 1e3:>8.1f}ms{t_skel * 1e3:>8.1f}ms{t_skel / t_plain:>7.2f}x"
+              f"{paired:>7.2f}x")  # fmt: skip
 
 
 if __name__ == "__main__":

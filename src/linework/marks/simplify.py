@@ -68,10 +68,15 @@ def vertex_normals(points, offsets, closed):
     n_out[last[loop]] = n_out[first[loop]]
     mean = n_in + n_out
     norm = np.hypot(mean[:, 0], mean[:, 1])
-    # a U-turn has no mean: the incoming segment's normal
-    fallback = np.where(np.hypot(n_in[:, 0], n_in[:, 1])[:, None] > 0, n_in, n_out)
+    # a U-turn has no mean: the incoming segment's normal (by component: numpy broadcasts a
+    # factor over (x, y) pairs slowly)
+    has_in = np.hypot(n_in[:, 0], n_in[:, 1]) > 0
+    ok = norm > 1e-9
+    out = np.empty_like(mean)
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(norm[:, None] > 1e-9, mean / norm[:, None], fallback)
+        for k in (0, 1):
+            out[:, k] = np.where(ok, mean[:, k] / norm, np.where(has_in, n_in[:, k], n_out[:, k]))
+    return out
 
 
 def _blocks(points, reach, offsets, closed, block):
@@ -88,7 +93,7 @@ def _blocks(points, reach, offsets, closed, block):
         The blocks' first and last vertices.
     """
     normal = vertex_normals(points, offsets, closed)
-    own = reach[:, None] * normal
+    own = np.stack([reach * normal[:, 0], reach * normal[:, 1]], axis=1)
     s = np.zeros(len(points))
     if len(points) > 1:
         s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
@@ -335,7 +340,8 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         ln = np.hypot(d[:, 0], d[:, 1])
         n_out = _left_units(d, ln)
         n_in = np.zeros_like(n_out)
-        n_in[1:] = np.where(same_next[:-1, None], n_out[:-1], 0.0)
+        n_in[1:] = n_out[:-1]
+        n_in[1:][~same_next[:-1]] = 0.0
         # a loop's seam: its last chord comes in, its first goes out
         pos_first = np.searchsorted(k, first)
         pos_last = np.searchsorted(k, last)
@@ -345,9 +351,11 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         mean = n_in + n_out
         norm = np.hypot(mean[:, 0], mean[:, 1])
         normal_k = normal.take(k, axis=0)
+        ok = norm > 1e-9
         with np.errstate(divide="ignore", invalid="ignore"):
-            rib = np.where(norm[:, None] > 1e-9, mean / norm[:, None], normal_k)
-        err = reach[k] * np.hypot(*(rib - normal_k).T)
+            dx = np.where(ok, mean[:, 0] / norm, normal_k[:, 0]) - normal_k[:, 0]
+            dy = np.where(ok, mean[:, 1] / norm, normal_k[:, 1]) - normal_k[:, 1]
+        err = reach[k] * np.hypot(dx, dy)
         bad = np.flatnonzero(err > eps)
         if len(bad) == 0:
             return keep

@@ -183,7 +183,7 @@ def _segments(runs, extents):
     wa, wb = wid[va], wid[va + 1]
     e = g["b"] - g["a"]
     g["len"] = seg_len
-    t = e / g["len"][:, None]
+    t = np.stack([e[:, 0] / seg_len, e[:, 1] / seg_len], axis=1)
     nrm = np.stack([-t[:, 1], t[:, 0]], axis=1)
     # the turn from each segment to the next one of its run (a loop's last to its first)
     nxt = np.arange(1, len(t) + 1)
@@ -223,7 +223,8 @@ def _segments(runs, extents):
     g.update(d0=big * f0, d1=big * f1, dmax=big * np.maximum(f0, f1), front=inv,
              behind=behind)  # fmt: skip
     g.update(t=t, n=nrm, tau0=tau0, tau1=tau1, keff=keff,
-             r0=nrm + tau0[:, None] * t, r1=nrm + tau1[:, None] * t,
+             r0=np.stack([nrm[:, 0] + tau0 * t[:, 0], nrm[:, 1] + tau0 * t[:, 1]], axis=1),
+             r1=np.stack([nrm[:, 0] + tau1 * t[:, 0], nrm[:, 1] + tau1 * t[:, 1]], axis=1),
              rmax=np.sqrt(1.0 + np.maximum(tau0**2, tau1**2)))  # fmt: skip
     for name, r in (("across0", g["r0"]), ("across1", g["r1"])):
         ln = np.hypot(r[:, 0], r[:, 1])
@@ -276,8 +277,7 @@ def _all_fans(g):
     front = np.broadcast_to(g["front"][:, None], g0.shape)
     behind = np.broadcast_to(g["behind"][:, None], g0.shape)
     a, b = g["a"], g["b"]
-    side = np.array([1.0, -1.0])[:, None, None, None]
-    r0, r1 = side * g["r0"], side * g["r1"]
+    side = np.array([1.0, -1.0])[:, None, None]
     # on the concave side the ribs converge: the straight edge between the end depths bounds
     # them while they stay short of their common point; past it the largest depth does (with
     # the common point itself); on the convex side the edge pushed out where needed
@@ -287,14 +287,18 @@ def _all_fans(g):
     some = ~concave & (g0 != g1)  # equal end depths: the edge is exact
     if some.any():
         push[some] = _convex_excess(g0[some], g1[some], behind[some])
-    d0 = np.where(past, gmax, g0 + push)[..., None]
-    d1 = np.where(past, gmax, g1 + push)[..., None]
+    d0 = np.where(past, gmax, g0 + push)
+    d1 = np.where(past, gmax, g1 + push)
+    centre = np.where(past, front, 0.0)
     out = np.empty((2, 2, 5, len(a), 2))
     out[:, :, 0] = a
     out[:, :, 1] = b
-    out[:, :, 2] = b + d1 * r1
-    out[:, :, 3] = a + d0 * r0
-    out[:, :, 4] = np.where(past[..., None], a + np.where(past, front, 0.0)[..., None] * r0, a)
+    # by component: numpy broadcasts a factor over the (x, y) pairs slowly
+    for k in (0, 1):
+        r0, r1 = side * g["r0"][:, k], side * g["r1"][:, k]  # (side, 1, S)
+        out[:, :, 2, :, k] = b[:, k] + d1 * r1
+        out[:, :, 3, :, k] = a[:, k] + d0 * r0
+        out[:, :, 4, :, k] = np.where(past, a[:, k] + centre * r0, a[:, k])
     return out
 
 
