@@ -24,6 +24,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from linework.marks.vec2 import hypot
+
 MAX_LEVELS = 200  # a spiral splits one vertex per level; beyond this, keep what is left
 BLOCK = 8  # every BLOCK-th vertex is kept: the recursion then goes a few levels deep only
 
@@ -56,7 +58,7 @@ def vertex_normals(points, offsets, closed):
     first, last = offsets[:-1], offsets[1:] - 1
     d = np.zeros_like(points)
     d[:-1] = np.diff(points, axis=0)  # the segment leaving each vertex
-    ln = np.hypot(d[:, 0], d[:, 1])
+    ln = hypot(d[:, 0], d[:, 1])
     n_out = _left_units(d, ln)
     n_out[last[last >= first]] = 0.0  # nothing leaves a polyline's last vertex
     n_in = np.zeros_like(n_out)
@@ -67,10 +69,10 @@ def vertex_normals(points, offsets, closed):
     n_in[first[loop]] = n_out[last[loop] - 1]
     n_out[last[loop]] = n_out[first[loop]]
     mean = n_in + n_out
-    norm = np.hypot(mean[:, 0], mean[:, 1])
+    norm = hypot(mean[:, 0], mean[:, 1])
     # a U-turn has no mean: the incoming segment's normal (by component: numpy broadcasts a
     # factor over (x, y) pairs slowly)
-    has_in = np.hypot(n_in[:, 0], n_in[:, 1]) > 0
+    has_in = hypot(n_in[:, 0], n_in[:, 1]) > 0
     ok = norm > 1e-9
     out = np.empty_like(mean)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -96,7 +98,7 @@ def _blocks(points, reach, offsets, closed, block):
     own = np.stack([reach * normal[:, 0], reach * normal[:, 1]], axis=1)
     s = np.zeros(len(points))
     if len(points) > 1:
-        s[1:] = np.cumsum(np.hypot(*np.diff(points, axis=0).T))
+        s[1:] = np.cumsum(hypot(*np.diff(points, axis=0).T))
     keep = np.zeros(len(points), bool)
     nonempty = offsets[1:] > offsets[:-1]
     starts, ends = offsets[:-1][nonempty], offsets[1:][nonempty] - 1
@@ -145,7 +147,7 @@ def _splits(reach, geo, eps, starts, ends, iv, idx, first):
     # components (gathering 1-d arrays is cheaper than rows of 2-d ones)
     ax, ay = px[starts], py[starts]
     dx, dy = px[ends] - ax, py[ends] - ay
-    ln = np.hypot(dx, dy)
+    ln = hypot(dx, dy)
     with np.errstate(divide="ignore", invalid="ignore"):
         ncx, ncy = -dy / ln, dx / ln
     has = ln > 0
@@ -175,8 +177,8 @@ def _splits(reach, geo, eps, starts, ends, iv, idx, first):
     worst = np.maximum.reduceat(err, first)
     # at a free end the map's end rib is the chord's normal: its tip must stay near the end
     # vertex's own (else keep the vertex next to the end, making the chord its own)
-    head = fs & (r0 * np.hypot(ncx - nsx, ncy - nsy) > eps)
-    tail = fe & (r1 * np.hypot(ncx - nex, ncy - ney) > eps)
+    head = fs & (r0 * hypot(ncx - nsx, ncy - nsy) > eps)
+    tail = fe & (r1 * hypot(ncx - nex, ncy - ney) > eps)
     # the farthest vertex of each interval (the first one at its maximum), or the one next
     # to a free end whose rib is off
     at_max = np.flatnonzero(err == worst[iv])
@@ -232,7 +234,7 @@ def compressed(points, reach, offsets, closed):
         return out
     d = np.diff(points, axis=0)
     ang = np.arctan2(d[:, 1], d[:, 0])
-    ln = np.hypot(d[:, 0], d[:, 1])
+    ln = hypot(d[:, 0], d[:, 1])
     # turn at each vertex between its segments (0 at ends and across polylines)
     turn = np.zeros(v)
     turn[1:-1] = np.angle(np.exp(1j * (ang[1:] - ang[:-1])))
@@ -299,10 +301,10 @@ def simplify(points, reach, offsets, eps, closed=None):
     cross[1:-1] = d[:-1, 0] * d[1:, 1] - d[:-1, 1] * d[1:, 0]
     dot[1:-1] = d[:-1, 0] * d[1:, 0] + d[:-1, 1] * d[1:, 1]
     ln = np.zeros(len(points))
-    ln[1:-1] = np.hypot(*d[:-1].T) * np.hypot(*d[1:].T)
+    ln[1:-1] = hypot(*d[:-1].T) * hypot(*d[1:].T)
     straight = (np.abs(cross) <= 1e-12 * ln) & (dot > 0)
     lin = np.zeros(len(points), bool)
-    seg = np.hypot(*d.T)
+    seg = hypot(*d.T)
     with np.errstate(divide="ignore", invalid="ignore"):
         f = seg[:-1] / (seg[:-1] + seg[1:])
         lin[1:-1] = np.abs(reach[:-2] + f * (reach[2:] - reach[:-2]) - reach[1:-1]) <= 1e-12 * (
@@ -337,7 +339,7 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         d = np.zeros((len(k), 2))
         nk = same_next[:-1]
         d[same_next] = points.take(k[1:][nk], axis=0) - points.take(k[:-1][nk], axis=0)
-        ln = np.hypot(d[:, 0], d[:, 1])
+        ln = hypot(d[:, 0], d[:, 1])
         n_out = _left_units(d, ln)
         n_in = np.zeros_like(n_out)
         n_in[1:] = n_out[:-1]
@@ -349,13 +351,13 @@ def _true_ribs(points, reach, offsets, closed, keep, eps, rounds=12):
         n_in[pos_first[loop]] = n_out[pos_last[loop] - 1]
         n_out[pos_last[loop]] = n_out[pos_first[loop]]
         mean = n_in + n_out
-        norm = np.hypot(mean[:, 0], mean[:, 1])
+        norm = hypot(mean[:, 0], mean[:, 1])
         normal_k = normal.take(k, axis=0)
         ok = norm > 1e-9
         with np.errstate(divide="ignore", invalid="ignore"):
             dx = np.where(ok, mean[:, 0] / norm, normal_k[:, 0]) - normal_k[:, 0]
             dy = np.where(ok, mean[:, 1] / norm, normal_k[:, 1]) - normal_k[:, 1]
-        err = reach[k] * np.hypot(dx, dy)
+        err = reach[k] * hypot(dx, dy)
         bad = np.flatnonzero(err > eps)
         if len(bad) == 0:
             return keep

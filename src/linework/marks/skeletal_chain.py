@@ -34,6 +34,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from linework.marks.vec2 import hypot
+
 MAX_TURN = math.radians(150.0)
 CONNECTOR_REACH = 10.0  # connector pieces are at least this many picture reaches long
 
@@ -66,7 +68,7 @@ class Run:
         if self.s is None:
             d = np.diff(self.points, axis=0)
             self.s = np.zeros(len(self.points))
-            np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=self.s[1:])
+            np.cumsum(hypot(d[:, 0], d[:, 1]), out=self.s[1:])
         return self.s
 
 
@@ -97,7 +99,7 @@ class Chain:
 
 
 def _unit(v):
-    return v / np.hypot(v[..., 0], v[..., 1])[..., None]
+    return v / hypot(v[..., 0], v[..., 1])[..., None]
 
 
 def _turn(a, b):
@@ -165,7 +167,7 @@ def _routes_ok(pts, piece):
     ndarray of shape (..., J), bool
     """
     d = pts[..., 1:, :] - pts[..., :-1, :]
-    ln = np.hypot(d[..., 0], d[..., 1])
+    ln = hypot(d[..., 0], d[..., 1])
     long_enough = np.all(ln >= piece[:, None] * (1 - 1e-9), axis=-1)
     with np.errstate(divide="ignore", invalid="ignore"):
         ux, uy = d[..., 0] / ln, d[..., 1] / ln
@@ -244,7 +246,7 @@ def _routes(verts, reach):
     p1 = end + piece[:, None] * leave
     q1 = start - piece[:, None] * arrive
     d = q1 - p1
-    dist = np.hypot(d[:, 0], d[:, 1])
+    dist = hypot(d[:, 0], d[:, 1])
     with np.errstate(divide="ignore", invalid="ignore"):
         u = d / dist[:, None]
 
@@ -300,7 +302,7 @@ def chain_runs(runs, reach):
         w = np.concatenate(widths)
         s = np.zeros(len(pts))
         d = pts[1:] - pts[:-1]
-        np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=s[1:])
+        np.cumsum(hypot(d[:, 0], d[:, 1]), out=s[1:])
         has = ~np.isnan(w)
         chains.append((Chain(pts, np.column_stack([s[has], w[has]]), s[first], s[last] - s[first]),
                        list(members)))

@@ -41,6 +41,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from linework.marks.vec2 import hypot
+
 _MAX_TURN = np.pi - 1e-6  # as the map: a full reversal is clipped just short of it
 
 
@@ -49,7 +51,7 @@ def _pair_normals(pts):
     k = pts.shape[1]
     i, j = _PAIRS.get(k) or _PAIRS.setdefault(k, np.triu_indices(k, 1))
     d = pts[:, j] - pts[:, i]
-    ln = np.hypot(d[..., 0], d[..., 1])
+    ln = hypot(d[..., 0], d[..., 1])
     with np.errstate(divide="ignore", invalid="ignore"):
         inv = np.where(ln > 0, 1.0 / ln, 0.0)
     return np.stack([-d[..., 1] * inv, d[..., 0] * inv], axis=-1)
@@ -148,7 +150,7 @@ def _segment_distance(a0, a1, b0, b1):
     with np.errstate(divide="ignore", invalid="ignore"):
         t = (px * dx + py * dy) / den
     t = np.where(den > 0, np.clip(t, 0.0, 1.0), 0.0)
-    each = np.hypot(px - t * dx, py - t * dy)
+    each = hypot(px - t * dx, py - t * dy)
     dist = np.minimum(np.minimum(each[0], each[1]), np.minimum(each[2], each[3]))
     # segments that cross are at distance 0
     da, db = d[2], d[0]
@@ -172,7 +174,7 @@ def _segments(runs, extents):
     index = np.arange(m.sum()) - seg_first[run_of]
     va = vstart[run_of] + index  # each segment's first vertex
     a, b = pts.take(va, axis=0), pts.take(va + 1, axis=0)
-    seg_len = np.hypot(*(b - a).T)
+    seg_len = hypot(*(b - a).T)
     s0 = np.cumsum(seg_len) - seg_len
     s0 -= s0[seg_first][run_of]
     # the runs shifted apart in x (for the k-d search): each past the previous one's extent
@@ -227,7 +229,7 @@ def _segments(runs, extents):
              r1=np.stack([nrm[:, 0] + tau1 * t[:, 0], nrm[:, 1] + tau1 * t[:, 1]], axis=1),
              rmax=np.sqrt(1.0 + np.maximum(tau0**2, tau1**2)))  # fmt: skip
     for name, r in (("across0", g["r0"]), ("across1", g["r1"])):
-        ln = np.hypot(r[:, 0], r[:, 1])
+        ln = hypot(r[:, 0], r[:, 1])
         g[name] = np.stack([-r[:, 1] / ln, r[:, 0] / ln], axis=1)
     g["reach1"] = np.maximum(g["dmax"][0], g["dmax"][1]) * g["rmax"]
     g["reach2"] = 2.0 * g["reach1"]
@@ -409,7 +411,7 @@ def needs_fold_avoidance(runs, extents):
     # first a bound from the segments' midpoints (a segment lies within half its length of
     # its midpoint): most pairs listed for being near along the run are far apart in space
     reach = g["reach2"][i] + g["reach2"][j]
-    gap = np.hypot(g["cx"][i] - g["cx"][j], g["cy"][i] - g["cy"][j]) - g["half"][i] - g["half"][j]
+    gap = hypot(g["cx"][i] - g["cx"][j], g["cy"][i] - g["cy"][j]) - g["half"][i] - g["half"][j]
     maybe = gap <= reach * (1.0 + 1e-9) + eps
     i, j, reach = i[maybe], j[maybe], reach[maybe]
     neighbours = (g["next"][i] == j) | (g["next"][j] == i)

@@ -52,6 +52,7 @@ from linework.marks.outline import dedupe, stroke_outline
 from linework.marks.skeletal_chain import Run, chain_runs, single_chain
 from linework.marks.skeletal_colour import COLORIZE, colorize, key_colour, parse_colour
 from linework.marks.skeletal_fit import FITS, check_fit, place, template
+from linework.marks.vec2 import hypot
 
 _MIN_WIDTH = 1e-3  # a zero width would make the compression limits divide by zero
 SEAM_OVERLAP = 0.5  # drawing pixels a colour piece reaches under the next one
@@ -163,12 +164,12 @@ def check_mark(mark, where="stroke"):
 def _left_normals(pts):
     """Unit left normals at the vertices: the mean of the adjacent segments' normals."""
     seg = np.diff(pts, axis=0)
-    seg /= np.hypot(seg[:, 0], seg[:, 1])[:, None]
+    seg /= hypot(seg[:, 0], seg[:, 1])[:, None]
     n_seg = np.column_stack([-seg[:, 1], seg[:, 0]])
     n = np.empty_like(pts)
     n[0], n[-1] = n_seg[0], n_seg[-1]
     mid = n_seg[:-1] + n_seg[1:]
-    norm = np.hypot(mid[:, 0], mid[:, 1])
+    norm = hypot(mid[:, 0], mid[:, 1])
     # a U-turn has no mean: keep the incoming segment's normal there
     n[1:-1] = np.where(norm[:, None] > 1e-9, mid / np.maximum(norm, 1e-12)[:, None], n_seg[:-1])
     return n
@@ -354,9 +355,9 @@ def _all_runs(strokes):
     # a run that ends where it starts is a loop: its ends made one point
     d = pts_k[1:] - pts_k[:-1]
     cum = np.zeros(len(pts_k))
-    np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=cum[1:])
+    np.cumsum(hypot(d[:, 0], d[:, 1]), out=cum[1:])
     length = cum[offsets[1:] - 1] - cum[offsets[:-1]]
-    gap = np.hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
+    gap = hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
     closed = (count > 3) & (gap < 1e-6 * np.maximum(length, 1.0))
     pts_k[offsets[1:][closed] - 1] = pts_k[offsets[:-1][closed]]
     width = np.maximum(th_k[:, 0] + th_k[:, 1], _MIN_WIDTH)
@@ -448,7 +449,7 @@ def _run_arclength(points, offsets):
     the other, ``offsets`` of shape (R + 1,), none empty)."""
     seg = np.zeros(len(points))
     d = points[1:] - points[:-1]
-    seg[1:] = np.hypot(d[:, 0], d[:, 1])
+    seg[1:] = hypot(d[:, 0], d[:, 1])
     seg[offsets[:-1]] = 0.0  # not across from the previous polyline's end
     s = np.cumsum(seg)
     return s - np.repeat(s[offsets[:-1]], np.diff(offsets))

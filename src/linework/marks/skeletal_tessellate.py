@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from linework.marks.vec2 import hypot
+
 FLATTEN_SHARE = 0.25  # of the tolerance, for flattening picture curves
 MAX_FLATTEN = 4096  # chords per picture curve at most
 MAX_DEPTH = 24
@@ -60,8 +62,8 @@ def flatten(ctrl, is_line, across, tolerance):
     """
     k = len(ctrl)
     scaled = ctrl * np.stack([np.ones(k), across], axis=1)[:, None, :]
-    d2 = np.maximum(np.hypot(*(scaled[:, 0] - 2 * scaled[:, 1] + scaled[:, 2]).T),
-                    np.hypot(*(scaled[:, 1] - 2 * scaled[:, 2] + scaled[:, 3]).T))
+    d2 = np.maximum(hypot(*(scaled[:, 0] - 2 * scaled[:, 1] + scaled[:, 2]).T),
+                    hypot(*(scaled[:, 1] - 2 * scaled[:, 2] + scaled[:, 3]).T))
     n = np.ceil(np.sqrt(0.75 * d2 / (FLATTEN_SHARE * tolerance)))
     n = np.where(is_line, 1, np.minimum(np.maximum(n, 1), MAX_FLATTEN)).astype(np.int64)
     seg = np.repeat(np.arange(k), n)
@@ -98,7 +100,7 @@ def _chord_error(mid, a, b):
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.minimum(np.maximum((amx * abx + amy * aby) / den, 0.0), 1.0)
     t = np.where(den > 0, t, 0.0)
-    return np.hypot(mid[:, 0] - (a[:, 0] + t * abx), mid[:, 1] - (a[:, 1] + t * aby))
+    return hypot(mid[:, 0] - (a[:, 0] + t * abx), mid[:, 1] - (a[:, 1] + t * aby))
 
 
 def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
@@ -210,8 +212,8 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         h0 = m_xy - a_xy
         h1 = b_xy - m_xy
         turn_ok = (h0[:, 0] * h1[:, 0] + h0[:, 1] * h1[:, 1]
-                   >= 0.7 * np.hypot(h0[:, 0], h0[:, 1]) * np.hypot(h1[:, 0], h1[:, 1]))
-        short = np.hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
+                   >= 0.7 * hypot(h0[:, 0], h0[:, 1]) * hypot(h1[:, 0], h1[:, 1]))
+        short = hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
         bad = np.flatnonzero((err > tolerance / 3.0) | ~(turn_ok | short))
         if len(bad) == 0:
             break
