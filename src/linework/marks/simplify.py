@@ -232,17 +232,23 @@ def compressed(points, reach, offsets, closed):
     out = np.zeros(v, bool)
     if v < 2:
         return out
-    d = np.diff(points, axis=0)
-    ang = np.arctan2(d[:, 1], d[:, 0])
-    ln = hypot(d[:, 0], d[:, 1])
+    d = points[1:] - points[:-1]
+    dx, dy = d[:, 0], d[:, 1]
+    ln = hypot(dx, dy)
+
+    def turn_between(i, j):
+        """Signed turn from segment i to segment j."""
+        return np.arctan2(dx[i] * dy[j] - dy[i] * dx[j], dx[i] * dx[j] + dy[i] * dy[j])
+
     # turn at each vertex between its segments (0 at ends and across polylines)
     turn = np.zeros(v)
-    turn[1:-1] = np.angle(np.exp(1j * (ang[1:] - ang[:-1])))
+    turn[1:-1] = np.arctan2(dx[:-1] * dy[1:] - dy[:-1] * dx[1:],
+                            dx[:-1] * dx[1:] + dy[:-1] * dy[1:])
     first, last = offsets[:-1], offsets[1:] - 1
     turn[first] = 0.0
     turn[last] = 0.0
     loop = np.asarray(closed, bool) & (last - first >= 3)
-    seam = np.angle(np.exp(1j * (ang[first[loop]] - ang[last[loop] - 1])))
+    seam = turn_between(last[loop] - 1, first[loop])
     turn[first[loop]] = seam
     turn[last[loop]] = seam
     half = np.abs(np.tan(0.5 * np.minimum(np.maximum(turn, -np.pi + 1e-6), np.pi - 1e-6)))
