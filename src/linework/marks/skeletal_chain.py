@@ -152,28 +152,29 @@ def connector(end, leave, start, arrive, piece):
     return None
 
 
-def _routes_ok(pts, piece):
+def _routes_ok(px, py, piece):
     """Whether routes have all pieces at least ``piece`` long and all turns within
     ``MAX_TURN`` (what :func:`connector` asks of each of its options).
 
     Parameters
     ----------
-    pts : ndarray of shape (..., J, K, 2)
-        Routes for each of ``J`` junctions, ``K`` points each.
+    px, py : ndarray of shape (K, ..., J)
+        Route points by component, point-major (reductions over the points then run over
+        whole arrays), for each of ``J`` junctions.
     piece : ndarray of shape (J,)
 
     Returns
     -------
     ndarray of shape (..., J), bool
     """
-    d = pts[..., 1:, :] - pts[..., :-1, :]
-    ln = hypot(d[..., 0], d[..., 1])
-    long_enough = np.all(ln >= piece[:, None] * (1 - 1e-9), axis=-1)
+    dx, dy = px[1:] - px[:-1], py[1:] - py[:-1]
+    ln = hypot(dx, dy)
+    long_enough = np.all(ln >= piece * (1 - 1e-9), axis=0)
     with np.errstate(divide="ignore", invalid="ignore"):
-        ux, uy = d[..., 0] / ln, d[..., 1] / ln
-    turn = np.abs(np.arctan2(ux[..., :-1] * uy[..., 1:] - uy[..., :-1] * ux[..., 1:],
-                             ux[..., :-1] * ux[..., 1:] + uy[..., :-1] * uy[..., 1:]))
-    return long_enough & np.all(turn <= MAX_TURN, axis=-1)
+        ux, uy = dx / ln, dy / ln
+    turn = np.abs(np.arctan2(ux[:-1] * uy[1:] - uy[:-1] * ux[1:],
+                             ux[:-1] * ux[1:] + uy[:-1] * uy[1:]))
+    return long_enough & np.all(turn <= MAX_TURN, axis=0)
 
 
 def _detours(end, leave, start, arrive, piece):
@@ -199,22 +200,25 @@ def _detours(end, leave, start, arrive, piece):
     # arriving one at q1, as connector computes them
     k = np.array([1.0, -1.0])[None, :, None] * (np.array([1.0, 2.0, 4.0])[:, None, None]
                                                  * piece)  # fmt: skip
-    wa = np.stack([p1[:, 0] - k * ay, p1[:, 1] + k * ax], axis=-1)
-    wb = np.stack([q1[:, 0] + k * by, q1[:, 1] - k * bx], axis=-1)
+    wa = (p1[:, 0] - k * ay, p1[:, 1] + k * ax)
+    wb = (q1[:, 0] + k * by, q1[:, 1] - k * bx)
 
-    def route(*mid):
-        """Routes end, p1, *mid, q1, start, shape (..., J, K, 2)."""
-        shape = np.broadcast_shapes(*(m.shape for m in mid))
-        parts = [end, p1, *mid, q1, start]
-        return np.stack([np.broadcast_to(x, shape) for x in parts], axis=-2)
+    def route(shape, *mid):
+        """Routes end, p1, *mid, q1, start of the given shape (..., J), by component,
+        point-major: two arrays of shape (K, ..., J)."""
+        return tuple(np.stack([np.broadcast_to(x, shape) for x in
+                               (end[:, c], p1[:, c], *(m[c] for m in mid), q1[:, c],
+                                start[:, c])]) for c in (0, 1))  # fmt: skip
 
     # per side step, in connector's order: one step off either tangent (four: a+, a-, b+, b-),
     # then one off each (four: a+b+, a+b-, a-b+, a-b-)
-    one = route(np.concatenate([wa, wb], axis=1))  # (3, 4, J, 5, 2)
-    two = route(np.repeat(wa, 2, axis=1), np.tile(wb, (1, 2, 1, 1)))  # (3, 4, J, 6, 2)
-    direct = route(np.broadcast_to(p1, (1, nj, 2)))[:, :, [0, 1, 3, 4]]  # (1, J, 4, 2)
-    good = np.concatenate([_routes_ok(direct, piece),
-                           np.concatenate([_routes_ok(one, piece), _routes_ok(two, piece)],
+    shape = (3, 4, nj)
+    one = route(shape, tuple(np.concatenate([wa[c], wb[c]], axis=1) for c in (0, 1)))
+    two = route(shape, tuple(np.repeat(wa[c], 2, axis=1) for c in (0, 1)),
+                tuple(np.tile(wb[c], (1, 2, 1)) for c in (0, 1)))  # fmt: skip
+    direct = route((nj,))
+    good = np.concatenate([_routes_ok(*direct, piece)[None],
+                           np.concatenate([_routes_ok(*one, piece), _routes_ok(*two, piece)],
                                           axis=1).reshape(24, nj)])  # fmt: skip
     first = np.argmax(good, axis=0)
     out = []
@@ -226,8 +230,9 @@ def _detours(end, leave, start, arrive, piece):
             out.append(np.array([p1[j], q1[j]]))
         else:
             far, pos = divmod(o - 1, 8)
-            pts = one[far, pos] if pos < 4 else two[far, pos - 4]
-            out.append(pts[j, 1:-1].copy())
+            px, py = one if pos < 4 else two
+            at = (slice(1, -1), far, pos % 4, j)
+            out.append(np.column_stack([px[at], py[at]]))
     return out
 
 
