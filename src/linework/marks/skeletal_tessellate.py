@@ -150,8 +150,9 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         sv = np.vstack([sv, ctrl[:, 3].take(last_seg[opened], axis=0)])
         psub = np.concatenate([psub, opened])
         key = np.concatenate([key, count[opened].astype(float)])
-    order = np.lexsort((key, psub))
-    sv, psub, key = sv.take(order, axis=0), psub[order], key[order]
+        # (the chords' vertices are in order already: only the end points need placing)
+        order = np.lexsort((key, psub))
+        sv, psub, key = sv.take(order, axis=0), psub[order], key[order]
     # edges: each vertex to the next of its sub-path (a closed one back to its start)
     start = np.searchsorted(psub, np.arange(nsub))
     stop = np.append(start[1:], len(psub))
