@@ -30,9 +30,11 @@ runs and the connectors; runs that need it get their own map instead
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
+
+from linework.marks.vec2 import hypot
 
 MAX_TURN = math.radians(150.0)
 CONNECTOR_REACH = 10.0  # connector pieces are at least this many picture reaches long
@@ -50,22 +52,24 @@ class Run:
     width : ndarray of shape (M,)
         The mark's width at the vertices.
     closed : bool
+    s : ndarray of shape (M,), optional
+        Arc length at the vertices, if known (see :attr:`arclength`).
     """
 
     points: np.ndarray
     width: np.ndarray
     closed: bool = False
+    s: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def arclength(self):
-        """Arc length at the vertices, shape (M,) (computed once: do not move the points)."""
-        got = self.__dict__.get("_arclength")
-        if got is None:
+        """Arc length at the vertices, shape (M,): ``s`` where given (many runs' at once),
+        else computed once (do not move the points)."""
+        if self.s is None:
             d = np.diff(self.points, axis=0)
-            got = np.zeros(len(self.points))
-            np.cumsum(np.hypot(d[:, 0], d[:, 1]), out=got[1:])
-            self.__dict__["_arclength"] = got
-        return got
+            self.s = np.zeros(len(self.points))
+            np.cumsum(hypot(d[:, 0], d[:, 1]), out=self.s[1:])
+        return self.s
 
 
 @dataclass
@@ -95,7 +99,7 @@ class Chain:
 
 
 def _unit(v):
-    return v / np.hypot(v[..., 0], v[..., 1])[..., None]
+    return v / hypot(v[..., 0], v[..., 1])[..., None]
 
 
 def _turn(a, b):
@@ -148,9 +152,94 @@ def connector(end, leave, start, arrive, piece):
     return None
 
 
-def _direct_routes(verts, reach):
-    """The two corners of the direct connector from each run to the next, or None where the
-    direct route turns too much or is too short (all junctions at once)."""
+def _routes_ok(px, py, piece):
+    """Whether routes have all pieces at least ``piece`` long and all turns within
+    ``MAX_TURN`` (what :func:`connector` asks of each of its options).
+
+    Parameters
+    ----------
+    px, py : ndarray of shape (K, ..., J)
+        Route points by component, point-major (reductions over the points then run over
+        whole arrays), for each of ``J`` junctions.
+    piece : ndarray of shape (J,)
+
+    Returns
+    -------
+    ndarray of shape (..., J), bool
+    """
+    dx, dy = px[1:] - px[:-1], py[1:] - py[:-1]
+    ln = hypot(dx, dy)
+    long_enough = np.all(ln >= piece * (1 - 1e-9), axis=0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ux, uy = dx / ln, dy / ln
+    turn = np.abs(np.arctan2(ux[:-1] * uy[1:] - uy[:-1] * ux[1:],
+                             ux[:-1] * ux[1:] + uy[:-1] * uy[1:]))
+    return long_enough & np.all(turn <= MAX_TURN, axis=0)
+
+
+def _detours(end, leave, start, arrive, piece):
+    """:func:`connector` for many junctions at once: the same options in the same order, the
+    first that works taken, all tried together.
+
+    Parameters
+    ----------
+    end, leave, start, arrive : ndarray of shape (J, 2)
+    piece : ndarray of shape (J,)
+
+    Returns
+    -------
+    list of (ndarray of shape (K, 2) or None)
+    """
+    nj = len(end)
+    if nj == 0:
+        return []
+    p1 = end + piece[:, None] * leave
+    q1 = start - piece[:, None] * arrive
+    ax, ay, bx, by = leave[:, 0], leave[:, 1], arrive[:, 0], arrive[:, 1]
+    # the side steps (side step, sign, junction): off the leaving tangent at p1 and off the
+    # arriving one at q1, as connector computes them
+    k = np.array([1.0, -1.0])[None, :, None] * (np.array([1.0, 2.0, 4.0])[:, None, None]
+                                                 * piece)  # fmt: skip
+    wa = (p1[:, 0] - k * ay, p1[:, 1] + k * ax)
+    wb = (q1[:, 0] + k * by, q1[:, 1] - k * bx)
+
+    def route(shape, *mid):
+        """Routes end, p1, *mid, q1, start of the given shape (..., J), by component,
+        point-major: two arrays of shape (K, ..., J)."""
+        return tuple(np.stack([np.broadcast_to(x, shape) for x in
+                               (end[:, c], p1[:, c], *(m[c] for m in mid), q1[:, c],
+                                start[:, c])]) for c in (0, 1))  # fmt: skip
+
+    # per side step, in connector's order: one step off either tangent (four: a+, a-, b+, b-),
+    # then one off each (four: a+b+, a+b-, a-b+, a-b-)
+    shape = (3, 4, nj)
+    one = route(shape, tuple(np.concatenate([wa[c], wb[c]], axis=1) for c in (0, 1)))
+    two = route(shape, tuple(np.repeat(wa[c], 2, axis=1) for c in (0, 1)),
+                tuple(np.tile(wb[c], (1, 2, 1)) for c in (0, 1)))  # fmt: skip
+    direct = route((nj,))
+    good = np.concatenate([_routes_ok(*direct, piece)[None],
+                           np.concatenate([_routes_ok(*one, piece), _routes_ok(*two, piece)],
+                                          axis=1).reshape(24, nj)])  # fmt: skip
+    first = np.argmax(good, axis=0)
+    out = []
+    for j in range(nj):
+        o = int(first[j])
+        if not good[o, j]:
+            out.append(None)
+        elif o == 0:
+            out.append(np.array([p1[j], q1[j]]))
+        else:
+            far, pos = divmod(o - 1, 8)
+            px, py = one if pos < 4 else two
+            at = (slice(1, -1), far, pos % 4, j)
+            out.append(np.column_stack([px[at], py[at]]))
+    return out
+
+
+def _routes(verts, reach):
+    """The corners of the connector from each run to the next (None where no route of the
+    allowed shape was found): the direct route where it turns little enough and is long
+    enough, else :func:`connector`'s other options (all junctions at once)."""
     if len(verts) < 2:
         return []
     end = np.array([v[-1] for v, _ in verts[:-1]])
@@ -162,16 +251,22 @@ def _direct_routes(verts, reach):
     p1 = end + piece[:, None] * leave
     q1 = start - piece[:, None] * arrive
     d = q1 - p1
-    dist = np.hypot(d[:, 0], d[:, 1])
+    dist = hypot(d[:, 0], d[:, 1])
     with np.errstate(divide="ignore", invalid="ignore"):
         u = d / dist[:, None]
 
     def turn(x, y):
-        return np.abs(np.arctan2(x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0], np.sum(x * y, axis=1)))
+        return np.abs(np.arctan2(x[:, 0] * y[:, 1] - x[:, 1] * y[:, 0],
+                                 x[:, 0] * y[:, 0] + x[:, 1] * y[:, 1]))
 
     ok = (dist >= piece * (1 - 1e-9)) & (turn(leave, u) <= MAX_TURN) & (turn(u, arrive)
                                                                       <= MAX_TURN)
-    return [np.array([p1[k], q1[k]]) if ok[k] else None for k in range(len(ok))]
+    out = [np.array([p1[k], q1[k]]) if ok[k] else None for k in range(len(ok))]
+    other = np.flatnonzero(~ok)
+    for k, glue in zip(other, _detours(end[other], leave[other], start[other], arrive[other],
+                                       piece[other]), strict=True):  # fmt: skip
+        out[k] = glue
+    return out
 
 
 def _run_vertices(run):
@@ -186,7 +281,7 @@ def _run_vertices(run):
 def _run_widths(run):
     if not run.closed:
         return run.width
-    return np.r_[run.width[-3:-1], run.width, run.width[1:3]]
+    return np.concatenate([run.width[-3:-1], run.width, run.width[1:3]])
 
 
 def chain_runs(runs, reach):
@@ -210,23 +305,20 @@ def chain_runs(runs, reach):
     def flush():
         pts = np.concatenate(parts)
         w = np.concatenate(widths)
-        s = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
+        s = np.zeros(len(pts))
+        d = pts[1:] - pts[:-1]
+        np.cumsum(hypot(d[:, 0], d[:, 1]), out=s[1:])
         has = ~np.isnan(w)
         chains.append((Chain(pts, np.column_stack([s[has], w[has]]), s[first], s[last] - s[first]),
                        list(members)))
 
     verts_all = [_run_vertices(run) for run in runs]
-    direct = _direct_routes(verts_all, reach)
-    prev = None
+    # a junction's connector depends on its two runs alone: all found at once
+    routes = _routes(verts_all, np.asarray(reach, float))
     for k, run in enumerate(runs):
         verts, lead = verts_all[k]
-        if prev is not None:
-            pverts, preach = prev
-            piece = CONNECTOR_REACH * max(preach, float(reach[k])) + 1.0
-            glue = direct[k - 1]
-            if glue is None:
-                glue = connector(pverts[-1], _unit(pverts[-1] - pverts[-2]), verts[0],
-                                 _unit(verts[1] - verts[0]), piece)
+        if k:
+            glue = routes[k - 1]
             if glue is None:
                 flush()
                 parts, widths, members, first, last = [], [], [], [], []
@@ -241,7 +333,6 @@ def chain_runs(runs, reach):
         widths.append(np.asarray(_run_widths(run), float))
         members.append(k)
         count += len(verts)
-        prev = (verts, float(reach[k]))
     if members:
         flush()
     return chains

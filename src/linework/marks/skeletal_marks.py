@@ -69,6 +69,7 @@ from linework.marks.skeletal_fit import (
     tiles,
 )
 from linework.marks.skeletal_pattern import check_pattern
+from linework.marks.vec2 import hypot
 
 _MIN_WIDTH = 1e-3  # a zero width would make the compression limits divide by zero
 SEAM_OVERLAP = 0.5  # drawing pixels a colour piece reaches under the next one
@@ -182,12 +183,12 @@ def check_mark(mark, where="stroke"):
 def _left_normals(pts):
     """Unit left normals at the vertices: the mean of the adjacent segments' normals."""
     seg = np.diff(pts, axis=0)
-    seg /= np.hypot(seg[:, 0], seg[:, 1])[:, None]
+    seg /= hypot(seg[:, 0], seg[:, 1])[:, None]
     n_seg = np.column_stack([-seg[:, 1], seg[:, 0]])
     n = np.empty_like(pts)
     n[0], n[-1] = n_seg[0], n_seg[-1]
     mid = n_seg[:-1] + n_seg[1:]
-    norm = np.hypot(mid[:, 0], mid[:, 1])
+    norm = hypot(mid[:, 0], mid[:, 1])
     # a U-turn has no mean: keep the incoming segment's normal there
     n[1:-1] = np.where(norm[:, None] > 1e-9, mid / np.maximum(norm, 1e-12)[:, None], n_seg[:-1])
     return n
@@ -301,6 +302,7 @@ class _RunWork:
     extent: tuple = (0.5, 0.5)
     result: tuple = None
     extras: dict = None  # (group, item) -> DrawingPicture; ("sub", group) -> parts
+    uniform: bool = True  # one colour and alpha all along (to the quantisation)
 
     def to_mark(self, s):
         """Arc length along the run (as fitted) -> along the simplified backbone."""
@@ -341,43 +343,51 @@ def _all_runs(strokes):
     vis = np.concatenate([np.asarray(s.visible, bool).reshape(-1) for s in strokes])
     stroke_of = np.repeat(np.arange(len(strokes)), n)
     # a run starts at a visible vertex after an invisible one or at a stroke's first vertex
-    new_stroke = np.r_[True, stroke_of[1:] != stroke_of[:-1]]
-    start = vis & (new_stroke | ~np.r_[False, vis[:-1]])
+    start = vis.copy()
+    start[1:] &= (stroke_of[1:] != stroke_of[:-1]) | ~vis[:-1]
     run_of = np.cumsum(start) - 1
 
     def drop_repeats(keep_mask):
         same = np.zeros(len(pts_k), bool)
-        same[1:] = np.all(pts_k[1:] == pts_k[:-1], axis=1) & (run_k[1:] == run_k[:-1])
+        same[1:] = ((pts_k[1:, 0] == pts_k[:-1, 0]) & (pts_k[1:, 1] == pts_k[:-1, 1])
+                    & (run_k[1:] == run_k[:-1]))  # fmt: skip
         return keep_mask & ~same
 
-    sel = np.flatnonzero(vis)
-    pts_k, th_k, run_k = pts[sel], th[sel], run_of[sel]
+    def subset(ok, *arrays):
+        # (most drawings drop nothing here: then no copies)
+        return arrays if ok.all() else tuple(x[ok] for x in arrays)
+
+    sel, pts_k, th_k, run_k = subset(vis, np.arange(len(vis)), pts, th, run_of)
     ok = drop_repeats(np.ones(len(sel), bool))
-    sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
+    sel, pts_k, th_k, run_k = subset(ok, sel, pts_k, th_k, run_k)
     shift = 0.5 * (th_k[:, 1] - th_k[:, 0])
     if np.any(np.abs(shift) > 1e-9):
         offs = np.searchsorted(run_k, np.arange(run_k[-1] + 2)) if len(run_k) else [0]
         normal = vertex_normals(pts_k, offs, np.zeros(len(offs) - 1, bool))
         pts_k = pts_k + shift[:, None] * normal
         ok = drop_repeats(np.ones(len(sel), bool))
-        sel, pts_k, th_k, run_k = sel[ok], pts_k[ok], th_k[ok], run_k[ok]
+        sel, pts_k, th_k, run_k = subset(ok, sel, pts_k, th_k, run_k)
     # runs of at least two vertices
-    ids, first, count = np.unique(run_k, return_index=True, return_counts=True)
+    # (run_k is sorted: each run's vertices are together)
+    bounds = np.flatnonzero(run_k[1:] != run_k[:-1]) + 1
+    count = np.diff(np.concatenate([[0], bounds, [len(run_k)]])) if len(run_k) else bounds
     long_enough = count >= 2
     rows = np.repeat(long_enough, count)
-    sel, pts_k, th_k, run_k = sel[rows], pts_k[rows], th_k[rows], run_k[rows]
+    sel, pts_k, th_k, run_k = subset(rows, sel, pts_k, th_k, run_k)
     count = count[long_enough]
-    offsets = np.r_[0, np.cumsum(count)].astype(np.int64)
+    offsets = np.zeros(len(count) + 1, np.int64)
+    np.cumsum(count, out=offsets[1:])
     owner = stroke_of[sel[offsets[:-1]]]
     # a run that ends where it starts is a loop: its ends made one point
-    seg = np.hypot(*np.diff(pts_k, axis=0).T) if len(pts_k) > 1 else np.zeros(0)
-    cum = np.r_[0.0, np.cumsum(seg)]
+    d = pts_k[1:] - pts_k[:-1]
+    cum = np.zeros(len(pts_k))
+    np.cumsum(hypot(d[:, 0], d[:, 1]), out=cum[1:])
     length = cum[offsets[1:] - 1] - cum[offsets[:-1]]
-    gap = np.hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
+    gap = hypot(*(pts_k[offsets[1:] - 1] - pts_k[offsets[:-1]]).T)
     closed = (count > 3) & (gap < 1e-6 * np.maximum(length, 1.0))
     pts_k[offsets[1:][closed] - 1] = pts_k[offsets[:-1][closed]]
-    width = np.maximum(th_k.sum(axis=1), _MIN_WIDTH)
-    return pts_k, width, col[sel], alp[sel], offsets, owner, closed
+    width = np.maximum(th_k[:, 0] + th_k[:, 1], _MIN_WIDTH)
+    return pts_k, width, col.take(sel, axis=0), alp[sel], offsets, owner, closed
 
 
 _SETTINGS = {}
@@ -493,27 +503,43 @@ def _prepare(strokes, wheres, tolerance):
     sizes = np.diff(offsets)
     keep = simplify(pts, width * np.repeat(ext[owner], sizes), offsets,
                     SIMPLIFY_SHARE * tolerance, closed)
-    seg = np.r_[0.0, np.hypot(*np.diff(pts, axis=0).T)]
+    # a loop keeps at least 4 vertices
+    few = closed & (np.add.reduceat(keep, offsets[:-1]) < 4)
+    keep[np.repeat(few, sizes)] = True
+    # arc length along every run, before and after simplification, all at once
+    s_full_all = _run_arclength(pts, offsets)
+    n_kept = np.add.reduceat(keep, offsets[:-1])
+    kept_offsets = np.concatenate([[0], np.cumsum(n_kept)])
+    kept_pts = pts.compress(keep, axis=0)
+    s_kept_all = _run_arclength(kept_pts, kept_offsets)
+    kept_width = width[keep]
+    # which runs have one colour and alpha (to the quantisation), all at once
+    first = offsets[:-1]
+    spread = np.maximum.reduceat(color, first) - np.minimum.reduceat(color, first)
+    uniform = (spread.max(axis=1) < 0.5 / 255) & (
+        np.maximum.reduceat(alpha, first) - np.minimum.reduceat(alpha, first) < 0.5 / 1000)
     work = []
     for m in range(len(owner)):
         lo, hi = offsets[m], offsets[m + 1]
+        klo, khi = kept_offsets[m], kept_offsets[m + 1]
         k = int(owner[m])
         kept = keep[lo:hi]
-        if closed[m] and kept.sum() < 4:
-            kept = np.ones(hi - lo, bool)
         st = settings[k]
         p, wd, col, alp = pts[lo:hi], width[lo:hi], color[lo:hi], alpha[lo:hi]
-        s_full = np.cumsum(seg[lo:hi]) - seg[lo]
+        s_full = s_full_all[lo:hi]
+        run_pts, run_width, run_s = kept_pts[klo:khi], kept_width[klo:khi], s_kept_all[klo:khi]
         try:
             run_tiles, rolled = _run_tiles(st, p, wd, s_full, bool(closed[m]))
             if rolled is not None:  # a loop started where its first corner tile ends
                 p, (wd, col, alp, kept) = roll_start(rolled, p, s_full, [wd, col, alp, kept])
-                s_full = np.r_[0.0, np.cumsum(np.hypot(*np.diff(p, axis=0).T))]
+                s_full = _run_arclength(p, np.array([0, len(p)]))
                 run_tiles, _ = _run_tiles(st, p, wd, s_full, True, may_roll=False)
+                run_pts, run_width = p[kept], wd[kept]
+                run_s = _run_arclength(run_pts, np.array([0, len(run_pts)]))
         except LineworkError as exc:
             raise RenderError(f"{wheres[k]}: skeletal mark: {exc}") from None
-        run = Run(p[kept], wd[kept], bool(closed[m]))
-        w = _RunWork(k, run, st, col, alp, s_full, kept, p, wd)
+        run = Run(run_pts, run_width, bool(closed[m]), run_s)
+        w = _RunWork(k, run, st, col, alp, s_full, kept, p, wd, uniform=bool(uniform[m]))
         w.placement = placement(run_tiles)
         w.extent = w.placement.extent
         # fitted along the run's own length (tiles and guides at its arc lengths), then
@@ -545,6 +571,17 @@ def _extent_ok(st):
     return True
 
 
+def _run_arclength(points, offsets):
+    """Arc length along each polyline from its first vertex, shape (V,) (polylines one after
+    the other, ``offsets`` of shape (R + 1,), none empty)."""
+    seg = np.zeros(len(points))
+    d = points[1:] - points[:-1]
+    seg[1:] = hypot(d[:, 0], d[:, 1])
+    seg[offsets[:-1]] = 0.0  # not across from the previous polyline's end
+    s = np.cumsum(seg)
+    return s - np.repeat(s[offsets[:-1]], np.diff(offsets))
+
+
 def _map(chain, extent, folds, tolerance):
     from linework.skeletal.deform import SkeletalMap
     from linework.skeletal.path import Path
@@ -566,21 +603,18 @@ def _deform_chain(chain, members, work, extent, folds, tolerance):
     from linework.marks.skeletal_tessellate import deform_polygons
 
     smap = _map(chain, extent, folds, tolerance)
-    ctrl, lines, sub, closed, across = [], [], [], [], []
-    base = 0
-    for j, k in enumerate(members):
-        w = work[k]
-        c = w.ctrl.copy()
-        c[..., 0] += chain.start[j]
-        ctrl.append(c)
-        lines.append(w.placement.is_line)
-        sub.append(w.placement.sub + base)
-        closed.append(w.placement.sub_closed)
-        across.append(np.full(len(c), float(w.run.width.max())))
-        base += len(w.placement.sub_closed)
-    xy, along, offsets = deform_polygons(smap, np.concatenate(ctrl), np.concatenate(lines),
-                                         np.concatenate(sub), np.concatenate(closed),
-                                         np.concatenate(across), tolerance)  # fmt: skip
+    # every member's picture segments at once, moved to where its run starts on the chain
+    ws = [work[k] for k in members]
+    count = np.array([len(w.ctrl) for w in ws])
+    n_sub = np.array([len(w.placement.sub_closed) for w in ws])
+    ctrl = np.concatenate([w.ctrl for w in ws])
+    ctrl[..., 0] += np.repeat(chain.start, count)[:, None]
+    sub = (np.concatenate([w.placement.sub for w in ws])
+           + np.repeat(np.cumsum(n_sub) - n_sub, count))  # fmt: skip
+    closed = np.concatenate([w.placement.sub_closed for w in ws])
+    across = np.repeat([w.run.width.max() for w in ws], count).astype(float)
+    lines = np.concatenate([w.placement.is_line for w in ws])
+    xy, along, offsets = deform_polygons(smap, ctrl, lines, sub, closed, across, tolerance)
     base = 0
     for j, k in enumerate(members):
         w = work[k]
@@ -632,9 +666,9 @@ def _fills_of_run(w, tolerance):
     st = w.settings
     xy, along, offs = w.result
     closed_of = w.placement.sub_closed
-    uniform = (np.ptp(w.color, axis=0).max() < 0.5 / 255) and (np.ptp(w.alpha) < 0.5 / 1000)
-    # the run's vertices on the simplified backbone's length scale
-    s_mark = w.to_mark(w.s_full)
+    uniform = w.uniform
+    # the run's vertices on the simplified backbone's length scale (where colour varies)
+    s_mark = None if uniform else w.to_mark(w.s_full)
     # one colour: the stroke's own (a mean would add rounding); else the mean
     mean_rgb = w.color[:1] if uniform else w.color.mean(axis=0, keepdims=True)
     mean_alpha = float(w.alpha[0] if uniform else w.alpha.mean())

@@ -34,6 +34,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from linework.marks.vec2 import hypot
+
 FLATTEN_SHARE = 0.25  # of the tolerance, for flattening picture curves
 MAX_FLATTEN = 4096  # chords per picture curve at most
 MAX_DEPTH = 24
@@ -60,31 +62,45 @@ def flatten(ctrl, is_line, across, tolerance):
     """
     k = len(ctrl)
     scaled = ctrl * np.stack([np.ones(k), across], axis=1)[:, None, :]
-    d2 = np.maximum(np.hypot(*(scaled[:, 0] - 2 * scaled[:, 1] + scaled[:, 2]).T),
-                    np.hypot(*(scaled[:, 1] - 2 * scaled[:, 2] + scaled[:, 3]).T))
+    d2 = np.maximum(hypot(*(scaled[:, 0] - 2 * scaled[:, 1] + scaled[:, 2]).T),
+                    hypot(*(scaled[:, 1] - 2 * scaled[:, 2] + scaled[:, 3]).T))
     n = np.ceil(np.sqrt(0.75 * d2 / (FLATTEN_SHARE * tolerance)))
-    n = np.where(is_line, 1, np.clip(n, 1, MAX_FLATTEN)).astype(np.int64)
+    n = np.where(is_line, 1, np.minimum(np.maximum(n, 1), MAX_FLATTEN)).astype(np.int64)
     seg = np.repeat(np.arange(k), n)
     first = np.cumsum(n) - n
     t = (np.arange(len(seg)) - np.repeat(first, n)) / np.repeat(n, n)
     return seg, t
 
 
+# Row-wise 2-d arithmetic here goes by component (numpy broadcasts an (N, 1) factor over
+# (N, 2) rows several times slower than it runs two 1-d operations).
+
+
 def _bezier(c, t):
-    tt = t[:, None]
-    mt = 1.0 - tt
-    return (mt**3 * c[:, 0] + 3 * mt * mt * tt * c[:, 1] + 3 * mt * tt * tt * c[:, 2]
-            + tt**3 * c[:, 3])
+    mt = 1.0 - t
+    out = np.empty((len(t), 2))
+    for k in (0, 1):
+        out[:, k] = (mt**3 * c[:, 0, k] + 3 * mt * mt * t * c[:, 1, k]
+                     + 3 * mt * t * t * c[:, 2, k] + t**3 * c[:, 3, k])  # fmt: skip
+    return out
+
+
+def _lerp(a, f, b):
+    """``a + f (b - a)`` for rows ``a``, ``b`` of shape (N, 2) and factors ``f`` (N,)."""
+    out = np.empty_like(a)
+    for k in (0, 1):
+        out[:, k] = a[:, k] + f * (b[:, k] - a[:, k])
+    return out
 
 
 def _chord_error(mid, a, b):
-    ab = b - a
-    den = np.einsum("ij,ij->i", ab, ab)
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    amx, amy = mid[:, 0] - a[:, 0], mid[:, 1] - a[:, 1]
+    den = abx * abx + aby * aby
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = np.clip(np.einsum("ij,ij->i", mid - a, ab) / den, 0.0, 1.0)
+        t = np.minimum(np.maximum((amx * abx + amy * aby) / den, 0.0), 1.0)
     t = np.where(den > 0, t, 0.0)
-    d = mid - (a + t[:, None] * ab)
-    return np.hypot(d[:, 0], d[:, 1])
+    return hypot(mid[:, 0] - (a[:, 0] + t * abx), mid[:, 1] - (a[:, 1] + t * aby))
 
 
 def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
@@ -121,24 +137,25 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         return np.zeros((0, 2)), np.zeros(0), np.zeros(nsub + 1, np.int64)
     length = smap.length
     seg, t = flatten(ctrl, is_line, across, tolerance)
-    sv = _bezier(ctrl[seg], t)
+    sv = _bezier(ctrl.take(seg, axis=0), t)
     psub = sub[seg]
     # vertex ordinal within its sub-path: the key that orders everything inserted later
     sub_first = np.searchsorted(psub, np.arange(nsub))
-    count = np.diff(np.r_[sub_first, len(psub)])
+    count = np.diff(np.append(sub_first, len(psub)))
     key = (np.arange(len(psub)) - sub_first[psub]).astype(float)
     # open sub-paths end at their last segment's end point
     last_seg = np.searchsorted(sub, np.arange(nsub), side="right") - 1
     opened = np.flatnonzero(~np.asarray(closed, bool) & (count > 0))
     if len(opened):
-        sv = np.vstack([sv, ctrl[last_seg[opened], 3]])
-        psub = np.r_[psub, opened]
-        key = np.r_[key, count[opened].astype(float)]
-    order = np.lexsort((key, psub))
-    sv, psub, key = sv[order], psub[order], key[order]
+        sv = np.vstack([sv, ctrl[:, 3].take(last_seg[opened], axis=0)])
+        psub = np.concatenate([psub, opened])
+        key = np.concatenate([key, count[opened].astype(float)])
+        # (the chords' vertices are in order already: only the end points need placing)
+        order = np.lexsort((key, psub))
+        sv, psub, key = sv.take(order, axis=0), psub[order], key[order]
     # edges: each vertex to the next of its sub-path (a closed one back to its start)
     start = np.searchsorted(psub, np.arange(nsub))
-    stop = np.r_[start[1:], len(psub)]
+    stop = np.append(start[1:], len(psub))
     nxt = np.arange(1, len(psub) + 1)
     is_last = np.zeros(len(psub), bool)
     is_last[stop[stop > start] - 1] = True
@@ -146,7 +163,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     has_edge = ~is_last | np.asarray(closed, bool)[psub]
     ea = np.flatnonzero(has_edge)
     eb = nxt[ea]
-    a, b = sv[ea], sv[eb]
+    a, b = sv.take(ea, axis=0), sv.take(eb, axis=0)
     key_b = np.where(is_last[ea], key[ea] + 1.0, key[eb])
     # forced knots: backbone vertices and v = 0 crossings, exact on the straight chords
     brk = np.asarray(smap.path.piece_start[1:], float)
@@ -156,21 +173,23 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     rep = np.repeat(np.arange(len(ea)), cnt)
     off = np.arange(cnt.sum()) - np.repeat(np.cumsum(cnt) - cnt, cnt)
     with np.errstate(divide="ignore", invalid="ignore"):
-        tb = (brk[i0[rep] + off] - a[rep, 0]) / (b[rep, 0] - a[rep, 0])
+        a_s = a[:, 0][rep]
+        tb = (brk[i0[rep] + off] - a_s) / (b[:, 0][rep] - a_s)
     cross = a[:, 1] * b[:, 1] < 0
-    tv = a[cross, 1] / (a[cross, 1] - b[cross, 1])
-    fe = np.r_[rep, np.flatnonzero(cross)]
-    ft = np.r_[tb, tv]
+    a_v = a[:, 1][cross]
+    tv = a_v / (a_v - b[:, 1][cross])
+    fe = np.concatenate([rep, np.flatnonzero(cross)])
+    ft = np.concatenate([tb, tv])
     keep = (ft > 1e-12) & (ft < 1 - 1e-12)
     fe, ft = fe[keep], ft[keep]
-    pts_sv = np.vstack([sv, a[fe] + ft[:, None] * (b[fe] - a[fe])])
-    pts_sub = np.r_[psub, psub[ea[fe]]]
-    pts_key = np.r_[key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])]
+    pts_sv = np.vstack([sv, _lerp(a.take(fe, axis=0), ft, b.take(fe, axis=0))])
+    pts_sub = np.concatenate([psub, psub[ea[fe]]])
+    pts_key = np.concatenate([key, key[ea[fe]] + ft * (key_b[fe] - key[ea[fe]])])
     order = np.lexsort((pts_key, pts_sub))
-    pts_sv, pts_sub, pts_key = pts_sv[order], pts_sub[order], pts_key[order]
+    pts_sv, pts_sub, pts_key = pts_sv.take(order, axis=0), pts_sub[order], pts_key[order]
     # intervals between consecutive points of a sub-path (a closed one's last back to first)
     start = np.searchsorted(pts_sub, np.arange(nsub))
-    stop = np.r_[start[1:], len(pts_sub)]
+    stop = np.append(start[1:], len(pts_sub))
     nxt = np.arange(1, len(pts_sub) + 1)
     is_last = np.zeros(len(pts_sub), bool)
     is_last[stop[stop > start] - 1] = True
@@ -179,11 +198,12 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     ia = np.flatnonzero(has)
     ib = nxt[ia]
     # the points and every interval's midpoint, mapped together
-    m_sv = 0.5 * (pts_sv[ia] + pts_sv[ib])
-    both = smap.map_uv(np.r_[pts_sv[:, 0], m_sv[:, 0]] / length, np.r_[pts_sv[:, 1], m_sv[:, 1]])
+    a_sv, b_sv = pts_sv.take(ia, axis=0), pts_sv.take(ib, axis=0)
+    m_sv = 0.5 * (a_sv + b_sv)
+    both = smap.map_uv(np.concatenate([pts_sv[:, 0], m_sv[:, 0]]) / length,
+                      np.concatenate([pts_sv[:, 1], m_sv[:, 1]]))
     xy, m_xy = both[: len(pts_sv)], both[len(pts_sv) :]
-    a_sv, b_sv = pts_sv[ia], pts_sv[ib]
-    a_xy, b_xy = xy[ia], xy[ib]
+    a_xy, b_xy = xy.take(ia, axis=0), xy.take(ib, axis=0)
     a_key = pts_key[ia]
     b_key = np.where(is_last[ia], a_key + 1.0, pts_key[ib])
     a_sub = pts_sub[ia]
@@ -192,8 +212,9 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         err = _chord_error(m_xy, a_xy, b_xy)
         h0 = m_xy - a_xy
         h1 = b_xy - m_xy
-        turn_ok = np.einsum("ij,ij->i", h0, h1) >= 0.7 * np.hypot(*h0.T) * np.hypot(*h1.T)
-        short = np.hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
+        turn_ok = (h0[:, 0] * h1[:, 0] + h0[:, 1] * h1[:, 1]
+                   >= 0.7 * hypot(h0[:, 0], h0[:, 1]) * hypot(h1[:, 0], h1[:, 1]))
+        short = hypot(*(b_xy - a_xy).T) <= 0.5 * tolerance
         bad = np.flatnonzero((err > tolerance / 3.0) | ~(turn_ok | short))
         if len(bad) == 0:
             break
@@ -202,19 +223,19 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         # mapped with the new vertices, so that the next round tests the parts straight away
         # (twice that: near round joints the image sweeps an arc unevenly in u)
         n = np.where(turn_ok[bad], np.ceil(2.0 * np.sqrt(err[bad] / (tolerance / 4.0))), 4.0)
-        n = np.clip(n, 2, 64).astype(np.int64)
+        n = np.minimum(np.maximum(n, 2), 64).astype(np.int64)
         size = 2 * n - 1  # points per failing interval: at f = t / (2 n), t = 1 .. 2n - 1
         gs = np.cumsum(size) - size
         k = np.repeat(np.arange(len(bad)), size)
         t = np.arange(len(k)) - gs[k] + 1
         f = t / (2.0 * n[k])
         src = bad[k]
-        q_sv = a_sv[src] + f[:, None] * (b_sv[src] - a_sv[src])
+        q_sv = _lerp(a_sv.take(src, axis=0), f, b_sv.take(src, axis=0))
         q_xy = smap.map_uv(q_sv[:, 0] / length, q_sv[:, 1])
         q_key = a_key[src] + f * (b_key[src] - a_key[src])
         vert = t % 2 == 0  # f = j / n: the new vertices; odd t: the parts' midpoints
-        new_sv.append(q_sv[vert])
-        new_xy.append(q_xy[vert])
+        new_sv.append(q_sv.compress(vert, axis=0))
+        new_xy.append(q_xy.compress(vert, axis=0))
         new_sub.append(a_sub[src[vert]])
         new_key.append(q_key[vert])
         # part p of a failing interval runs from f = p / n to (p + 1) / n; its midpoint is
@@ -225,12 +246,16 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         base = gs[part_of] + 2 * p
         top = len(q_xy) - 1
         ob = bad[part_of]
-        a_xy = np.where((p == 0)[:, None], a_xy[ob], q_xy[np.clip(base - 1, 0, top)])
-        b_xy = np.where((p == nn - 1)[:, None], b_xy[ob], q_xy[np.clip(base + 1, 0, top)])
-        m_xy = q_xy[base]
+        a_xy_old, b_xy_old = a_xy, b_xy
+        # (the ends of the first and last parts are the failing interval's own)
+        a_xy = q_xy.take(np.maximum(base - 1, 0), axis=0)
+        a_xy[p == 0] = a_xy_old.take(ob[p == 0], axis=0)
+        b_xy = q_xy.take(np.minimum(base + 1, top), axis=0)
+        b_xy[p == nn - 1] = b_xy_old.take(ob[p == nn - 1], axis=0)
+        m_xy = q_xy.take(base, axis=0)
         f0, f1 = p / nn, (p + 1) / nn
-        a_sv, b_sv = (a_sv[ob] + f0[:, None] * (b_sv[ob] - a_sv[ob]),
-                      a_sv[ob] + f1[:, None] * (b_sv[ob] - a_sv[ob]))
+        a_ob, b_ob = a_sv.take(ob, axis=0), b_sv.take(ob, axis=0)
+        a_sv, b_sv = _lerp(a_ob, f0, b_ob), _lerp(a_ob, f1, b_ob)
         a_key, b_key = a_key[ob] + f0 * (b_key[ob] - a_key[ob]), a_key[ob] + f1 * (b_key[ob]
                                                                                   - a_key[ob])
         a_sub = a_sub[ob]
@@ -240,7 +265,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         pts_sub = np.concatenate(new_sub)
         pts_key = np.concatenate(new_key)
         order = np.lexsort((pts_key, pts_sub))
-        pts_sv, xy, pts_sub = pts_sv[order], xy[order], pts_sub[order]
+        pts_sv, xy, pts_sub = pts_sv.take(order, axis=0), xy.take(order, axis=0), pts_sub[order]
     offsets = np.searchsorted(pts_sub, np.arange(nsub + 1))
     return xy, pts_sv[:, 0], offsets
 
