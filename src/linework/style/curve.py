@@ -215,6 +215,33 @@ def _sample(vm, a, b, t, abscissa, step):
     extra = np.arange(step, total, step)
     s = np.union1d(abscissa, extra)
     seg = np.clip(np.searchsorted(abscissa, s, side="right") - 1, 0, len(a) - 2)
+    out_a, out_b, out_t, end_t = _samples_on_segments(a, b, t, abscissa, s, seg)
+    # the very last sample is the curve's end point
+    out_t[-1] = end_t[-1]
+    return out_a, out_b, out_t
+
+
+def _samples_on_segments(a, b, t, abscissa, s, seg):
+    """The (a, b, t) of samples at abscissae ``s`` on segments ``seg`` -> ``seg + 1``.
+
+    Elementwise, so many curves' samples can be placed at once (``seg`` indexes the
+    concatenated points, never across two curves). Also returns, per sample, the parameter
+    its segment's far end has on the sample's FEdge (a curve's last sample takes it).
+
+    Parameters
+    ----------
+    a, b, t : ndarray of shape (n,)
+        The curve points.
+    abscissa : ndarray of shape (n,)
+    s : ndarray of shape (m,)
+        Abscissae of the samples.
+    seg : ndarray of shape (m,)
+        The segment of each sample: ``abscissa[seg] <= s``, ``seg + 1`` on the same curve.
+
+    Returns
+    -------
+    out_a, out_b, out_t, end_t : ndarrays of shape (m,)
+    """
     seg_len = abscissa[seg + 1] - abscissa[seg]
     local = np.divide(s - abscissa[seg], seg_len, out=np.zeros_like(s), where=seg_len > 0)
     # express each sample on the FEdge (A, B) its segment lies on. A point strictly inside an
@@ -235,9 +262,7 @@ def _sample(vm, a, b, t, abscissa, step):
     same = (an == out_a) & (bn == out_b)
     s1 = np.where(in1 & same, tn, np.where((v1 == out_a) & (v1 != out_b), 0.0, 1.0))
     out_t = s0 + local * (s1 - s0)
-    # the very last sample is the curve's end point
-    out_t[-1] = s1[-1]
-    return out_a, out_b, out_t
+    return out_a, out_b, out_t, s1
 
 
 class Curve(Interface1D):
@@ -278,6 +303,11 @@ class Curve(Interface1D):
         if out is None:
             out = cache[1][key] = build()
         return out
+
+    def _keep_sequence(self, seq):
+        """Take ``seq`` as the curve's point sequence until the curve changes (it must be what
+        ``_build_sequence`` would make: a maker of curves that has the arrays already)."""
+        self._cached(None, lambda: seq)
 
     def _vertex_sequence(self):
         return self._sequence()

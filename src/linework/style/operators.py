@@ -16,6 +16,9 @@ from linework.style.context import current_context
 from linework.style.curve import Chain, Stroke, _PointSequence, _sample
 from linework.style.elements import Id, ViewEdge
 
+# recursive_split keeps pieces deeper than this as they are
+MAX_SPLIT_DEPTH = 64
+
 
 class DeleteStroke(Exception):  # noqa: N818 - a signal, not an error
     """Raised by a shader to drop the stroke it shades."""
@@ -285,11 +288,20 @@ def recursive_split(func, *args):
     sampling = float(numbers[0]) if numbers else 0.0
     pred0 = preds[0] if len(preds) == 2 else None
     pred1 = preds[-1]
+    from linework.style.fastsplit import recursive_split_arrays
+
     with ctx.running(f"Operators.recursive_split({_name(func)})"):
+        chains = _active_chains(ctx)
+        # built-in functions and predicates: every piece of a recursion level at once
+        out = recursive_split_arrays(chains, func, pred0, pred1, sampling, MAX_SPLIT_DEPTH)
+        if out is not None:
+            ctx.active = out
+            ctx.chains = out
+            return
         out = []
 
         def split(ch, depth):
-            if depth > 64 or not _call_predicate(pred1, ch):
+            if depth > MAX_SPLIT_DEPTH or not _call_predicate(pred1, ch):
                 out.append(ch)
                 return
             seq = _points_of(ch, sampling)
@@ -301,7 +313,7 @@ def recursive_split(func, *args):
             split(_sub_chain(ch, seq, 0, best_k), depth + 1)
             split(_sub_chain(ch, seq, best_k, n - 1), depth + 1)
 
-        for ch in _active_chains(ctx):
+        for ch in chains:
             split(ch, 0)
         ctx.active = out
         ctx.chains = out

@@ -1,0 +1,165 @@
+"""recursive_split level by level over arrays (linework.style.fastsplit) against the general
+piece-by-piece recursion: the same pieces to the last bit, in the same order."""
+
+import itertools
+
+import numpy as np
+import pytest
+import trimesh
+
+from conftest import inline, make_scene
+from linework.freestyle.chainingiterators import ChainSilhouetteIterator
+from linework.freestyle.functions import (
+    Curvature2DAngleF0D,
+    GetCurvilinearAbscissaF0D,
+    pyInverseCurvature2DAngleF0D,
+)
+from linework.freestyle.predicates import (
+    NotUP1D,
+    QuantitativeInvisibilityUP1D,
+    TrueUP0D,
+    TrueUP1D,
+    pyHigherCurvature2DAngleUP0D,
+    pyHigherLengthUP1D,
+    pyHigherNumberOfTurnsUP1D,
+    pyParameterUP0D,
+    pyParameterUP0DGoodOne,
+)
+from linework.freestyle.types import Operators
+from linework.style import fastsplit, operators
+from linework.style.context import StyleContext, using_context
+from linework.style.curve import _PointSequence, _sample
+from linework.viewmap.build import build_viewmap
+
+
+@pytest.fixture(scope="module")
+def torus_vm():
+    t = trimesh.creation.torus(1.0, 0.35, major_sections=48, minor_sections=24)
+    return build_viewmap(make_scene([inline(t, "torus")], eye=(2.5, -3.5, 3.0), smooth=True))
+
+
+def chains_of(vm):
+    """The visible silhouette chains of ``vm`` (a fresh context each time)."""
+    ctx = StyleContext(vm)
+    with using_context(ctx):
+        Operators.select(QuantitativeInvisibilityUP1D(0))
+        Operators.bidirectional_chain(
+            ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0))
+        )
+    return ctx, list(ctx.chains)
+
+
+def split(vm, monkeypatch, args, general):
+    """The chains recursive_split makes, by the array path or (``general``) the recursion."""
+    with monkeypatch.context() as m:
+        if general:
+            m.setattr(fastsplit, "recursive_split_arrays", lambda *a: None)
+        ctx, _ = chains_of(vm)
+        with using_context(ctx):
+            Operators.recursive_split(*args)
+    out = []
+    for c in ctx.chains:
+        q = c._sequence()
+        out.append((q.a, q.b, q.t, q.abscissa, (c.id.first, c.id.second), c._edges, c._nature))
+    return out
+
+
+def assert_same_pieces(fast, slow):
+    assert len(fast) == len(slow)
+    for p, q in zip(fast, slow, strict=True):
+        for x, y in zip(p[:4], q[:4], strict=True):
+            assert x.dtype == y.dtype and np.array_equal(x, y)  # bit for bit, not close
+        assert p[4:] == q[4:]
+
+
+FUNCS = [pyInverseCurvature2DAngleF0D(), Curvature2DAngleF0D()]
+PRED0 = [pyParameterUP0D(0.2, 0.8), pyParameterUP0DGoodOne(0.3, 0.7),
+         pyHigherCurvature2DAngleUP0D(0.2), TrueUP0D(), None]  # fmt: skip
+PRED1 = [NotUP1D(pyHigherNumberOfTurnsUP1D(3, 0.5)), pyHigherLengthUP1D(40),
+         NotUP1D(pyHigherLengthUP1D(100)), pyHigherNumberOfTurnsUP1D(2, 0.3)]  # fmt: skip
+
+
+@pytest.mark.parametrize("func, pred1", list(itertools.product(FUNCS, PRED1)))
+def test_array_split_equals_the_recursion(torus_vm, monkeypatch, func, pred1):
+    n_split = 0
+    for pred0, sampling in zip(PRED0, [2, 0.7, 2, 0, 2], strict=True):
+        args = [func] + ([pred0] if pred0 is not None else []) + [pred1, sampling]
+        fast = split(torus_vm, monkeypatch, args, general=False)
+        slow = split(torus_vm, monkeypatch, args, general=True)
+        assert_same_pieces(fast, slow)
+        n_split += len(fast)
+    _, chains = chains_of(torus_vm)
+    assert n_split > 5 * len(chains)  # the chains were cut, most of them many times
+
+
+def test_depth_limit_is_the_recursions(torus_vm, monkeypatch):
+    monkeypatch.setattr(operators, "MAX_SPLIT_DEPTH", 2)
+    args = [pyInverseCurvature2DAngleF0D(), TrueUP1D(), 2]
+    fast = split(torus_vm, monkeypatch, args, general=False)
+    slow = split(torus_vm, monkeypatch, args, general=True)
+    assert_same_pieces(fast, slow)
+    _, chains = chains_of(torus_vm)
+    # pieces at depths 0, 1 and 2 are cut (those long enough), none deeper
+    assert 4 * len(chains) < len(fast) <= 8 * len(chains)
+
+
+def test_other_functions_and_predicates_take_the_general_path(torus_vm):
+    _, chains = chains_of(torus_vm)
+    args = (pyHigherLengthUP1D(40), 2, 64)
+    abscissa = GetCurvilinearAbscissaF0D()
+    assert fastsplit.recursive_split_arrays(chains, abscissa, None, *args) is None
+
+    class UserPred(pyParameterUP0D):
+        pass
+
+    func = pyInverseCurvature2DAngleF0D()
+    assert fastsplit.recursive_split_arrays(chains, func, UserPred(0.2, 0.8), *args) is None
+    assert fastsplit.recursive_split_arrays([], func, None, *args) == []
+
+
+def test_restarting_cumsum_is_each_pieces_own_cumsum():
+    rng = np.random.default_rng(3)
+    counts = np.array([0, 1, 2, 3, 5, 1, 0, 40, 2, 300, 7, 1000, 2])
+    starts = np.cumsum(counts) - counts
+    n_seg = int(counts.sum()) - 1
+    # zero-length segments among lengths of very different sizes
+    d = rng.exponential(1.0, n_seg) * rng.choice([0.0, 1e-3, 1.0, 1e3], n_seg)
+    out = fastsplit.restarting_cumsum(d, starts, counts)
+    for s, c in zip(starts.tolist(), counts.tolist(), strict=True):
+        if c:
+            assert np.array_equal(out[s : s + c], np.r_[0.0, np.cumsum(d[s : s + c - 1])])
+    one = np.ones(1, np.int64)
+    assert fastsplit.restarting_cumsum(np.zeros(0), one * 0, one).tolist() == [0.0]
+
+
+@pytest.mark.parametrize("step", [2.0, 0.7, 0.1, 1e3])
+def test_sampled_pieces_are_each_curve_sampled_alone(torus_vm, step):
+    _, chains = chains_of(torus_vm)
+    seqs = [c._sequence() for c in chains if len(c) >= 2]
+    # pieces of pieces too: points inside FEdges, and a piece starting at an inner point
+    inner = [_PointSequence(torus_vm, *_sample(torus_vm, q.a, q.b, q.t, q.abscissa, 1.3))
+             for q in seqs[:4]]  # fmt: skip
+    seqs += [_PointSequence(torus_vm, q.a[3:9], q.b[3:9], q.t[3:9]) for q in inner]
+    a, b, t = (np.concatenate([getattr(q, k) for q in seqs]) for k in "abt")
+    pieces = fastsplit._Pieces(torus_vm, a, b, t, [len(q) for q in seqs])
+    out = fastsplit.sample_pieces(pieces, step)
+    assert len(out) == len(seqs)
+    for k, q in enumerate(seqs):
+        lo, hi = out.starts[k], out.ends[k]
+        want = _sample(torus_vm, q.a, q.b, q.t, q.abscissa, step)
+        for got, exp in zip((out.a[lo:hi], out.b[lo:hi], out.t[lo:hi]), want, strict=True):
+            assert np.array_equal(got, exp)
+
+
+def test_extra_sample_count_is_numpys_arange_length():
+    rng = np.random.default_rng(5)
+    for step in (2.0, 0.7, 0.1, 3.3):
+        totals = np.r_[rng.uniform(0, 50, 2000), step * np.arange(0, 30), step * 0.999999, 0.0]
+        n = np.ceil((totals - step) / step)
+        n = np.where(n > 0, n, 0).astype(np.int64)
+        assert n.tolist() == [len(np.arange(step, x, step)) for x in totals]
+        # one arange holds every shorter one's values
+        master = np.arange(step, totals.max(), step)
+        for x in totals[:50]:
+            short = np.arange(step, x, step)
+            assert np.array_equal(master[: len(short)], short)
