@@ -594,6 +594,37 @@ def test_local_density_agrees_with_the_blurred_picture():
     assert local.max() > 0.2
 
 
+def test_local_density_reads_each_points_own_pixels():
+    """The windows of the coverage around the points (strided views) hold the same pixels as
+    a per-pixel gather, so the density is the same to the last bit, on and off the picture."""
+    from linework.style.density import CausalDensity, _gaussian
+
+    d = CausalDensity(120, 90)
+    s = free_stroke([[10, 20], [100, 70], [60, 85]])
+    s.thickness_array[:] = 3.0
+    d.add(s)
+    rng = np.random.default_rng(7)
+    x, y = rng.uniform(-20, 140, 300), rng.uniform(-20, 110, 300)
+    sigma = 2.5
+    got = d.density(x, y, sigma)
+    # the same sums over a gather of single pixels (zero beyond the picture)
+    r = int(np.ceil(4.0 * sigma))
+    cx, cy = x - 0.5, y - 0.5
+    offsets = np.arange(-r, r + 2)
+    gx = np.floor(cx).astype(np.int64)[:, None] + offsets
+    gy = np.floor(cy).astype(np.int64)[:, None] + offsets
+    norm = sigma * np.sqrt(2.0 * np.pi)
+    wx = _gaussian(gx - cx[:, None], sigma) / norm
+    wy = _gaussian(gy - cy[:, None], sigma) / norm
+    m = 40  # beyond every window
+    pad = np.zeros((90 + 2 * m, 120 + 2 * m))
+    pad[m:-m, m:-m] = d.coverage
+    patch = pad[(gy + m)[:, :, None], (gx + m)[:, None, :]]
+    want = np.clip(np.einsum("qi,qij,qj->q", wy, patch, wx), 0.0, 1.0)
+    assert np.array_equal(got, want)
+    assert got.max() > 0.2 and got.min() == 0.0
+
+
 def test_causal_density_counts_what_the_renderer_draws():
     from linework.style.density import CausalDensity
 

@@ -323,6 +323,17 @@ class Curve(Interface1D):
 
         return self._cached(float(t), build)
 
+    def _has_point_sequence(self, t):
+        """Whether the points sampled every ``t`` are made already (and still current)."""
+        cache = self.__dict__.get("_seq_cache")
+        stamp = (len(self._a), len(getattr(self, "_svs", ())), id(self._vm))
+        return cache is not None and cache[0] == stamp and float(t) in cache[1]
+
+    def _keep_point_sequence(self, t, seq):
+        """Take ``seq`` as the points sampled every ``t`` (it must be what
+        ``_point_sequence(t)`` would make: a maker of many curves' samples at once)."""
+        self._cached(float(t), lambda: seq)
+
     @property
     def id(self):
         return self._id

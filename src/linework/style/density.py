@@ -15,6 +15,7 @@ module see it, and commits the rest of a module's strokes when the module ends.
 from __future__ import annotations
 
 import numpy as np
+from numpy.lib.stride_tricks import as_strided
 from scipy.ndimage import gaussian_filter, map_coordinates
 
 from linework.errors import StyleError
@@ -167,7 +168,13 @@ class CausalDensity:
         x0, x1 = int(gx.min()), int(gx.max()) + 1
         y0, y1 = int(gy.min()), int(gy.max()) + 1
         region = self._region(x0, y0, x1, y1)
-        patch = region[(gy - y0)[:, :, None], (gx - x0)[:, None, :]]  # (Q, W, W)
+        # the (W, W) pixels around each point: windows of the region (a copy of rows, not a
+        # gather of single pixels; the same values)
+        w = len(offsets)
+        h0, w0 = region.shape  # at least (w, w): the windows' own rows and columns
+        windows = as_strided(region, (h0 - w + 1, w0 - w + 1, w, w), region.strides * 2,
+                             writeable=False)  # fmt: skip
+        patch = windows[gy[:, 0] - y0, gx[:, 0] - x0]  # (Q, W, W)
         out = np.einsum("qi,qij,qj->q", wy, patch, wx)
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
         return float(out) if out.ndim == 0 else out

@@ -481,9 +481,23 @@ def create(pred, shaders):
                 ctx.stroke_made(stroke)
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
-            for inter in list(ctx.active):
+            elements = list(ctx.active)
+            _sample_for(pred, elements)
+            for inter in elements:
                 if _call_predicate(pred, inter):
                     shade(_strokes_from([inter])[0])
+
+
+def _sample_for(pred, elements):
+    """Sample at once the points of the chains that a built-in predicate is about to sample
+    one by one (each chain keeps its samples, the same as it would make them alone)."""
+    from linework.freestyle.functions import DensityF1D
+    from linework.freestyle.predicates import pyDensityUP1D
+    from linework.style.pieces import prime_point_sequences
+
+    if type(pred) is pyDensityUP1D and type(pred._func) is DensityF1D:
+        curves = [e for e in elements if isinstance(e, Chain)]
+        prime_point_sequences(curves, pred._func._sampling)
 
 
 def reset(delete_strokes=True):

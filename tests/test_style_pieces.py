@@ -1,5 +1,6 @@
-"""recursive_split level by level over arrays (linework.style.fastsplit) against the general
-piece-by-piece recursion: the same pieces to the last bit, in the same order."""
+"""Many curves at once (linework.style.pieces) against one curve at a time, and recursive_split
+level by level over arrays (linework.style.fastsplit) against the general piece-by-piece
+recursion: the same points to the last bit, in the same order."""
 
 import itertools
 
@@ -26,7 +27,7 @@ from linework.freestyle.predicates import (
     pyParameterUP0DGoodOne,
 )
 from linework.freestyle.types import Operators
-from linework.style import fastsplit, operators
+from linework.style import fastsplit, operators, pieces
 from linework.style.context import StyleContext, using_context
 from linework.style.curve import _PointSequence, _sample
 from linework.viewmap.build import build_viewmap
@@ -124,12 +125,12 @@ def test_restarting_cumsum_is_each_pieces_own_cumsum():
     n_seg = int(counts.sum()) - 1
     # zero-length segments among lengths of very different sizes
     d = rng.exponential(1.0, n_seg) * rng.choice([0.0, 1e-3, 1.0, 1e3], n_seg)
-    out = fastsplit.restarting_cumsum(d, starts, counts)
+    out = pieces.restarting_cumsum(d, starts, counts)
     for s, c in zip(starts.tolist(), counts.tolist(), strict=True):
         if c:
             assert np.array_equal(out[s : s + c], np.r_[0.0, np.cumsum(d[s : s + c - 1])])
     one = np.ones(1, np.int64)
-    assert fastsplit.restarting_cumsum(np.zeros(0), one * 0, one).tolist() == [0.0]
+    assert pieces.restarting_cumsum(np.zeros(0), one * 0, one).tolist() == [0.0]
 
 
 @pytest.mark.parametrize("step", [2.0, 0.7, 0.1, 1e3])
@@ -141,8 +142,8 @@ def test_sampled_pieces_are_each_curve_sampled_alone(torus_vm, step):
              for q in seqs[:4]]  # fmt: skip
     seqs += [_PointSequence(torus_vm, q.a[3:9], q.b[3:9], q.t[3:9]) for q in inner]
     a, b, t = (np.concatenate([getattr(q, k) for q in seqs]) for k in "abt")
-    pieces = fastsplit._Pieces(torus_vm, a, b, t, [len(q) for q in seqs])
-    out = fastsplit.sample_pieces(pieces, step)
+    many = pieces.Pieces(torus_vm, a, b, t, [len(q) for q in seqs])
+    out = pieces.sample_pieces(many, step)
     assert len(out) == len(seqs)
     for k, q in enumerate(seqs):
         lo, hi = out.starts[k], out.ends[k]
@@ -163,3 +164,22 @@ def test_extra_sample_count_is_numpys_arange_length():
         for x in totals[:50]:
             short = np.arange(step, x, step)
             assert np.array_equal(master[: len(short)], short)
+
+
+@pytest.mark.parametrize("step", [4.0, 0.3])
+def test_primed_point_sequences_are_what_each_chain_samples(torus_vm, step):
+    _, chains = chains_of(torus_vm)
+    _, primed = chains_of(torus_vm)
+    pieces.prime_point_sequences(primed, step)
+    assert all(c._has_point_sequence(step) for c in primed if len(c) >= 2)
+    for c, p in zip(chains, primed, strict=True):
+        want, got = c._point_sequence(step), p._point_sequence(step)
+        for k in "abt":
+            assert np.array_equal(getattr(got, k), getattr(want, k))
+        assert np.array_equal(got.abscissa, want.abscissa)
+        assert np.array_equal(p._sequence().abscissa, c._sequence().abscissa)
+    # a chain that grows afterwards samples itself again
+    p = primed[0]
+    p.push_viewedge_back(*p.viewedges[0])
+    assert not p._has_point_sequence(step)
+    pieces.prime_point_sequences([], step)  # nothing to do

@@ -1,0 +1,212 @@
+"""Many curves' points as one set of arrays, for operations over all of them at once.
+
+A :class:`Pieces` holds the CurvePoint (a, b, t) triples of many curves concatenated. What is
+computed over it is computed for each curve as if it were alone, with the same floating-point
+operations in the same order (arc lengths restart at each curve, sampling starts at each
+curve's start), so the results equal the one-curve-at-a-time ones bit for bit
+(:func:`linework.style.curve._sample`, ``_PointSequence.abscissa``, the 0D functions).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from linework.style.curve import _PointSequence, _samples_on_segments
+
+
+def runs(counts):
+    """For runs of ``counts`` items: the run of each item and its place in the run, both
+    ndarrays of shape (sum(counts),)."""
+    counts = np.asarray(counts, np.int64)
+    total = int(counts.sum())
+    run = np.repeat(np.arange(len(counts)), counts)
+    place = np.arange(total) - np.repeat(np.cumsum(counts) - counts, counts)
+    return run, place
+
+
+def restarting_cumsum(d, starts, counts):
+    """Arc lengths that restart at each piece, as ``np.r_[0, np.cumsum(d_piece)]`` gives them.
+
+    A running sum over the concatenated pieces minus its value at each piece's start would
+    round differently; instead each piece is a row of a zero-padded matrix summed along its
+    rows (the same additions in the same order). Pieces are grouped by size (within a factor
+    of two) so that the padding stays small.
+
+    Parameters
+    ----------
+    d : ndarray of shape (sum(counts) - 1,)
+        Segment lengths of the concatenated points (those across two pieces are ignored).
+    starts, counts : ndarray of shape (m,)
+        First point and number of points of each piece.
+
+    Returns
+    -------
+    ndarray of shape (sum(counts),)
+    """
+    out = np.zeros(int(counts.sum()))
+    many = np.flatnonzero(counts > 1)
+    if not len(many):
+        return out
+    group = np.frexp((counts[many] - 1).astype(float))[1]  # (c - 1) in [2^(g-1), 2^g)
+    for g in np.unique(group).tolist():
+        ks = many[group == g]
+        nseg = counts[ks] - 1
+        row, col = runs(nseg)
+        z = np.zeros((len(ks), int(nseg.max()) + 1))
+        src = np.repeat(starts[ks], nseg) + col
+        z[row, col + 1] = d[src]
+        np.cumsum(z, axis=1, out=z)
+        out[src + 1] = z[row, col + 1]
+    return out
+
+
+class Pieces:
+    """Curves given by their points concatenated: piece k is rows ``starts[k]:ends[k]``.
+
+    Parameters
+    ----------
+    vm : ViewMap
+    a, b, t : ndarray of shape (n,)
+        The points, as CurvePoint (a, b, t) triples.
+    counts : ndarray of shape (m,)
+        Points per piece.
+    abscissa : ndarray of shape (n,), optional
+        Arc length from each piece's first point, when known.
+    """
+
+    def __init__(self, vm, a, b, t, counts, abscissa=None):
+        self.vm = vm
+        self.a, self.b, self.t = a, b, t
+        self.counts = np.asarray(counts, np.int64)
+        self.ends = np.cumsum(self.counts)
+        self.starts = self.ends - self.counts
+        self._abscissa = abscissa
+
+    def __len__(self):
+        return len(self.counts)
+
+    def points2d(self):
+        """2D positions, shape (n, 2), as ``_PointSequence.points2d`` computes them."""
+        p2 = self.vm.sv_point2d
+        pa = p2[self.a, :2]
+        pb = p2[np.maximum(self.b, 0), :2]
+        return pa + self.t[:, None] * (pb - pa)
+
+    def abscissa(self):
+        """Arc length of each point from its piece's first point, shape (n,) (as
+        ``_PointSequence.abscissa`` of the piece alone)."""
+        if self._abscissa is None:
+            p = self.points2d()
+            d = np.linalg.norm(np.diff(p, axis=0), axis=1) if len(p) > 1 else np.zeros(0)
+            self._abscissa = restarting_cumsum(d, self.starts, self.counts)
+        return self._abscissa
+
+    def lengths(self):
+        """2D length of each piece (``Curve.length_2d``), shape (m,)."""
+        if not len(self.a):
+            return np.zeros(len(self))
+        x = self.abscissa()
+        return np.where(self.counts > 0, x[np.maximum(self.ends - 1, 0)], 0.0)
+
+    def curvatures(self, k):
+        """:class:`Curvature2DAngleF0D` at points ``k``, each an interior point of its piece
+        (so its two neighbours are of the same piece), shape (len(k),)."""
+        from linework.freestyle.functions import Curvature2DAngleF0D, _Geom
+
+        geom = _Geom(_PointSequence(self.vm, self.a, self.b, self.t))
+        return np.asarray(Curvature2DAngleF0D()._values(geom, k), float)
+
+    def interior(self, which=None):
+        """Interior points of pieces ``which`` (all when None): their pieces and indices."""
+        which = np.arange(len(self)) if which is None else which
+        which = which[self.counts[which] >= 3]
+        inner = self.counts[which] - 2
+        run, place = runs(inner)
+        return which[run], self.starts[which][run] + 1 + place
+
+    def take(self, which):
+        """The pieces ``which`` (indices, in order), their arc lengths kept."""
+        run, place = runs(self.counts[which])
+        rows = self.starts[which][run] + place
+        x = None if self._abscissa is None else self._abscissa[rows]
+        return Pieces(self.vm, self.a[rows], self.b[rows], self.t[rows],
+                       self.counts[which], x)  # fmt: skip
+
+
+def sample_pieces(pieces, step):
+    """Each piece sampled every ``step`` from its own start, plus its own points (as
+    :func:`linework.style.curve._sample` samples one curve). Every piece has two or more
+    points.
+
+    Parameters
+    ----------
+    pieces : _Pieces
+    step : float
+
+    Returns
+    -------
+    _Pieces
+    """
+    if step <= 0 or not len(pieces):
+        return pieces
+    x = pieces.abscissa()
+    m = len(pieces)
+    totals = x[pieces.ends - 1]
+    # the samples np.arange(step, total, step) gives each piece: it has ceil((total - step) /
+    # step) of them, at values that depend on their rank alone (one arange serves them all)
+    n_extra = np.ceil((totals - step) / step)
+    n_extra = np.where(n_extra > 0, n_extra, 0).astype(np.int64)
+    run, place = runs(n_extra)
+    extra = np.arange(step, float(totals.max()), step)[place] if len(place) else np.zeros(0)
+    # the union of each piece's abscissae and samples, sorted: np.union1d per piece
+    values = np.concatenate([x, extra])
+    piece = np.concatenate([np.repeat(np.arange(m), pieces.counts), run])
+    own = np.concatenate([np.ones(len(x), bool), np.zeros(len(extra), bool)])
+    order = np.lexsort((~own, values, piece))
+    values, piece, own = values[order], piece[order], own[order]
+    first = np.ones(len(values), bool)
+    first[1:] = (piece[1:] != piece[:-1]) | (values[1:] != values[:-1])
+    last = np.flatnonzero(np.r_[first[1:], True])
+    s, s_piece = values[first], piece[first]
+    # searchsorted(abscissa, s, "right") per piece: the piece's own points up to s (all points
+    # of the pieces before it come earlier in this order)
+    at_or_below = np.cumsum(own)[last] - pieces.starts[s_piece]
+    seg = pieces.starts[s_piece] + np.clip(at_or_below - 1, 0, pieces.counts[s_piece] - 2)
+    a, b, t, end_t = _samples_on_segments(pieces.a, pieces.b, pieces.t, x, s, seg)
+    counts = np.bincount(s_piece, minlength=m)
+    ends = np.cumsum(counts) - 1
+    t[ends] = end_t[ends]  # each piece's last sample is its end point
+    return Pieces(pieces.vm, a, b, t, counts)
+
+
+def prime_point_sequences(curves, step):
+    """Sample all ``curves`` every ``step`` at once and keep each one's samples, as its own
+    ``_point_sequence(step)`` would make them (for operators about to ask every curve).
+
+    Parameters
+    ----------
+    curves : list of Curve
+        Curves of one view map; those of fewer than two points, or already sampled at
+        ``step``, are left alone.
+    step : float
+    """
+    if step <= 0:
+        return
+    todo = [c for c in curves if c._vm is not None and not c._has_point_sequence(step)]
+    todo = [c for c in todo if len(c._sequence()) >= 2]
+    if not todo:
+        return
+    vm = todo[0]._vm
+    todo = [c for c in todo if c._vm is vm]
+    seqs = [c._sequence() for c in todo]
+    a, b, t = (np.concatenate([getattr(q, k) for q in seqs]) for k in "abt")
+    pieces = Pieces(vm, a, b, t, [len(q) for q in seqs])
+    x = pieces.abscissa()
+    out = sample_pieces(pieces, step)
+    starts, ends = out.starts.tolist(), out.ends.tolist()
+    for k, (c, q) in enumerate(zip(todo, seqs, strict=True)):
+        if q._abscissa is None:  # measured here already: keep it
+            q._abscissa = x[pieces.starts[k] : pieces.ends[k]].copy()
+        lo, hi = starts[k], ends[k]
+        c._keep_point_sequence(step, _PointSequence(vm, out.a[lo:hi].copy(), out.b[lo:hi].copy(),
+                                                    out.t[lo:hi].copy()))  # fmt: skip
