@@ -287,3 +287,84 @@ def test_every_array_form_0d_predicate_equals_its_call(torus_vm):
                 seen[type(p).__name__] += int(fast.sum())
     # each predicate held somewhere and (but for TrueUP0D) failed somewhere
     assert all(seen[n] > 0 for n in seen if n != "FalseUP0D"), seen
+
+
+def _smooth_by_gathers(shader, strokes):
+    """SmoothingShader.shade_many as first written: each iteration over the moving vertices
+    alone (gathers), the weights multiplied in, one complex filter: the reference the slice
+    form must equal bit for bit."""
+    from scipy.signal import lfilter
+
+    from linework.freestyle.shaders import _stop
+
+    fp = shader._fp
+    lengths = np.array([len(p) for p in strokes], np.int64)
+    ends = np.cumsum(lengths)
+    starts = ends - lengths
+    q = np.concatenate(strokes)
+    n_all = len(q)
+    moving = np.ones(n_all, bool)
+    moving[starts] = moving[ends - 1] = False
+    idx = np.flatnonzero(moving)
+    run = np.repeat(np.arange(len(strokes)), lengths)[idx]
+    moves_normal = np.repeat(lengths > 4, lengths)[idx]
+    starts_next = np.zeros(len(idx), bool)
+    starts_next[np.searchsorted(idx, starts + 1)] = True
+    horizon = int(np.ceil(np.log(1e-17) / np.log(fp)))
+    pos = idx + run * horizon
+    padded = np.zeros(int(pos[-1]) + 1, complex)
+    prev_i, next_i = idx - 1, idx + 1
+    first_of = starts[np.searchsorted(starts, idx, side="right") - 1]
+    z = q[:, 0] + 1j * q[:, 1]
+    k = np.zeros(n_all)
+    for _ in range(shader._iterations):
+        edge = z[1:] - z[:-1]
+        length = np.abs(edge)
+        unit = edge / np.where(length > 0, length, 1.0)
+        lba, lbc = length[prev_i], length[idx]
+        uba, ubc = -unit[prev_i], unit[idx]
+        perp = 1j * (ubc - uba)
+        lp = np.abs(perp)
+        normal = perp / np.where(lp > 0, lp, 1.0)
+        bend = ((uba + ubc) * normal.conjugate()).real
+        den = 0.5 * lba + lbc
+        k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
+        k[idx] = k_in
+        k[starts] = k[starts + 1]
+        k[ends - 1] = k[ends - 2]
+        dc1, dc2 = k_in - k[prev_i], k_in - k[next_i]
+        move = shader._fc * k_in * _stop(k_in, shader._an) + shader._fcd * (
+            _stop(dc1, shader._ac) * dc1 + _stop(dc2, shader._ac) * dc2
+        )
+        m = z[idx] + np.where(moves_normal, move, 0.0) * normal
+        c = (1.0 - 2.0 * fp) * m + fp * z[next_i]
+        c[starts_next] += fp * z[first_of[starts_next]]
+        padded[pos] = c
+        z[idx] = lfilter([1.0], [1.0, -fp], padded)[pos]
+    out = np.stack([z.real, z.imag], axis=-1)
+    return q + shader._carricature * (out - q)
+
+
+@pytest.mark.parametrize("args", [(300, 0.05, 0, 0.2, 0, 0, 0, 0.5), (100, 0.1, 0, 0.2, 0, 0, 0, 1),
+                                  (40, 0.2, 0.3, 0.1, 0.0, 2.0, 1.5, 1.5)])  # fmt: skip
+def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args):
+    from linework.freestyle.shaders import SmoothingShader
+    from linework.style.curve import Stroke
+
+    rng = np.random.default_rng(2)
+    strokes = []
+    for n in (3, 4, 5, 9, 40, 120, 7):
+        pts = np.cumsum(rng.uniform(-6, 6, (n, 2)), axis=0) + 200
+        strokes.append(pts)
+    # level and upright runs (exact zeros in the edge vectors), a repeated point
+    strokes.append(np.c_[np.linspace(10, 90, 30), np.full(30, 50.0)])
+    strokes.append(np.c_[np.full(12, 20.0), np.linspace(5, 60, 12)])
+    strokes.append(np.array([[1.0, 1.0], [5.0, 2.0], [5.0, 2.0], [9.0, 7.0], [12.0, 3.0]]))
+    shader = SmoothingShader(*args)
+    made = [Stroke._from_points(None, [-1] * len(p), [-1] * len(p), [0.0] * len(p), p.copy())
+            for p in strokes]  # fmt: skip
+    shader.shade_many(made)
+    got = np.concatenate([s.points for s in made])
+    want = _smooth_by_gathers(shader, strokes)
+    assert np.array_equal(got, want)
+    assert np.abs(got - np.concatenate(strokes)).max() > 1e-2  # it did smooth

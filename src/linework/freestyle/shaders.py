@@ -818,25 +818,27 @@ class SmoothingShader(StrokeShader):
         first[starts] = True
         last = np.zeros(n_all, bool)
         last[ends - 1] = True
-        inner = ~(first | last)
-        idx = np.nonzero(inner)[0]  # the vertices that move, run by run
+        idx = np.flatnonzero(~(first | last))  # the vertices that move, run by run
         run = np.repeat(np.arange(len(batch)), lengths)[idx]
-        moves_normal = np.repeat(lengths > 4, lengths)[idx]
-        starts_next = np.zeros(len(idx), bool)
-        starts_next[np.searchsorted(idx, starts + 1)] = True  # first moving vertex of a stroke
+        # per vertex 1 .. n_all - 2 (every vertex but the very first and last: arrays over
+        # them are slices, not gathers; the values at strokes' ends are computed, unused)
+        moves_normal = np.repeat(lengths > 4, lengths)[1:-1]
+        all_move_normal = bool(moves_normal.all())
+        inner = idx - 1  # the moving vertices among 1 .. n_all - 2
         horizon = int(np.ceil(np.log(1e-17) / np.log(fp))) if fp > 0 else 0
         # the strokes' moving vertices laid out with ``horizon`` empty slots between strokes:
         # one linear filter over the whole layout then sums each stroke's recurrence, what
         # leaks from the stroke before having faded below double precision
         pos = idx + run * horizon
-        padded = np.zeros((int(pos[-1]) + 1 if len(pos) else 0, 2))
         from scipy.signal import lfilter  # imported on first use: it costs half a second
 
-        prev_i, next_i = idx - 1, idx + 1
-        first_of = starts[np.searchsorted(starts, idx, side="right") - 1]
-        padded = padded[:, 0].astype(complex)
         # 2D points as complex numbers: a difference, a length and a turn by 90° are one
         # operation each, which matters over hundreds of iterations
+        padded = np.zeros(int(pos[-1]) + 1 if len(pos) else 0, complex)
+        # the filter y_i = c_i + fp y_(i-1) runs on the real and imaginary parts at once: as
+        # interleaved reals, y_j = c_j + fp y_(j-2) (the same additions and products)
+        padded_re = padded.view(np.float64)
+        feedback = [1.0, 0.0, -fp]
         z = q[:, 0] + 1j * q[:, 1]
         k = np.zeros(n_all)
         fc, fcd, an, ac = self._fc, self._fcd, self._an, self._ac
@@ -844,30 +846,33 @@ class SmoothingShader(StrokeShader):
             edge = z[1:] - z[:-1]  # every edge, those between strokes unused
             length = np.abs(edge)
             unit = edge / np.where(length > 0, length, 1.0)
-            lba, lbc = length[prev_i], length[idx]
-            uba, ubc = -unit[prev_i], unit[idx]
+            lba, lbc = length[:-1], length[1:]
+            uba, ubc = -unit[:-1], unit[1:]
             perp = 1j * (ubc - uba)
             lp = np.abs(perp)
             normal = perp / np.where(lp > 0, lp, 1.0)
             bend = ((uba + ubc) * normal.conjugate()).real
             den = 0.5 * lba + lbc
             k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
-            k[idx] = k_in
+            k[1:-1] = k_in
             # the ends take their neighbours' curvature
             k[starts] = k[starts + 1]
             k[ends - 1] = k[ends - 2]
-            dc1, dc2 = k_in - k[prev_i], k_in - k[next_i]
-            move = fc * k_in * _stop(k_in, an) + fcd * (
-                _stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2
-            )
-            m = z[idx] + np.where(moves_normal, move, 0.0) * normal
-            c = (1.0 - 2.0 * fp) * m + fp * z[next_i]
-            c[starts_next] += fp * z[first_of[starts_next]]
-            if fp > 0:
-                padded[pos] = c
-                z[idx] = lfilter([1.0], [1.0, -fp], padded)[pos]
+            dc1, dc2 = k_in - k[:-2], k_in - k[2:]
+            # (a weight of 1, sigma 0, multiplies nothing: left out, the same numbers)
+            move = fc * k_in if an == 0.0 else fc * k_in * _stop(k_in, an)
+            if ac == 0.0:
+                move = move + fcd * (dc1 + dc2)
             else:
-                z[idx] = c
+                move = move + fcd * (_stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2)
+            m = z[1:-1] + (move if all_move_normal else np.where(moves_normal, move, 0.0)) * normal
+            c = (1.0 - 2.0 * fp) * m + fp * z[2:]
+            c[starts] += fp * z[starts]  # the first moving vertex follows its fixed end
+            if fp > 0:
+                padded[pos] = c[inner]
+                z[idx] = lfilter([1.0], feedback, padded_re).view(complex)[pos]
+            else:
+                z[idx] = c[inner]
         q = np.stack([z.real, z.imag], axis=-1)
         out = p0 + self._carricature * (q - p0)
         for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
