@@ -16,6 +16,7 @@ from linework.freestyle.functions import (
     pyInverseCurvature2DAngleF0D,
 )
 from linework.freestyle.predicates import (
+    FalseUP0D,
     NotUP1D,
     QuantitativeInvisibilityUP1D,
     TrueUP0D,
@@ -25,11 +26,14 @@ from linework.freestyle.predicates import (
     pyHigherNumberOfTurnsUP1D,
     pyParameterUP0D,
     pyParameterUP0DGoodOne,
+    pyUEqualsUP0D,
+    pyVertexNatureUP0D,
 )
 from linework.freestyle.types import Operators
 from linework.style import fastsplit, operators, pieces
 from linework.style.context import StyleContext, using_context
 from linework.style.curve import _PointSequence, _sample
+from linework.viewmap import nature as N
 from linework.viewmap.build import build_viewmap
 
 
@@ -50,14 +54,15 @@ def chains_of(vm):
     return ctx, list(ctx.chains)
 
 
-def split(vm, monkeypatch, args, general):
-    """The chains recursive_split makes, by the array path or (``general``) the recursion."""
+def split(vm, monkeypatch, args, general, op="recursive_split"):
+    """The chains recursive_split (or ``op``) makes, by the array path or (``general``) the
+    general one."""
     with monkeypatch.context() as m:
         if general:
-            m.setattr(fastsplit, "recursive_split_arrays", lambda *a: None)
+            m.setattr(fastsplit, f"{op}_arrays", lambda *a: None)
         ctx, _ = chains_of(vm)
         with using_context(ctx):
-            Operators.recursive_split(*args)
+            getattr(Operators, op)(*args)
     out = []
     for c in ctx.chains:
         q = c._sequence()
@@ -183,3 +188,61 @@ def test_primed_point_sequences_are_what_each_chain_samples(torus_vm, step):
     p.push_viewedge_back(*p.viewedges[0])
     assert not p._has_point_sequence(step)
     pieces.prime_point_sequences([], step)  # nothing to do
+
+
+@pytest.mark.parametrize("pred", [pyHigherLengthUP1D(40), NotUP1D(pyHigherLengthUP1D(100)),
+                                  pyHigherNumberOfTurnsUP1D(2, 0.3), TrueUP1D()])  # fmt: skip
+def test_select_over_chains_at_once_equals_calling_the_predicate(torus_vm, monkeypatch, pred):
+    def selected(pieces_too):
+        ctx, _ = chains_of(torus_vm)
+        with using_context(ctx):
+            # pieces of pieces as well as whole chains
+            Operators.recursive_split(pyInverseCurvature2DAngleF0D(), pyHigherLengthUP1D(60), 2)
+            before = list(ctx.chains)
+            with monkeypatch.context() as m:
+                if not pieces_too:
+                    m.setattr(operators, "_chains_where", lambda *a: None)
+                Operators.select(pred)
+        return [before.index(c) for c in ctx.active], len(before)
+
+    fast, n = selected(True)
+    slow, _ = selected(False)
+    assert fast == slow and n > len(chains_of(torus_vm)[1])
+    assert isinstance(pred, TrueUP1D) or 0 < len(fast) < n  # it chose
+
+
+TVERTEX, NON_T = pyVertexNatureUP0D(N.T_VERTEX), pyVertexNatureUP0D(N.NON_T_VERTEX)
+
+
+@pytest.mark.parametrize("preds", [[TVERTEX], [TVERTEX, TVERTEX], [NON_T, TVERTEX], [TrueUP0D()],
+                                   [FalseUP0D()], [pyUEqualsUP0D(0.5, 0.2)],
+                                   [TrueUP0D(), pyUEqualsUP0D(0.3, 0.1)]])  # fmt: skip
+def test_sequential_split_at_once_equals_chain_by_chain(torus_vm, monkeypatch, preds):
+    for sampling in (10, 0, 2.5):
+        args = [*preds, sampling]
+        fast = split(torus_vm, monkeypatch, args, False, "sequential_split")
+        slow = split(torus_vm, monkeypatch, args, True, "sequential_split")
+        assert_same_pieces(fast, slow)
+    assert len(fast) >= len(chains_of(torus_vm)[1])
+
+
+def test_curve_points_are_each_curves_own_sequence(torus_vm):
+    from linework.style.curve import Chain
+    from linework.style.elements import ViewEdge
+
+    _, chains = chains_of(torus_vm)
+    chains[1]._sequence()  # one made already
+    lone = Chain()  # a chain of one ViewEdge of one SVertex, and an empty one
+    lone._vm, lone._svs = torus_vm, [int(torus_vm.polyline_svertices[0])]
+    single = Chain()
+    single.push_viewedge_back(ViewEdge(torus_vm, 0), True)
+    cut = Chain(chains[0])
+    cut._a, cut._b, cut._t = [3, 4], [4, 5], [0.25, 0.5]  # a piece: its own points
+    curves = [*chains, lone, Chain(), single, cut, chains[2]]
+    a, b, t, counts = pieces.curve_points(curves)
+    assert not chains[0]._has_sequence()  # fresh chains read all together, nothing kept
+    want = [c._sequence() for c in curves]
+    assert counts.tolist() == [len(q) for q in want]
+    for got, k in zip((a, b, t), "abt", strict=True):
+        exp = np.concatenate([getattr(q, k) for q in want])
+        assert got.dtype == exp.dtype and np.array_equal(got, exp)

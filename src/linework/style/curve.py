@@ -323,11 +323,16 @@ class Curve(Interface1D):
 
         return self._cached(float(t), build)
 
-    def _has_point_sequence(self, t):
-        """Whether the points sampled every ``t`` are made already (and still current)."""
+    def _has_sequence(self, key=None):
+        """Whether the sequence of ``key`` (None: the points; a float: the points sampled
+        that often) is made already and still current."""
         cache = self.__dict__.get("_seq_cache")
         stamp = (len(self._a), len(getattr(self, "_svs", ())), id(self._vm))
-        return cache is not None and cache[0] == stamp and float(t) in cache[1]
+        return cache is not None and cache[0] == stamp and key in cache[1]
+
+    def _has_point_sequence(self, t):
+        """Whether the points sampled every ``t`` are made already (and still current)."""
+        return self._has_sequence(float(t))
 
     def _keep_point_sequence(self, t, seq):
         """Take ``seq`` as the points sampled every ``t`` (it must be what

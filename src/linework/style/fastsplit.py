@@ -20,19 +20,14 @@ import numpy as np
 from linework.freestyle.functions import Curvature2DAngleF0D, pyInverseCurvature2DAngleF0D
 from linework.freestyle.predicates import (
     FalseUP0D,
-    FalseUP1D,
-    NotUP1D,
     TrueUP0D,
-    TrueUP1D,
     pyHigherCurvature2DAngleUP0D,
-    pyHigherLengthUP1D,
-    pyHigherNumberOfTurnsUP1D,
     pyParameterUP0D,
     pyParameterUP0DGoodOne,
 )
 from linework.style.curve import Chain, _PointSequence
 from linework.style.elements import Id
-from linework.style.pieces import Pieces, runs, sample_pieces
+from linework.style.pieces import Pieces, chain_pieces, predicate_1d_form, runs, sample_pieces
 
 # --- the built-in functions and predicates, over many pieces --------------------------------
 
@@ -77,39 +72,6 @@ def _pred0_form(pred):
     return None
 
 
-def _turns(pieces, angle):
-    """Per piece, how many of its points turn by more than ``angle`` (the curvature at an
-    end is its neighbour's; a piece of fewer than three points turns by 0 everywhere)."""
-    counts = pieces.counts
-    out = np.where(counts < 3, counts if 0.0 > angle else 0, 0).astype(np.int64)
-    piece, k = pieces.interior()
-    if len(k):
-        turned = (pieces.curvatures(k) > angle).astype(np.int64)
-        big = np.unique(piece)
-        first = pieces.starts[big] + 1  # the interior runs, in order
-        start_in_k = np.searchsorted(k, first)
-        end_in_k = np.searchsorted(k, pieces.ends[big] - 2)
-        out[big] = np.add.reduceat(turned, start_in_k) + turned[start_in_k] + turned[end_in_k]
-    return out
-
-
-def _pred1_form(pred):
-    """``holds(pieces)`` for a built-in 1D predicate, bool (m,), else None."""
-    kind = type(pred)
-    if kind is TrueUP1D:
-        return lambda pieces: np.ones(len(pieces), bool)
-    if kind is FalseUP1D:
-        return lambda pieces: np.zeros(len(pieces), bool)
-    if kind is NotUP1D:
-        inner = _pred1_form(pred.predicate)
-        return None if inner is None else (lambda pieces: ~inner(pieces))
-    if kind is pyHigherLengthUP1D:
-        return lambda pieces: pieces.lengths() > pred._l
-    if kind is pyHigherNumberOfTurnsUP1D and type(pred.func) is Curvature2DAngleF0D:
-        return lambda pieces: _turns(pieces, pred._a) > pred._n
-    return None
-
-
 def _split_points(pieces, values_of, holds):
     """Per piece, the interior point where the function is smallest (the first of equals)
     among those where the 0D predicate holds; -1 where there is none."""
@@ -135,15 +97,17 @@ def _split_points(pieces, values_of, holds):
 # --- the operator ---------------------------------------------------------------------------
 
 
-def _piece_chain(top, vm, a, b, t, x):
-    """The chain of one piece of ``top``, its point sequence (and arc lengths) made already."""
+def _piece_chain(top, vm, a, b, t, x=None):
+    """The chain of one piece of ``top``, its point sequence (and arc lengths, when given)
+    made already."""
     out = Chain(Id(top.id))
     out._vm = vm
     out._nature = top._nature
     out._edges = list(top._edges)
     out._a, out._b, out._t = a.tolist(), b.tolist(), t.tolist()
     seq = _PointSequence(vm, a.copy(), b.copy(), t.copy())
-    seq._abscissa = x.copy()
+    if x is not None:
+        seq._abscissa = x.copy()
     out._keep_sequence(seq)
     return out
 
@@ -166,19 +130,16 @@ def recursive_split_arrays(chains, func, pred0, pred1, sampling, max_depth):
         as it is); None when the function or a predicate is not one this module can evaluate
         over arrays (the caller then takes the general path).
     """
-    values_of, holds, splits = _function_form(func), _pred0_form(pred0), _pred1_form(pred1)
+    values_of, holds, splits = _function_form(func), _pred0_form(pred0), predicate_1d_form(pred1)
     if values_of is None or holds is None or splits is None:
         return None
     if not chains:
         return []
-    if any(type(c) is not Chain or c._vm is None for c in chains):
+    level = chain_pieces(chains)
+    if level is None:
         return None
-    vm = chains[0]._vm
-    if any(c._vm is not vm for c in chains):
-        return None
+    vm = level.vm
     seqs = [c._sequence() for c in chains]
-    level = Pieces(vm, np.concatenate([q.a for q in seqs]), np.concatenate([q.b for q in seqs]),
-                    np.concatenate([q.t for q in seqs]), [len(q) for q in seqs])  # fmt: skip
     top = np.arange(len(chains))
     keys = [(i,) for i in range(len(chains))]
     leaves = []  # (key, chain)
@@ -224,3 +185,82 @@ def recursive_split_arrays(chains, func, pred0, pred1, sampling, max_depth):
         level = Pieces(vm, sampled.a[rows], sampled.b[rows], sampled.t[rows], counts)
     leaves.sort(key=lambda leaf: leaf[0])
     return [c for _, c in leaves]
+
+
+# --- sequential_split ---------------------------------------------------------------------
+
+
+def _pointwise_holds(pred):
+    """``holds(geom, k)`` of a built-in 0D predicate whose value at a point depends on that
+    point alone (so that it can be asked about many curves' points at once), else None."""
+    from linework.freestyle.functions import pyCurvilinearLengthF0D
+    from linework.freestyle.predicates import pyUEqualsUP0D, pyVertexNatureUP0D
+
+    kind = type(pred)
+    if kind in (TrueUP0D, FalseUP0D, pyVertexNatureUP0D):
+        return pred._holds
+    if kind is pyUEqualsUP0D and type(pred._func) is pyCurvilinearLengthF0D:
+        return pred._holds
+    return None
+
+
+def sequential_split_arrays(chains, preds, sampling):
+    """The pieces of ``Operators.sequential_split`` for all chains at once.
+
+    Parameters
+    ----------
+    chains : list of Chain
+    preds : list of one or two UnaryPredicate0D
+        The cutting predicate, or the starting and stopping ones.
+    sampling : float
+
+    Returns
+    -------
+    list of Chain or None
+        The pieces in order (a chain of fewer than two points kept as it is); None when a
+        predicate is not one whose values over many curves at once this module knows.
+    """
+    from linework.freestyle.functions import _Geom
+
+    holds = [_pointwise_holds(p) for p in preds]
+    if not 1 <= len(holds) <= 2 or any(h is None for h in holds):
+        return None
+    if not chains:
+        return []
+    level = chain_pieces(chains)
+    if level is None:
+        return None
+    vm = level.vm
+    which = np.flatnonzero(level.counts >= 2)  # fewer points: kept as they are
+    pieces = sample_pieces(level.take(which), sampling)
+    n = len(pieces.a)
+    run, _ = runs(pieces.counts)
+    first = np.zeros(n, bool)
+    first[pieces.starts] = True
+    last = np.zeros(n, bool)
+    last[pieces.ends - 1] = True
+    geom = _Geom(_PointSequence(vm, pieces.a, pieces.b, pieces.t))
+    every = np.arange(n, dtype=np.int64)
+    inner = ~first & ~last
+    if len(holds) == 1:
+        # cut at the inner points where it holds: pieces between consecutive cuts
+        cuts = np.flatnonzero(first | last | (inner & np.asarray(holds[0](geom, every), bool)))
+        same = run[cuts[:-1]] == run[cuts[1:]]
+        lo, hi = cuts[:-1][same], cuts[1:][same]
+    else:
+        # a piece starts at the first point and where the start holds inside, and ends at
+        # the first point after its start where the stop holds (else at the last point)
+        lo = np.flatnonzero(first | (inner & np.asarray(holds[0](geom, every), bool)))
+        stops = np.flatnonzero(~first & np.asarray(holds[1](geom, every), bool))
+        j = np.searchsorted(stops, lo, side="right")
+        at = stops[np.minimum(j, len(stops) - 1)] if len(stops) else lo
+        found = (j < len(stops)) & (run[at] == run[lo])
+        hi = np.where(found, at, pieces.ends[run[lo]] - 1)
+    owner = run[lo]  # index into ``which``
+    per_chain = [[c] for c in chains]
+    for i in which.tolist():
+        per_chain[i] = []
+    a, b, t = pieces.a, pieces.b, pieces.t
+    for r, s, e in zip(which[owner].tolist(), lo.tolist(), (hi + 1).tolist(), strict=True):
+        per_chain[r].append(_piece_chain(chains[r], vm, a[s:e], b[s:e], t[s:e]))
+    return [c for cs in per_chain for c in cs]

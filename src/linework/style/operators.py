@@ -46,11 +46,25 @@ def select(pred):
             idx = ctx.active_edge_indices()
             keep = np.asarray(fast(ctx, idx), bool).reshape(len(idx))
             ctx.set_active_edges(idx[keep])
+        elif (keep := _chains_where(pred, ctx)) is not None:
+            ctx.active = [e for e, k in zip(ctx.active, keep.tolist(), strict=True) if k]
         else:
             ctx.active = [e for e in ctx.active if _call_predicate(pred, e)]
         if ctx.active_kind == "viewedges":
             ctx.selected[:] = False
             ctx.selected[ctx.active_edge_indices()] = True
+
+
+def _chains_where(pred, ctx):
+    """Whether a built-in 1D predicate holds for each chain of the active set, all at once
+    (bool array), or None: not chains, or a predicate without that form."""
+    from linework.style.pieces import chain_pieces, predicate_1d_form
+
+    if ctx.active_kind != "chains" or not ctx.active:
+        return None
+    holds = predicate_1d_form(pred)
+    pieces = chain_pieces(ctx.active) if holds is not None else None
+    return None if pieces is None else np.asarray(holds(pieces), bool)
 
 
 def _chain_one(ctx, it, start, pred, forward_only):
@@ -203,9 +217,18 @@ def sequential_split(*args):
     preds = [a for a in args if not isinstance(a, (int, float))]
     numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
     sampling = float(numbers[0]) if numbers else 0.0
+    from linework.style.fastsplit import sequential_split_arrays
+
     with ctx.running(f"Operators.sequential_split({', '.join(_name(p) for p in preds)})"):
+        chains = _active_chains(ctx)
+        # built-in predicates of the point alone: every chain's points at once
+        out = sequential_split_arrays(chains, preds, sampling)
+        if out is not None:
+            ctx.active = out
+            ctx.chains = out
+            return
         out = []
-        for ch in _active_chains(ctx):
+        for ch in chains:
             seq = _points_of(ch, sampling)
             n = len(seq)
             if n < 2:
@@ -391,24 +414,23 @@ def _stroke_from(inter):
 def _strokes_from(inters):
     """Strokes for many chains at once: one vertex per point, consecutive duplicates
     (points closer than 1e-6 px) skipped, the last point always kept."""
-    seqs = []
+    from linework.style.pieces import curve_points
+
+    curves = []
     for inter in inters:
         if isinstance(inter, ViewEdge):
             c = Chain(Id(inter.id))
             c.push_viewedge_back(inter, True)
             inter = c
-        seqs.append((inter, inter._sequence()))
-    counts = np.array([len(q) for _, q in seqs], np.int64)
+        curves.append(inter)
+    a, b, t, counts = curve_points(curves)
     out = []
     if counts.sum() == 0:
-        for inter, _ in seqs:
+        for inter in curves:
             out.append(Stroke._from_points(inter._vm, [], [], [], np.zeros((0, 2)), inter.id,
                                            int(inter.nature)))  # fmt: skip
         return out
-    vm = next(inter._vm for inter, _ in seqs if inter._vm is not None)
-    a = np.concatenate([q.a for _, q in seqs])
-    b = np.concatenate([q.b for _, q in seqs])
-    t = np.concatenate([q.t for _, q in seqs])
+    vm = next(inter._vm for inter in curves if inter._vm is not None)
     pa = vm.sv_point2d[a, :2]
     pb = vm.sv_point2d[np.maximum(b, 0), :2]
     p = pa + t[:, None] * (pb - pa)
@@ -432,7 +454,7 @@ def _strokes_from(inters):
     new_starts = new_ends - new_counts
     return Stroke._many_from_points(
         vm, a[keep], b[keep], t[keep], p[keep], new_starts.tolist(), new_ends.tolist(),
-        [inter.id for inter, _ in seqs], [int(inter.nature) for inter, _ in seqs],
+        [inter.id for inter in curves], [int(inter.nature) for inter in curves],
     )  # fmt: skip
 
 

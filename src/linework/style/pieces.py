@@ -9,6 +9,8 @@ curve's start), so the results equal the one-curve-at-a-time ones bit for bit
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 
 from linework.style.curve import _PointSequence, _samples_on_segments
@@ -179,6 +181,53 @@ def sample_pieces(pieces, step):
     return Pieces(pieces.vm, a, b, t, counts)
 
 
+# --- built-in 1D predicates over many pieces ---------------------------------------------
+
+
+def _turns(pieces, angle):
+    """Per piece, how many of its points turn by more than ``angle`` (the curvature at an
+    end is its neighbour's; a piece of fewer than three points turns by 0 everywhere)."""
+    counts = pieces.counts
+    out = np.where(counts < 3, counts if 0.0 > angle else 0, 0).astype(np.int64)
+    piece, k = pieces.interior()
+    if len(k):
+        turned = (pieces.curvatures(k) > angle).astype(np.int64)
+        big = np.unique(piece)
+        first = pieces.starts[big] + 1  # the interior runs, in order
+        start_in_k = np.searchsorted(k, first)
+        end_in_k = np.searchsorted(k, pieces.ends[big] - 2)
+        out[big] = np.add.reduceat(turned, start_in_k) + turned[start_in_k] + turned[end_in_k]
+    return out
+
+
+def predicate_1d_form(pred):
+    """``holds(pieces)`` for a built-in 1D predicate, bool (m,) (what calling it on each
+    piece as a Chain gives), else None."""
+    from linework.freestyle.functions import Curvature2DAngleF0D
+    from linework.freestyle.predicates import (
+        FalseUP1D,
+        NotUP1D,
+        TrueUP1D,
+        pyHigherLengthUP1D,
+        pyHigherNumberOfTurnsUP1D,
+    )
+
+    kind = type(pred)
+    if kind is TrueUP1D:
+        return lambda pieces: np.ones(len(pieces), bool)
+    if kind is FalseUP1D:
+        return lambda pieces: np.zeros(len(pieces), bool)
+    if kind is NotUP1D:
+        inner = predicate_1d_form(pred.predicate)
+        return None if inner is None else (lambda pieces: ~inner(pieces))
+    if kind is pyHigherLengthUP1D:
+        return lambda pieces: pieces.lengths() > pred._l
+    if kind is pyHigherNumberOfTurnsUP1D and type(pred.func) is Curvature2DAngleF0D:
+        return lambda pieces: _turns(pieces, pred._a) > pred._n
+    return None
+
+
+
 def prime_point_sequences(curves, step):
     """Sample all ``curves`` every ``step`` at once and keep each one's samples, as its own
     ``_point_sequence(step)`` would make them (for operators about to ask every curve).
@@ -210,3 +259,68 @@ def prime_point_sequences(curves, step):
         lo, hi = starts[k], ends[k]
         c._keep_point_sequence(step, _PointSequence(vm, out.a[lo:hi].copy(), out.b[lo:hi].copy(),
                                                     out.t[lo:hi].copy()))  # fmt: skip
+
+
+def curve_points(curves):
+    """The (a, b, t) points of many curves, concatenated, as each one's ``_sequence()`` has
+    them; chains fresh from chaining (their SVertices only) are converted all together.
+
+    Parameters
+    ----------
+    curves : list of Curve
+
+    Returns
+    -------
+    a, b, t : ndarrays of shape (n,)
+    counts : ndarray of shape (len(curves),)
+    """
+    from linework.style.curve import Chain
+
+    fresh = [type(c) is Chain and bool(c._svs) and not c._a and not c._has_sequence()
+             for c in curves]  # fmt: skip
+    counts = np.array([len(c._svs) if f else len(c._sequence()) for c, f in zip(curves, fresh,
+                       strict=True)], np.int64)  # fmt: skip
+    n = int(counts.sum())
+    a = np.empty(n, np.int64)
+    b = np.empty(n, np.int64)
+    t = np.zeros(n)
+    fresh = np.array(fresh, bool)
+    ends = np.cumsum(counts)
+    starts = ends - counts
+    if fresh.any():
+        # each SVertex at t = 0 towards the next; the last at t = 1 on the last segment (so
+        # that it knows its FEdge), a lone one alone (_vertices_as_points for all at once)
+        rows = np.concatenate([np.arange(s, e) for s, e in zip(starts[fresh].tolist(),
+                               ends[fresh].tolist(), strict=True)])  # fmt: skip
+        svs = np.fromiter(itertools.chain.from_iterable(c._svs for c, f in zip(curves, fresh,
+                          strict=True) if f), np.int64, len(rows))  # fmt: skip
+        a[rows] = svs
+        b[rows[:-1]] = svs[1:]  # (wrong at each run's end: set below)
+        last = ends[fresh] - 1
+        many = last[counts[fresh] >= 2]
+        b[many] = a[many]
+        a[many] = a[many - 1]
+        t[many] = 1.0
+        b[last[counts[fresh] == 1]] = -1
+    for k in np.flatnonzero(~fresh).tolist():
+        q = curves[k]._sequence()
+        a[starts[k] : ends[k]], b[starts[k] : ends[k]], t[starts[k] : ends[k]] = q.a, q.b, q.t
+    return a, b, t, counts
+
+
+def chain_pieces(chains):
+    """The points of ``chains`` (of one view map) as :class:`Pieces`, their arc lengths kept
+    where the chains have them already; None when they are not all Chains of one view map."""
+    from linework.style.curve import Chain
+
+    if not chains or any(type(c) is not Chain or c._vm is None for c in chains):
+        return None
+    vm = chains[0]._vm
+    if any(c._vm is not vm for c in chains):
+        return None
+    seqs = [c._sequence() for c in chains]
+    a, b, t = (np.concatenate([getattr(q, k) for q in seqs]) for k in "abt")
+    x = None
+    if all(q._abscissa is not None and len(q._abscissa) == len(q) for q in seqs):
+        x = np.concatenate([q._abscissa for q in seqs])
+    return Pieces(vm, a, b, t, [len(q) for q in seqs], x)
