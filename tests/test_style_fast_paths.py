@@ -368,3 +368,26 @@ def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args):
     want = _smooth_by_gathers(shader, strokes)
     assert np.array_equal(got, want)
     assert np.abs(got - np.concatenate(strokes)).max() > 1e-2  # it did smooth
+
+
+DENSITY = HEAD + """
+from freestyle.predicates import pyDensityUP1D
+from freestyle.shaders import ConstantThicknessShader
+from freestyle.types import IntegrationType
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator())
+Operators.sequential_split(pyParameterUP0D(0.0, 1.0), 30)  # many pieces, side by side
+Operators.create(@PRED@, [ConstantThicknessShader(4), SamplingShader(5.0)])
+"""
+
+
+def test_causal_density_create_with_chains_sampled_at_once_equals_one_by_one(torus_vm, tmp_path):
+    """pyDensityUP1D: all chains sampled and their strokes made together, against the same
+    predicate hidden from linework (each chain sampled, each stroke made when chosen)."""
+    pred = "pyDensityUP1D(2, 0.05, IntegrationType.MEAN, 4)"
+    fast = run(torus_vm, DENSITY.replace("@PRED@", pred), tmp_path, "fast")
+    slow = run(torus_vm, DENSITY.replace("@PRED@", f"Slow1D({pred})"), tmp_path, "slow")
+    everything = run(torus_vm, DENSITY.replace("@PRED@", "TrueUP1D()"), tmp_path, "all")
+    same_strokes(fast, slow)
+    assert np.array_equal(fast[0].thickness_array, slow[0].thickness_array)
+    assert 0 < len(fast) < len(everything)  # the density left some out

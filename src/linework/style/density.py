@@ -139,12 +139,15 @@ class CausalDensity:
     # --- queries ------------------------------------------------------------------------
 
     def _region(self, x0, y0, x1, y1):
-        """Coverage of pixels [x0, x1) x [y0, y1) (rows bottom-up), zero outside the picture.
+        """Coverage of pixels [x0, x1) x [y0, y1) (rows bottom-up), zero outside the picture
+        (a view of :attr:`coverage` when it lies inside: not to be written).
 
         Reads only that region from the drawing surface when it has changed.
         """
         self._flush((x0, y0, x1, y1))
         h, w = self.height, self.width
+        if x0 >= 0 and y0 >= 0 and x1 <= w and y1 <= h:
+            return self._coverage[y0:y1, x0:x1]  # inside the picture: the pixels themselves
         out = np.zeros((y1 - y0, x1 - x0))
         cx0, cy0, cx1, cy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
         if cx0 >= cx1 or cy0 >= cy1:

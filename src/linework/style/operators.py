@@ -504,15 +504,22 @@ def create(pred, shaders):
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
             elements = list(ctx.active)
-            _sample_for(pred, elements)
-            for inter in elements:
+            made = None
+            if _sample_for(pred, elements):
+                # a built-in predicate, which leaves the chains as they are: their strokes
+                # can be made all together (when the first is chosen)
+                made = []
+            for k, inter in enumerate(elements):
                 if _call_predicate(pred, inter):
-                    shade(_strokes_from([inter])[0])
+                    if made == []:
+                        made = _strokes_from(elements)
+                    shade(made[k] if made else _strokes_from([inter])[0])
 
 
 def _sample_for(pred, elements):
     """Sample at once the points of the chains that a built-in predicate is about to sample
-    one by one (each chain keeps its samples, the same as it would make them alone)."""
+    one by one (each chain keeps its samples, the same as it would make them alone); whether
+    ``pred`` is such a built-in."""
     from linework.freestyle.functions import DensityF1D
     from linework.freestyle.predicates import pyDensityUP1D
     from linework.style.pieces import prime_point_sequences
@@ -520,6 +527,8 @@ def _sample_for(pred, elements):
     if type(pred) is pyDensityUP1D and type(pred._func) is DensityF1D:
         curves = [e for e in elements if isinstance(e, Chain)]
         prime_point_sequences(curves, pred._func._sampling)
+        return True
+    return False
 
 
 def reset(delete_strokes=True):
