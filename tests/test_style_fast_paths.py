@@ -391,3 +391,32 @@ def test_causal_density_create_with_chains_sampled_at_once_equals_one_by_one(tor
     same_strokes(fast, slow)
     assert np.array_equal(fast[0].thickness_array, slow[0].thickness_array)
     assert 0 < len(fast) < len(everything)  # the density left some out
+
+
+def test_simple_shaders_over_many_strokes_equal_one_at_a_time():
+    from linework.freestyle import shaders as S
+    from linework.style.curve import Stroke
+
+    rng = np.random.default_rng(4)
+    made = [Stroke._from_points(None, [-1] * n, [-1] * n, [0.0] * n, rng.uniform(0, 50, (n, 2)))
+            for n in (0, 1, 2, 3, 4, 7, 30)]  # fmt: skip
+    for shader in (S.IncreasingColorShader(1, 0, 0, 1, 0, 1, 0, 0.5),
+                   S.IncreasingThicknessShader(1.5, 30), S.ConstantThicknessShader(3),
+                   S.ConstantColorShader(0.2, 0.3, 0.4, 0.5)):  # fmt: skip
+        one, many = [Stroke(s) for s in made], [Stroke(s) for s in made]
+        for s in one:
+            shader.shade(s)
+        shader.shade_many(many)
+        for a, b in zip(one, many, strict=True):
+            assert np.array_equal(a.color_array, b.color_array)
+            assert np.array_equal(a.alpha_array, b.alpha_array)
+            assert np.array_equal(a.thickness_array, b.thickness_array)
+        assert not np.array_equal(one[-1].thickness_array, made[-1].thickness_array) or (
+            not np.array_equal(one[-1].color_array, made[-1].color_array))  # it shaded
+
+    class Mine(S.IncreasingColorShader):  # its own shade: no batch form that would skip it
+        def shade(self, stroke):
+            stroke.alpha_array[:] = 0.25
+
+    assert Mine(1, 0, 0, 1, 0, 1, 0, 1).shade_many is None
+    assert S.IncreasingColorShader(1, 0, 0, 1, 0, 1, 0, 1).shade_many is not None

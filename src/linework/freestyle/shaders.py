@@ -126,6 +126,21 @@ def _index_param(n):
     return np.arange(n) / (n - 1) if n > 1 else np.zeros(n)
 
 
+def _index_params(counts):
+    """:func:`_index_param` of strokes of ``counts`` vertices, concatenated, shape
+    (sum(counts),) (the same divisions)."""
+    counts = np.asarray(counts, np.int64)
+    place = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    n = np.repeat(counts, counts)
+    return np.divide(place, n - 1, out=np.zeros(len(place)), where=n > 1)
+
+
+def _many_form(shader, cls, many):
+    """``many`` (a shader's shade_many) unless a subclass changed ``shade``: then None, so
+    that each stroke goes through its own ``shade``."""
+    return many if type(shader).shade is cls.shade else None
+
+
 def _set_thickness(stroke, total):
     """Give each vertex ``total`` (shape (n,) or scalar), split evenly between its sides."""
     stroke.thickness_array[:] = np.asarray(total, float).reshape(-1, 1) / 2.0
@@ -1037,6 +1052,15 @@ class ConstantThicknessShader(StrokeShader):
     def shade(self, stroke):
         stroke.thickness_array[:] = self._t / 2.0
 
+    @property
+    def shade_many(self):
+        return _many_form(self, ConstantThicknessShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        half = self._t / 2.0
+        for stroke in strokes:
+            stroke.thickness_array[:] = half
+
 
 def _rise_and_fall(n, t_a, t_b):
     """Freestyle's increasing profile: A to (A + B) / 2 at the middle vertex, back to A.
@@ -1066,6 +1090,23 @@ class IncreasingThicknessShader(StrokeShader):
 
     def shade(self, stroke):
         _set_thickness(stroke, _rise_and_fall(len(stroke), self._a, self._b))
+
+    @property
+    def shade_many(self):
+        return _many_form(self, IncreasingThicknessShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` of many strokes, their profiles computed together."""
+        counts = np.array([len(st) for st in strokes], np.int64)
+        starts = np.cumsum(counts) - counts
+        c = _index_params(counts)
+        place = np.arange(len(c)) - np.repeat(starts, counts)
+        first_half = place < np.repeat((counts - 1) / 2.0, counts)
+        t_a, t_b = self._a, self._b
+        total = np.where(first_half, (1 - c) * t_a + c * t_b, (1 - c) * t_b + c * t_a)
+        half = total.reshape(-1, 1) / 2.0
+        for st, lo, n in zip(strokes, starts.tolist(), counts.tolist(), strict=True):
+            st.thickness_array[:] = half[lo : lo + n]
 
 
 class ConstrainedIncreasingThicknessShader(StrokeShader):
@@ -1184,6 +1225,15 @@ class ConstantColorShader(StrokeShader):
         stroke.color_array[:] = self._c
         stroke.alpha_array[:] = self._a
 
+    @property
+    def shade_many(self):
+        return _many_form(self, ConstantColorShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        for stroke in strokes:
+            stroke.color_array[:] = self._c
+            stroke.alpha_array[:] = self._a
+
 
 class IncreasingColorShader(StrokeShader):
     """Colour and alpha changing linearly from the first colour (first vertex) to the second
@@ -1207,6 +1257,20 @@ class IncreasingColorShader(StrokeShader):
         rgba = (1 - c) * self._c1 + c * self._c2
         stroke.color_array[:] = rgba[:, :3]
         stroke.alpha_array[:] = rgba[:, 3]
+
+    @property
+    def shade_many(self):
+        return _many_form(self, IncreasingColorShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` of many strokes, their colours computed together."""
+        counts = np.array([len(st) for st in strokes], np.int64)
+        c = _index_params(counts)[:, None]
+        rgba = (1 - c) * self._c1 + c * self._c2
+        starts = (np.cumsum(counts) - counts).tolist()
+        for st, lo, n in zip(strokes, starts, counts.tolist(), strict=True):
+            st.color_array[:] = rgba[lo : lo + n, :3]
+            st.alpha_array[:] = rgba[lo : lo + n, 3]
 
 
 class ColorNoiseShader(_NoiseAlongStroke):
