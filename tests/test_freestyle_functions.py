@@ -625,6 +625,29 @@ def test_local_density_reads_each_points_own_pixels():
     assert got.max() > 0.2 and got.min() == 0.0
 
 
+def test_a_repeated_local_query_is_answered_again_only_when_the_drawing_changed():
+    from linework.style.density import CausalDensity
+
+    d = CausalDensity(120, 90)
+    s = free_stroke([[10, 20], [100, 70]])
+    s.thickness_array[:] = 3.0
+    d.add(s)
+    x, y = np.linspace(20, 90, 50), np.linspace(25, 65, 50)
+    first = d.density(x, y, 2.0)
+    again = d.density(x.copy(), y.copy(), 2.0)
+    assert np.array_equal(first, again) and again is not first and first.max() > 0.2
+    again[:] = -1.0  # the caller's to change: the next answer is not that array
+    assert np.array_equal(d.density(x, y, 2.0), first)
+    far = free_stroke([[110, 5], [118, 5]])  # added away from the points: the same answer
+    d.add(far)
+    assert np.array_equal(d.density(x, y, 2.0), first)
+    near = free_stroke([[20, 40], [90, 40]])  # across them: drawn, and seen
+    near.thickness_array[:] = 3.0
+    d.add(near)
+    assert d.density(x, y, 2.0).sum() > first.sum() + 1.0
+    assert d.density(x, y, 3.0).shape == first.shape  # another window: its own answer
+
+
 def test_causal_density_counts_what_the_renderer_draws():
     from linework.style.density import CausalDensity
 

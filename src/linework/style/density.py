@@ -48,6 +48,11 @@ class CausalDensity:
         self._coverage = np.zeros((self.height, self.width))
         self._blurred = {}
         self._pending = []  # (mark, its pixel bounds) added but not yet drawn
+        # the coverage changes only where strokes are read back: its version, and the last
+        # local query with the version it read (a predicate often asks twice at the same
+        # points, the mean and the maximum of one density)
+        self._version = 0
+        self._last_query = None
 
     # --- drawing ------------------------------------------------------------------------
 
@@ -117,6 +122,7 @@ class CausalDensity:
         self._blurred.clear()
         if x0 >= x1 or y0 >= y1:
             return
+        self._version += 1
         # skia's rows go down: Freestyle rows [y0, y1) are skia rows [h - y1, h - y0)
         part = self._surface.makeImageSnapshot(skia.IRect.MakeLTRB(x0, h - y1, x1, h - y0))
         # ink on the inverted page: the mean of the colour channels
@@ -138,13 +144,15 @@ class CausalDensity:
 
     # --- queries ------------------------------------------------------------------------
 
-    def _region(self, x0, y0, x1, y1):
+    def _region(self, x0, y0, x1, y1, flush=True):
         """Coverage of pixels [x0, x1) x [y0, y1) (rows bottom-up), zero outside the picture
         (a view of :attr:`coverage` when it lies inside: not to be written).
 
-        Reads only that region from the drawing surface when it has changed.
+        Reads only that region from the drawing surface when it has changed (``flush``:
+        unless the caller has just drawn what may ink it).
         """
-        self._flush((x0, y0, x1, y1))
+        if flush:
+            self._flush((x0, y0, x1, y1))
         h, w = self.height, self.width
         if x0 >= 0 and y0 >= 0 and x1 <= w and y1 <= h:
             return self._coverage[y0:y1, x0:x1]  # inside the picture: the pixels themselves
@@ -162,15 +170,22 @@ class CausalDensity:
         cy = ys.ravel() - 0.5
         jx = np.floor(cx).astype(np.int64)
         jy = np.floor(cy).astype(np.int64)
+        # the pixels the windows read: draw what may ink them, then the same query on the
+        # same coverage is the same answer
+        x0, x1 = int(jx.min()) - r, int(jx.max()) + r + 2
+        y0, y1 = int(jy.min()) - r, int(jy.max()) + r + 2
+        self._flush((x0, y0, x1, y1))
+        query = (sigma, xs.shape, xs.tobytes(), ys.tobytes())
+        last = self._last_query
+        if last is not None and last[0] == self._version and last[1] == query:
+            return last[2] if np.ndim(last[2]) == 0 else last[2].copy()
         offsets = np.arange(-r, r + 2)
         gx = jx[:, None] + offsets  # (Q, W) pixel columns around each point
         gy = jy[:, None] + offsets
         norm = sigma * np.sqrt(2.0 * np.pi)  # the whole kernel: outside the picture is empty
         wx = _gaussian(gx - cx[:, None], sigma) / norm
         wy = _gaussian(gy - cy[:, None], sigma) / norm
-        x0, x1 = int(gx.min()), int(gx.max()) + 1
-        y0, y1 = int(gy.min()), int(gy.max()) + 1
-        region = self._region(x0, y0, x1, y1)
+        region = self._region(x0, y0, x1, y1, flush=False)
         # the (W, W) pixels around each point: windows of the region (a copy of rows, not a
         # gather of single pixels; the same values)
         w = len(offsets)
@@ -180,7 +195,9 @@ class CausalDensity:
         patch = windows[gy[:, 0] - y0, gx[:, 0] - x0]  # (Q, W, W)
         out = np.einsum("qi,qij,qj->q", wy, patch, wx)
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
-        return float(out) if out.ndim == 0 else out
+        out = float(out) if out.ndim == 0 else out
+        self._last_query = (self._version, query, out if np.ndim(out) == 0 else out.copy())
+        return out
 
     def _smoothed(self, sigma):
         key = round(float(sigma), 6)
