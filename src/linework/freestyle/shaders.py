@@ -126,6 +126,21 @@ def _index_param(n):
     return np.arange(n) / (n - 1) if n > 1 else np.zeros(n)
 
 
+def _index_params(counts):
+    """:func:`_index_param` of strokes of ``counts`` vertices, concatenated, shape
+    (sum(counts),) (the same divisions)."""
+    counts = np.asarray(counts, np.int64)
+    place = np.arange(int(counts.sum())) - np.repeat(np.cumsum(counts) - counts, counts)
+    n = np.repeat(counts, counts)
+    return np.divide(place, n - 1, out=np.zeros(len(place)), where=n > 1)
+
+
+def _many_form(shader, cls, many):
+    """``many`` (a shader's shade_many) unless a subclass changed ``shade``: then None, so
+    that each stroke goes through its own ``shade``."""
+    return many if type(shader).shade is cls.shade else None
+
+
 def _set_thickness(stroke, total):
     """Give each vertex ``total`` (shape (n,) or scalar), split evenly between its sides."""
     stroke.thickness_array[:] = np.asarray(total, float).reshape(-1, 1) / 2.0
@@ -818,25 +833,27 @@ class SmoothingShader(StrokeShader):
         first[starts] = True
         last = np.zeros(n_all, bool)
         last[ends - 1] = True
-        inner = ~(first | last)
-        idx = np.nonzero(inner)[0]  # the vertices that move, run by run
+        idx = np.flatnonzero(~(first | last))  # the vertices that move, run by run
         run = np.repeat(np.arange(len(batch)), lengths)[idx]
-        moves_normal = np.repeat(lengths > 4, lengths)[idx]
-        starts_next = np.zeros(len(idx), bool)
-        starts_next[np.searchsorted(idx, starts + 1)] = True  # first moving vertex of a stroke
+        # per vertex 1 .. n_all - 2 (every vertex but the very first and last: arrays over
+        # them are slices, not gathers; the values at strokes' ends are computed, unused)
+        moves_normal = np.repeat(lengths > 4, lengths)[1:-1]
+        all_move_normal = bool(moves_normal.all())
+        inner = idx - 1  # the moving vertices among 1 .. n_all - 2
         horizon = int(np.ceil(np.log(1e-17) / np.log(fp))) if fp > 0 else 0
         # the strokes' moving vertices laid out with ``horizon`` empty slots between strokes:
         # one linear filter over the whole layout then sums each stroke's recurrence, what
         # leaks from the stroke before having faded below double precision
         pos = idx + run * horizon
-        padded = np.zeros((int(pos[-1]) + 1 if len(pos) else 0, 2))
         from scipy.signal import lfilter  # imported on first use: it costs half a second
 
-        prev_i, next_i = idx - 1, idx + 1
-        first_of = starts[np.searchsorted(starts, idx, side="right") - 1]
-        padded = padded[:, 0].astype(complex)
         # 2D points as complex numbers: a difference, a length and a turn by 90° are one
         # operation each, which matters over hundreds of iterations
+        padded = np.zeros(int(pos[-1]) + 1 if len(pos) else 0, complex)
+        # the filter y_i = c_i + fp y_(i-1) runs on the real and imaginary parts at once: as
+        # interleaved reals, y_j = c_j + fp y_(j-2) (the same additions and products)
+        padded_re = padded.view(np.float64)
+        feedback = [1.0, 0.0, -fp]
         z = q[:, 0] + 1j * q[:, 1]
         k = np.zeros(n_all)
         fc, fcd, an, ac = self._fc, self._fcd, self._an, self._ac
@@ -844,30 +861,33 @@ class SmoothingShader(StrokeShader):
             edge = z[1:] - z[:-1]  # every edge, those between strokes unused
             length = np.abs(edge)
             unit = edge / np.where(length > 0, length, 1.0)
-            lba, lbc = length[prev_i], length[idx]
-            uba, ubc = -unit[prev_i], unit[idx]
+            lba, lbc = length[:-1], length[1:]
+            uba, ubc = -unit[:-1], unit[1:]
             perp = 1j * (ubc - uba)
             lp = np.abs(perp)
             normal = perp / np.where(lp > 0, lp, 1.0)
             bend = ((uba + ubc) * normal.conjugate()).real
             den = 0.5 * lba + lbc
             k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
-            k[idx] = k_in
+            k[1:-1] = k_in
             # the ends take their neighbours' curvature
             k[starts] = k[starts + 1]
             k[ends - 1] = k[ends - 2]
-            dc1, dc2 = k_in - k[prev_i], k_in - k[next_i]
-            move = fc * k_in * _stop(k_in, an) + fcd * (
-                _stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2
-            )
-            m = z[idx] + np.where(moves_normal, move, 0.0) * normal
-            c = (1.0 - 2.0 * fp) * m + fp * z[next_i]
-            c[starts_next] += fp * z[first_of[starts_next]]
-            if fp > 0:
-                padded[pos] = c
-                z[idx] = lfilter([1.0], [1.0, -fp], padded)[pos]
+            dc1, dc2 = k_in - k[:-2], k_in - k[2:]
+            # (a weight of 1, sigma 0, multiplies nothing: left out, the same numbers)
+            move = fc * k_in if an == 0.0 else fc * k_in * _stop(k_in, an)
+            if ac == 0.0:
+                move = move + fcd * (dc1 + dc2)
             else:
-                z[idx] = c
+                move = move + fcd * (_stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2)
+            m = z[1:-1] + (move if all_move_normal else np.where(moves_normal, move, 0.0)) * normal
+            c = (1.0 - 2.0 * fp) * m + fp * z[2:]
+            c[starts] += fp * z[starts]  # the first moving vertex follows its fixed end
+            if fp > 0:
+                padded[pos] = c[inner]
+                z[idx] = lfilter([1.0], feedback, padded_re).view(complex)[pos]
+            else:
+                z[idx] = c[inner]
         q = np.stack([z.real, z.imag], axis=-1)
         out = p0 + self._carricature * (q - p0)
         for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
@@ -1032,6 +1052,15 @@ class ConstantThicknessShader(StrokeShader):
     def shade(self, stroke):
         stroke.thickness_array[:] = self._t / 2.0
 
+    @property
+    def shade_many(self):
+        return _many_form(self, ConstantThicknessShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        half = self._t / 2.0
+        for stroke in strokes:
+            stroke.thickness_array[:] = half
+
 
 def _rise_and_fall(n, t_a, t_b):
     """Freestyle's increasing profile: A to (A + B) / 2 at the middle vertex, back to A.
@@ -1061,6 +1090,23 @@ class IncreasingThicknessShader(StrokeShader):
 
     def shade(self, stroke):
         _set_thickness(stroke, _rise_and_fall(len(stroke), self._a, self._b))
+
+    @property
+    def shade_many(self):
+        return _many_form(self, IncreasingThicknessShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` of many strokes, their profiles computed together."""
+        counts = np.array([len(st) for st in strokes], np.int64)
+        starts = np.cumsum(counts) - counts
+        c = _index_params(counts)
+        place = np.arange(len(c)) - np.repeat(starts, counts)
+        first_half = place < np.repeat((counts - 1) / 2.0, counts)
+        t_a, t_b = self._a, self._b
+        total = np.where(first_half, (1 - c) * t_a + c * t_b, (1 - c) * t_b + c * t_a)
+        half = total.reshape(-1, 1) / 2.0
+        for st, lo, n in zip(strokes, starts.tolist(), counts.tolist(), strict=True):
+            st.thickness_array[:] = half[lo : lo + n]
 
 
 class ConstrainedIncreasingThicknessShader(StrokeShader):
@@ -1179,6 +1225,15 @@ class ConstantColorShader(StrokeShader):
         stroke.color_array[:] = self._c
         stroke.alpha_array[:] = self._a
 
+    @property
+    def shade_many(self):
+        return _many_form(self, ConstantColorShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        for stroke in strokes:
+            stroke.color_array[:] = self._c
+            stroke.alpha_array[:] = self._a
+
 
 class IncreasingColorShader(StrokeShader):
     """Colour and alpha changing linearly from the first colour (first vertex) to the second
@@ -1202,6 +1257,20 @@ class IncreasingColorShader(StrokeShader):
         rgba = (1 - c) * self._c1 + c * self._c2
         stroke.color_array[:] = rgba[:, :3]
         stroke.alpha_array[:] = rgba[:, 3]
+
+    @property
+    def shade_many(self):
+        return _many_form(self, IncreasingColorShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` of many strokes, their colours computed together."""
+        counts = np.array([len(st) for st in strokes], np.int64)
+        c = _index_params(counts)[:, None]
+        rgba = (1 - c) * self._c1 + c * self._c2
+        starts = (np.cumsum(counts) - counts).tolist()
+        for st, lo, n in zip(strokes, starts, counts.tolist(), strict=True):
+            st.color_array[:] = rgba[lo : lo + n, :3]
+            st.alpha_array[:] = rgba[lo : lo + n, 3]
 
 
 class ColorNoiseShader(_NoiseAlongStroke):

@@ -16,6 +16,9 @@ from linework.style.context import current_context
 from linework.style.curve import Chain, Stroke, _PointSequence, _sample
 from linework.style.elements import Id, ViewEdge
 
+# recursive_split keeps pieces deeper than this as they are
+MAX_SPLIT_DEPTH = 64
+
 
 class DeleteStroke(Exception):  # noqa: N818 - a signal, not an error
     """Raised by a shader to drop the stroke it shades."""
@@ -43,11 +46,25 @@ def select(pred):
             idx = ctx.active_edge_indices()
             keep = np.asarray(fast(ctx, idx), bool).reshape(len(idx))
             ctx.set_active_edges(idx[keep])
+        elif (keep := _chains_where(pred, ctx)) is not None:
+            ctx.active = [e for e, k in zip(ctx.active, keep.tolist(), strict=True) if k]
         else:
             ctx.active = [e for e in ctx.active if _call_predicate(pred, e)]
         if ctx.active_kind == "viewedges":
             ctx.selected[:] = False
             ctx.selected[ctx.active_edge_indices()] = True
+
+
+def _chains_where(pred, ctx):
+    """Whether a built-in 1D predicate holds for each chain of the active set, all at once
+    (bool array), or None: not chains, or a predicate without that form."""
+    from linework.style.pieces import chain_pieces, predicate_1d_form
+
+    if ctx.active_kind != "chains" or not ctx.active:
+        return None
+    holds = predicate_1d_form(pred)
+    pieces = chain_pieces(ctx.active) if holds is not None else None
+    return None if pieces is None else np.asarray(holds(pieces), bool)
 
 
 def _chain_one(ctx, it, start, pred, forward_only):
@@ -200,9 +217,18 @@ def sequential_split(*args):
     preds = [a for a in args if not isinstance(a, (int, float))]
     numbers = [a for a in args if isinstance(a, (int, float)) and not isinstance(a, bool)]
     sampling = float(numbers[0]) if numbers else 0.0
+    from linework.style.fastsplit import sequential_split_arrays
+
     with ctx.running(f"Operators.sequential_split({', '.join(_name(p) for p in preds)})"):
+        chains = _active_chains(ctx)
+        # built-in predicates of the point alone: every chain's points at once
+        out = sequential_split_arrays(chains, preds, sampling)
+        if out is not None:
+            ctx.active = out
+            ctx.chains = out
+            return
         out = []
-        for ch in _active_chains(ctx):
+        for ch in chains:
             seq = _points_of(ch, sampling)
             n = len(seq)
             if n < 2:
@@ -290,14 +316,16 @@ def recursive_split(func, *args):
     sampling = float(numbers[0]) if numbers else 0.0
     pred0 = preds[0] if len(preds) == 2 else None
     pred1 = preds[-1]
+
     with ctx.running(f"Operators.recursive_split({_name(func)})"):
+        chains = _active_chains(ctx)
         out = []
 
         def split(ch, depth):
             # (the stopping predicate is known to fail for ``ch``)
             seq = _points_of(ch, sampling)
             whole = ch._sequence()
-            if depth > 64 or len(whole) < 2 or (len(whole) == 2 and sampling <= 0.0):
+            if depth > MAX_SPLIT_DEPTH or len(whole) < 2 or (len(whole) == 2 and sampling <= 0.0):
                 out.append(ch)
                 return
             if whole.abscissa[-1] <= sampling:
@@ -315,7 +343,7 @@ def recursive_split(func, *args):
             split(first, depth + 1)
             split(second, depth + 1)
 
-        for ch in _active_chains(ctx):
+        for ch in chains:
             if _call_predicate(pred1, ch):
                 out.append(ch)
             else:
@@ -421,24 +449,23 @@ def _stroke_from(inter):
 def _strokes_from(inters):
     """Strokes for many chains at once: one vertex per point, consecutive duplicates
     (points closer than 1e-6 px) skipped, the last point always kept."""
-    seqs = []
+    from linework.style.pieces import curve_points
+
+    curves = []
     for inter in inters:
         if isinstance(inter, ViewEdge):
             c = Chain(Id(inter.id))
             c.push_viewedge_back(inter, True)
             inter = c
-        seqs.append((inter, inter._sequence()))
-    counts = np.array([len(q) for _, q in seqs], np.int64)
+        curves.append(inter)
+    a, b, t, counts = curve_points(curves)
     out = []
     if counts.sum() == 0:
-        for inter, _ in seqs:
+        for inter in curves:
             out.append(Stroke._from_points(inter._vm, [], [], [], np.zeros((0, 2)), inter.id,
                                            int(inter.nature)))  # fmt: skip
         return out
-    vm = next(inter._vm for inter, _ in seqs if inter._vm is not None)
-    a = np.concatenate([q.a for _, q in seqs])
-    b = np.concatenate([q.b for _, q in seqs])
-    t = np.concatenate([q.t for _, q in seqs])
+    vm = next(inter._vm for inter in curves if inter._vm is not None)
     pa = vm.sv_point2d[a, :2]
     pb = vm.sv_point2d[np.maximum(b, 0), :2]
     p = pa + t[:, None] * (pb - pa)
@@ -462,7 +489,7 @@ def _strokes_from(inters):
     new_starts = new_ends - new_counts
     return Stroke._many_from_points(
         vm, a[keep], b[keep], t[keep], p[keep], new_starts.tolist(), new_ends.tolist(),
-        [inter.id for inter, _ in seqs], [int(inter.nature) for inter, _ in seqs],
+        [inter.id for inter in curves], [int(inter.nature) for inter in curves],
     )  # fmt: skip
 
 
@@ -511,9 +538,32 @@ def create(pred, shaders):
                 ctx.stroke_made(stroke)
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
-            for inter in list(ctx.active):
+            elements = list(ctx.active)
+            made = None
+            if _sample_for(pred, elements):
+                # a built-in predicate, which leaves the chains as they are: their strokes
+                # can be made all together (when the first is chosen)
+                made = []
+            for k, inter in enumerate(elements):
                 if _call_predicate(pred, inter):
-                    shade(_strokes_from([inter])[0])
+                    if made == []:
+                        made = _strokes_from(elements)
+                    shade(made[k] if made else _strokes_from([inter])[0])
+
+
+def _sample_for(pred, elements):
+    """Sample at once the points of the chains that a built-in predicate is about to sample
+    one by one (each chain keeps its samples, the same as it would make them alone); whether
+    ``pred`` is such a built-in."""
+    from linework.freestyle.functions import DensityF1D
+    from linework.freestyle.predicates import pyDensityUP1D
+    from linework.style.pieces import prime_point_sequences
+
+    if type(pred) is pyDensityUP1D and type(pred._func) is DensityF1D:
+        curves = [e for e in elements if isinstance(e, Chain)]
+        prime_point_sequences(curves, pred._func._sampling)
+        return True
+    return False
 
 
 def reset(delete_strokes=True):
