@@ -38,12 +38,20 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
 from linework.errors import DocumentError
 from linework.skeletal.deform_lines import deform_lines, line_tables
 from linework.skeletal.path import Path
+from linework.skeletal.polyline_tables import (
+    far_from_itself,
+    finish_tables,
+    outline_lines,
+    polyline_end_factors,
+    polyline_geometry,
+)
 
 JOINTS = ("mitre", "bevel", "round")
 _MAX_TURN = math.pi - 1e-6  # a full reversal has no bisector; stop just short of it
@@ -78,59 +86,127 @@ def _sides(right, left):
     return out
 
 
-@dataclass
 class _Joints:
-    tau0: np.ndarray  # (P,) rib tilt at each piece's start
-    tau1: np.ndarray  # (P,) rib tilt at each piece's end
-    start_joint: np.ndarray  # (P,) joint index at each piece's start, -1 for a cap
-    end_joint: np.ndarray  # (P,) joint index at each piece's end, -1 for a cap
-    point: np.ndarray  # (J, 2) joint positions
-    s: np.ndarray  # (J,) arc length of each joint
-    turn: np.ndarray  # (J,) signed turning angle
-    na: np.ndarray  # (J, 2) normal before the joint
-    nb: np.ndarray  # (J, 2) normal after the joint
-    mitre: np.ndarray  # (J, 2) mitre vector (bisector rib with unit normal component)
-    kind: np.ndarray  # (J,) 0 mitre, 1 bevel, 2 round (after the mitre limit)
+    """The path's joints (piece boundaries, and the closing one of a closed path).
+
+    Joint ``i`` lies between piece ``i`` (before it, tangent ``T_a``) and piece
+    ``(i + 1) % P`` (after it, ``T_b``). Per-joint quantities are columns of shape (J,);
+    the (J, 2) vectors that the general map reads (``point``, ``na``, ``nb``, ``mitre``) are
+    built from them on first use.
+
+    Attributes
+    ----------
+    tau0, tau1 : ndarray of shape (P,)
+        Rib tilt at each piece's start and end.
+    start_joint, end_joint : ndarray of shape (P,), int
+        Joint index at each piece's start and end, -1 for a cap or a smooth joint.
+    s : ndarray of shape (J,)
+        Arc length of each joint.
+    turn : ndarray of shape (J,)
+        Signed turning angle (clipped short of a full reversal).
+    half : ndarray of shape (J,)
+        ``tan(turn / 2)``: the mitre vector is ``N_a − half T_a = N_b + half T_b``.
+    cross, dot : ndarray of shape (J,)
+        ``T_a × T_b`` and ``T_a · T_b``.
+    tax, tay, tbx, tby : ndarray of shape (J,)
+        The unit tangents before and after.
+    kind : ndarray of shape (J,), int
+        0 mitre, 1 bevel, 2 round (after the mitre limit).
+    smooth : ndarray of shape (J,), bool
+        Joints without a turn (no joint zone: ``start_joint``, ``end_joint`` are -1 there).
+    """
+
+    def __init__(self, path, tau0, tau1, start_joint, end_joint, s, turn, half, cross, dot,
+                 ta, tb, kind, smooth):
+        self._path = path
+        self.tau0, self.tau1 = tau0, tau1
+        self.start_joint, self.end_joint = start_joint, end_joint
+        self.s, self.turn, self.half, self.cross, self.dot = s, turn, half, cross, dot
+        (self.tax, self.tay), (self.tbx, self.tby) = ta, tb
+        self.kind, self.smooth = kind, smooth
+
+    @staticmethod
+    def _pairs(x, y):
+        out = np.empty((len(x), 2))
+        out[:, 0], out[:, 1] = x, y
+        return out
+
+    @cached_property
+    def point(self):
+        """(J, 2) joint positions."""
+        verts = self._path.vertices()
+        if self._path.closed:  # the closing joint is at the start
+            return np.vstack([verts[1:-1], verts[:1]])
+        return verts[1:-1]
+
+    @cached_property
+    def na(self):
+        """(J, 2) normal before the joint."""
+        return self._pairs(-self.tay, self.tax)
+
+    @cached_property
+    def nb(self):
+        """(J, 2) normal after the joint."""
+        return self._pairs(-self.tby, self.tbx)
+
+    @cached_property
+    def mitre(self):
+        """(J, 2) mitre vector (the bisector rib, its normal component 1)."""
+        return self._pairs(-self.tay - self.half * self.tax, self.tax - self.half * self.tay)
 
 
 def _joints(path, joint, miter_limit):
+    """The joints of ``path`` (:class:`_Joints`), vectorised over them."""
     n = len(path.kinds)
-    ts, te = path.end_tangents()
-    verts = path.vertices()
-    prev = np.arange(n - 1)
-    nxt = np.arange(1, n)
-    if path.closed:
-        prev = np.append(prev, n - 1)
-        nxt = np.append(nxt, 0)
-        ta, tb = te[prev], ts[nxt]
+    if path.all_lines:
+        # a line's tangent is its chord's direction at both ends
+        tx, ty = path.tangent_columns()
+        tsx, tsy, tex, tey = tx, ty, tx, ty
     else:
-        ta, tb = te[:-1], ts[1:]
-    turn = np.arctan2(ta[:, 0] * tb[:, 1] - ta[:, 1] * tb[:, 0],
-                      ta[:, 0] * tb[:, 0] + ta[:, 1] * tb[:, 1])
-    turn = np.clip(turn, -_MAX_TURN, _MAX_TURN)
+        ts, te = path.end_tangents()
+        tsx, tsy, tex, tey = ts[:, 0], ts[:, 1], te[:, 0], te[:, 1]
+    # joint i: from piece i (its end tangent) to piece i + 1 (its start tangent), and for a
+    # closed path from the last piece to the first
+    if path.closed:
+        ta = (tex, tey)
+        tb = (np.roll(tsx, -1), np.roll(tsy, -1))
+    else:
+        ta = (tex[:-1], tey[:-1])
+        tb = (tsx[1:], tsy[1:])
+    (tax, tay), (tbx, tby) = ta, tb
+    nj = len(tax)
+    cross = tax * tby - tay * tbx
+    dot = tax * tbx + tay * tby
+    turn = np.arctan2(cross, dot)
+    np.minimum(turn, _MAX_TURN, out=turn)
+    np.maximum(turn, -_MAX_TURN, out=turn)
     half = np.tan(0.5 * turn)
-    na = np.stack([-ta[:, 1], ta[:, 0]], axis=1)
-    nb = np.stack([-tb[:, 1], tb[:, 0]], axis=1)
-    # the bisector rib, scaled so its normal component is 1 (it reaches both offset lines)
-    mitre = na - half[:, None] * ta
+    smooth = np.abs(turn) < 1e-12
+    tilt = np.where(smooth, 0.0, half)
+    jidx = np.where(smooth, -1, np.arange(nj))
+    # piece i ends at joint i; piece i + 1 starts at it
     tau0 = np.zeros(n)
     tau1 = np.zeros(n)
-    smooth = np.abs(turn) < 1e-12
-    tau1[prev] = np.where(smooth, 0.0, -half)
-    tau0[nxt] = np.where(smooth, 0.0, half)
     start_joint = np.full(n, -1)
     end_joint = np.full(n, -1)
-    jidx = np.arange(len(prev))
-    end_joint[prev] = np.where(smooth, -1, jidx)
-    start_joint[nxt] = np.where(smooth, -1, jidx)
-    base = JOINTS.index(joint)
-    kind = np.full(len(prev), base)
-    # SVG's rule: the mitre length over the width is 1 / cos(θ/2) = |mitre vector|
-    too_long = np.hypot(mitre[:, 0], mitre[:, 1]) > miter_limit * (1.0 + 1e-12)
-    kind[(kind == 0) & too_long] = 1
-    point = (verts[nxt] if path.closed else verts[1:-1]) if len(nxt) else np.zeros((0, 2))
-    s = path.piece_start[nxt] if len(nxt) else np.zeros(0)
-    return _Joints(tau0, tau1, start_joint, end_joint, point, s, turn, na, nb, mitre, kind)
+    tau1[:nj] = np.where(smooth, 0.0, -half)
+    end_joint[:nj] = jidx
+    tau0[1:nj + 1] = tilt[: n - 1]
+    start_joint[1:nj + 1] = jidx[: n - 1]
+    if path.closed:
+        tau0[0] = tilt[-1]
+        start_joint[0] = jidx[-1]
+    kind = np.full(nj, JOINTS.index(joint))
+    if joint == "mitre":
+        # SVG's rule: the mitre length over the width is 1 / cos(θ/2) = |mitre vector|
+        mx = -tay - half * tax
+        my = tax - half * tay
+        too_long = np.sqrt(mx * mx + my * my) > miter_limit * (1.0 + 1e-12)
+        kind[too_long] = 1
+    # the closing joint of a closed path sits at its start
+    s = np.roll(path.piece_start, -1) if path.closed else path.piece_start[1:]
+    return _Joints(path, tau0, tau1, start_joint, end_joint, s, turn, half, cross, dot,
+                   ta, tb, kind, smooth)
 
 
 @dataclass
@@ -206,13 +282,13 @@ class SkeletalMap:
             return
         self._shared = {"lines": None, "breaks": None}
         self._j = _joints(self.path, self.joint, float(self.miter_limit))
-        self._geo = self._polyline_geometry()
+        self._geo = polyline_geometry(self)
         self._end_factors()
         self._fast = None
         self._cap = None
         if self.nonlocal_folds:
             self._cap = self._nonlocal_caps()
-        self._fast = self._polyline_tables(self._geo)
+        self._fast = None if self._geo is None else finish_tables(self._geo, self._f)
         if key is not None:
             self._shared.update(j=self._j, geo=self._geo, f=self._f, cap=self._cap,
                                 fast=self._fast)
@@ -371,12 +447,15 @@ class SkeletalMap:
 
     def _end_factors(self):
         """Per-piece corrections so that the lateral factors agree across every joint."""
+        if self._geo is not None:
+            self._f = polyline_end_factors(self, self._geo)
+            return
         path = self.path
         n = len(path.kinds)
         idx = np.arange(n)
-        ends = [] if self._geo is None else self._polyline_end_factors()
+        ends = []
         ts, te = path.end_tangents()
-        for sig in (0.0, 1.0) if self._geo is None else ():
+        for sig in (0.0, 1.0):
             sg = np.full(n, sig)
             pp, d1, d2 = path.evaluate(idx, sg)
             t = ts if sig == 0.0 else te
@@ -403,42 +482,6 @@ class SkeletalMap:
             f1[prev] = shared / a1[prev]
             f0[nxt] = shared / a0[nxt]
             self._f[name] = (np.minimum(f0, 1.0), np.minimum(f1, 1.0))
-
-    def _polyline_end_factors(self):
-        """:meth:`_raw_factors` at both ends of every polyline segment, from its constants.
-
-        Returns
-        -------
-        list of two (m_left, m_right) pairs, at σ = 0 and σ = 1, of shape (P,) each
-        """
-        g = self._geo
-        j = self._j
-        npc = len(g["ell"])
-        has = []
-        for jid in (j.start_joint, j.end_joint):
-            ok = jid >= 0
-            ok[ok] = j.kind[jid[ok]] > 0
-            has.append(ok)
-        ends = []
-        for sig in (0, 1):
-            # the segment's own joint at this end, and the other one where its wedge
-            # reaches across the whole segment (nowhere else can it act at this end)
-            own = np.flatnonzero(has[sig])
-            reach = g["wedge1"] if sig == 0 else g["wedge0"]
-            other = np.flatnonzero(has[1 - sig] & (reach >= 1.0))
-            k = np.concatenate([own, other])
-            end = np.repeat(np.array([sig, 1 - sig]), [len(own), len(other)])
-            ql = np.ones(npc)
-            qr = np.ones(npc)
-            if len(k):
-                q = self._outline_lines(2 * k + end, (sig - end) * g["ell"][k],
-                                        g["tau0"][k] + sig * g["dtau"][k])
-                left = g["outl"][8, 2 * k + end] > 0
-                # the smaller factor of the two joints, as _raw_factors takes it
-                np.minimum.at(ql, k[left], q[left])
-                np.minimum.at(qr, k[~left], q[~left])
-            ends.append((g["cl"] * ql, g["cr"] * qr))
-        return ends
 
     def factors(self, s, need=None):
         """Lateral factors, rib directions and effective curvature at arc lengths ``s``.
@@ -491,7 +534,7 @@ class SkeletalMap:
         from scipy.spatial import cKDTree
 
         path = self.path
-        if self._geo is not None and self._polyline_far_from_itself():
+        if self._geo is not None and far_from_itself(self, self._geo):
             return None
         sub_s = path._sub_cum
         curved = path.kinds[path._sub_piece] != 0
@@ -643,187 +686,11 @@ class SkeletalMap:
             np.minimum(ratio, np.minimum(fwd, bwd), out=ratio)
         return rib_s, ratio_l, ratio_r
 
-    def _polyline_far_from_itself(self):
-        """Whether :meth:`_nonlocal_caps` would find nothing to adjust on this polyline.
-
-        The same two tests that start it, from per-segment constants and without sampling
-        any rib: no bend tight for the width (``|κ_eff| D > 1/2`` on some segment) and no
-        pair of path chunks near each other but far apart along the path, searched with a
-        radius at least as large as the one :meth:`_nonlocal_caps` uses (every rib reaches
-        at most ``D √(1 + τ²)``, the lateral factors being at most 1). A polyline that is far
-        from itself then costs one neighbour query of its coarse chunks.
-        """
-        g = self._geo
-        path = self.path
-        dmax = abs(self._width.constant * math.cos(self._twist.constant)) * max(self._ext)
-        if not dmax > 0:
-            return True
-        keff = g["keff"]
-        if np.any(keff * g["dl"] > 0.5) or np.any(-keff * g["dr"] > 0.5):
-            return False
-        from scipy.spatial import cKDTree
-
-        taum = float(np.max(np.abs(np.concatenate([self._j.tau0, self._j.tau1]))))
-        radius = (2.0 * max(g["dl"], g["dr"]) * math.sqrt(1.0 + taum * taum)
-                  + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
-        step = 0.5 * dmax
-        cs = np.linspace(0.0, path.length, int(math.ceil(path.length / step)) + 1)
-        cp = path.position(cs)
-        cpairs = cKDTree(cp).query_pairs(radius + step, output_type="ndarray")
-        if len(cpairs) == 0:
-            return True
-        dist = np.linalg.norm(cp[cpairs[:, 0]] - cp[cpairs[:, 1]], axis=1)
-        dsc = np.abs(cs[cpairs[:, 0]] - cs[cpairs[:, 1]])
-        if path.closed:
-            dsc = np.minimum(dsc, path.length - dsc)
-        return not np.any(dsc > np.maximum(2.0 * dmax, 2.0 * dist - 3.0 * step))
-
     # -- the map -------------------------------------------------------------------------------
 
-    def _polyline_geometry(self):
-        """Per-segment constants for polylines of constant width (the end factors aside).
-
-        On a line segment the curvature is 0 and ``κ_eff`` is constant, so the compression
-        is one number per segment and side; only the joint outlines and the caps vary. The
-        constants are kept as separate contiguous columns (one ``take`` each is far cheaper
-        than gathering rows of a table) and side-dependent ones interleaved as ``2 k + side``
-        (side 1 on the left). ``None`` for other paths.
-        """
-        path = self.path
-        if not path.all_lines or not all(hasattr(f, "constant")
-                                         for f in (self._width, self._twist)):
-            return None
-        j = self._j
-        c = path.ctrl
-        a = c[:, 0]
-        e = c[:, 3] - c[:, 0]
-        t = e / path.piece_length[:, None]
-        n = np.stack([-t[:, 1], t[:, 0]], axis=1)
-        dtau = j.tau1 - j.tau0
-        keff = -dtau / path.piece_length
-        w = self._width.constant * math.cos(self._twist.constant)
-        dl, dr = self._extents(np.array([w]))
-        dl, dr = float(dl[0]), float(dr[0])
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cl = np.where(keff * dl > 1.0, 1.0 / (keff * dl), 1.0)
-            cr = np.where(-keff * dr > 1.0, -1.0 / (keff * dr), 1.0)
-        # how far from each joint (as a fraction of the segment) a ray's full-width point
-        # can fall in the joint's wedge: tip·T = σℓ ± D τ, so only where σℓ < D max|τ|
-        reach = max(dl, dr) * np.maximum(np.abs(j.tau0), np.abs(j.tau1)) / path.piece_length
-        wedge0 = np.where(j.start_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
-        wedge1 = np.where(j.end_joint >= 0, np.minimum(reach * (1 + 1e-9), 1.0), -1.0)
-
-        # only the convex side of a bevel or round joint has an outline: elsewhere the
-        # wedge test is skipped outright (-1: no σ is that close)
-        def convex(jid, side):
-            ok = jid >= 0
-            if len(j.kind) == 0:
-                return ok
-            jj = np.where(ok, jid, 0)
-            return ok & (j.kind[jj] > 0) & (-np.sign(j.turn[jj]) == side)
-
-        w0 = _sides(np.where(convex(j.start_joint, -1), wedge0, -1.0),
-                    np.where(convex(j.start_joint, 1), wedge0, -1.0))
-        w1 = _sides(np.where(convex(j.end_joint, -1), wedge1, -1.0),
-                    np.where(convex(j.end_joint, 1), wedge1, -1.0))
-        # the joint outlines in each segment's frame (T, N), per segment end (0 start, 1 end):
-        # a point at distance ξ from the joint along T, rib N + τT, convex side σ = ±1,
-        # extent D has its rib's tip at (ξ + σDτ) T + σD N; see _outline_lines
-        # columns 2 k + end (0 start, 1 end) of one table, one row per quantity
-        outl = np.zeros((10, 2 * len(t)))
-        if len(j.kind):
-            tx, ty, nx, ny = t[:, 0], t[:, 1], n[:, 0], n[:, 1]
-            for end, jid in enumerate((j.start_joint, j.end_joint)):
-                jj = np.maximum(jid, 0)
-                nax, nay = j.na[:, 0].take(jj), j.na[:, 1].take(jj)
-                nbx, nby = j.nb[:, 0].take(jj), j.nb[:, 1].take(jj)
-                mx, my = j.mitre[:, 0].take(jj), j.mitre[:, 1].take(jj)
-                inv = 1.0 / np.sqrt(mx * mx + my * my)
-                bx, by = mx * inv, my * inv  # the bisector's unit vector
-                sgn = -np.sign(j.turn.take(jj))
-                o = outl[:, end::2]
-                o[0] = tx * nay - ty * nax  # T × N_a
-                o[1] = nx * nay - ny * nax  # N × N_a
-                o[2] = tx * nby - ty * nbx  # T × N_b
-                o[3] = nx * nby - ny * nbx  # N × N_b
-                o[4] = nax * bx + nay * by
-                o[5] = tx * bx + ty * by
-                o[6] = nx * bx + ny * by
-                o[7] = j.kind.take(jj) == 2
-                o[8] = sgn
-                o[9] = np.where(sgn > 0, dl, dr)
-        return {
-            "ps": path.piece_start, "inv": 1.0 / path.piece_length,
-            "ax": a[:, 0].copy(), "ay": a[:, 1].copy(), "ex": e[:, 0].copy(),
-            "ey": e[:, 1].copy(), "tx": t[:, 0].copy(), "ty": t[:, 1].copy(),
-            "nx": n[:, 0].copy(), "ny": n[:, 1].copy(), "tau0": j.tau0, "dtau": dtau,
-            "keff": keff, "cl": cl, "cr": cr, "c": _sides(cr, cl),
-            "w0": w0, "w1": w1, "wedge0": wedge0, "wedge1": wedge1,
-            "dl": dl, "dr": dr, "outline": bool(np.any(w0 >= 0) or np.any(w1 >= 0)),
-            "outl": outl, "ell": path.piece_length,
-        }
-
-    def _polyline_tables(self, geo):
-        """:meth:`_polyline_geometry` completed by the end factors: the fast map's tables."""
-        if geo is None:
-            return None
-        fl0, fl1 = self._f["l"]
-        fr0, fr1 = self._f["r"]
-        lf0 = _sides(np.log(fr0), np.log(fl0))
-        lf1 = _sides(np.log(fr1), np.log(fl1))
-        geo.update({
-            # m = c f0^(1-σ) f1^σ = m0 exp(β σ)
-            "m0": geo["c"] * np.exp(lf0), "beta": lf1 - lf0, "lf0": lf0, "lf1": lf1,
-            "any_beta": bool(np.any(lf1 != lf0)),
-        })
-        return geo
-
     def _outline_lines(self, row, xi, tau):
-        """:meth:`_outline`'s factor on polyline segments, for points on the convex side.
-
-        The same geometry in the segment's frame: the point lies at ``ξ`` along ``T`` from
-        the joint, its ray ``σ(N + τT)`` reaches the tip ``(ξ + σDτ) T + σD N``.
-
-        Parameters
-        ----------
-        row : ndarray of shape (M,), int
-            ``2 k + end``: segment ``k``'s start (``end`` 0) or end joint.
-        xi, tau : ndarray of shape (M,)
-            Signed distance from the joint along ``T`` and rib tilt of each point (all on
-            the convex side).
-
-        Returns
-        -------
-        ndarray of shape (M,)
-            The factor ``q`` (1 outside the joint's wedge).
-        """
-        o = self._geo["outl"].take(row, axis=1)
-        sg, dd = o[8], o[9]
-        al = xi + sg * dd * tau
-        be = sg * dd
-        # past the incoming normal's foot and before the outgoing one's
-        wedge = ((al * o[2] + be * o[3]) < 0) & ((al * o[0] + be * o[1]) > 0)
-        q = np.ones(len(row))
-        sel = np.flatnonzero(wedge)
-        if len(sel) == 0:
-            return q
-        if len(sel) < len(row):
-            o, xi, tau, sg, dd = o[:, sel], xi[sel], tau[sel], sg[sel], dd[sel]
-        rnd = o[7] > 0
-        with np.errstate(divide="ignore", invalid="ignore"):
-            # round: |ξT + λσ(N + τT)| = D, the larger root
-            a = 1.0 + tau * tau
-            b = 2.0 * sg * xi * tau
-            disc = b * b - 4.0 * a * (xi * xi - dd * dd)
-            okr = rnd & (disc >= 0)
-            lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
-            # bevel: the chord between the feet, across the bisector
-            den = o[6] + tau * o[5]
-            okb = ~rnd & (den > 0)
-            lam = np.where(okb, (dd * o[4] - sg * xi * o[5]) / den, lam)
-            qs = np.where(np.isfinite(lam) & (lam > 0), lam / dd, 1.0)
-        q[sel] = np.clip(qs, 1e-300, 1.0)
-        return q
+        """:func:`~linework.skeletal.polyline_tables.outline_lines` on this map's tables."""
+        return outline_lines(self._geo, row, xi, tau)
 
     def _line_tables(self):
         """Tables of the closed-form subdivision of picture lines (built on first use)."""

@@ -95,6 +95,65 @@ def _leaves_far_side(smap, k, end):
         return (sig >= 0.0) & (sig <= 1.0) & inside & np.isfinite(sig)
 
 
+def _boundary_ribs(smap):
+    """The map's point and rib vector per side at every knot of the arc-length table.
+
+    Knot ``i < P`` is segment ``i`` at ``σ = 0``, the last one segment ``P − 1`` at
+    ``σ = 1``. There the lateral factor is the end factor times the outline factor of the
+    joint itself (closed form, :mod:`~linework.skeletal.polyline_tables`), and the caps; a
+    knot in the wedge of the segment's other joint (a wedge across the whole segment) is
+    evaluated as the map does.
+
+    Returns
+    -------
+    px, py, rx, ry : ndarray of shape (P + 1,)
+    m_r, m_l : ndarray of shape (P + 1,)
+        The lateral factor on the right and left.
+    """
+    path = smap.path
+    f = smap._fast
+    npc = len(path.kinds)
+    nb = npc + 1
+    last = npc - 1
+    bounds = path._sub_cum
+    # σ and τ at the end, as the map computes them there
+    sig = min(max((bounds[-1] - f["ps"][last]) * f["inv"][last], 0.0), 1.0)
+    tau = np.empty(nb)
+    tau[:-1] = f["tau0"]
+    tau[-1] = f["tau0"][last] + sig * f["dtau"][last]
+    px = np.empty(nb)
+    py = np.empty(nb)
+    px[:-1], py[:-1] = f["ax"], f["ay"]
+    px[-1] = f["ax"][last] + sig * f["ex"][last]
+    py[-1] = f["ay"][last] + sig * f["ey"][last]
+    rx = np.empty(nb)
+    ry = np.empty(nb)
+    rx[:-1] = f["nx"] + tau[:-1] * f["tx"]
+    ry[:-1] = f["ny"] + tau[:-1] * f["ty"]
+    rx[-1] = f["nx"][last] + tau[-1] * f["tx"][last]
+    ry[-1] = f["ny"][last] + tau[-1] * f["ty"][last]
+    m = np.empty(2 * nb)  # 2 i + side
+    m[:-2] = f["m0"] * f["q0"]
+    end = slice(2 * last, 2 * npc)
+    m[-2:] = f["m0"][end] * np.exp(f["beta"][end] * sig) * f["q1"][end]
+    if smap._cap is not None:
+        cs, cl, cr = smap._cap
+        m[0::2] *= np.interp(bounds, cs, cr)
+        m[1::2] *= np.interp(bounds, cs, cl)
+    # knots in the wedge of the segment's other joint
+    other = np.zeros(nb, bool)
+    other[:-1] = np.maximum(f["w1"][0::2], f["w1"][1::2]) >= 1.0
+    other[-1] = max(f["w0"][end]) >= 1.0
+    ko = np.flatnonzero(other)
+    if len(ko):
+        k = np.minimum(ko, last)
+        _, _, _, _, k_, sig_, tau_, ext_ = smap._line_frame(bounds[ko], k)
+        for side in (0, 1):
+            m[2 * ko + side] = smap._line_factor(k_, sig_, tau_, ext_,
+                                                 np.full(len(ko), bool(side)), bounds[ko])
+    return px, py, rx, ry, m[0::2], m[1::2]
+
+
 def line_tables(smap):
     """Per-path tables of the analytic line subdivision (see the module docstring).
 
@@ -111,24 +170,23 @@ def line_tables(smap):
     f = smap._fast
     npc = len(path.kinds)
     bounds = path._sub_cum
-    nb = len(bounds)
-    kb = np.minimum(np.arange(nb), npc - 1)
-    # the map at a boundary is p + d m r with one factor m per side
-    px, py, rx, ry, k_, sig_, tau_, ext_ = smap._line_frame(bounds, kb)
-    m_r = smap._line_factor(k_, sig_, tau_, ext_, np.zeros(nb, bool), bounds)
-    m_l = smap._line_factor(k_, sig_, tau_, ext_, np.ones(nb, bool), bounds)
+    px, py, rx, ry, m_r, m_l = _boundary_ribs(smap)
     ell = path.piece_length
     ell2 = np.repeat(ell, 2)
-    beta = np.abs(f["lf1"] - f["lf0"])
-    mbar = f["c"] * np.exp(np.maximum(f["lf0"], f["lf1"]))  # the largest m on the segment
+    beta = np.abs(f["beta"])
+    mbar = f["c"] * np.maximum(f["f0"], f["f1"])  # the largest m on the segment
     tau0, dtau = f["tau0"], f["dtau"]
     taum = np.maximum(np.abs(tau0), np.abs(tau0 + dtau))
     rmax = np.repeat(np.sqrt(1.0 + taum * taum), 2)  # |N + τT| ≤ √(1 + τ²)
     adt = np.repeat(np.abs(dtau), 2)
     # |X''| ≤ |(dm)''| |r| + 2 |(dm)'| |Δτ| / ℓ, with (dm)' = δ m + d m β / ℓ and
     # (dm)'' = 2 δ m β / ℓ + d m β² / ℓ²; the 1/8 of the interpolation error folded in
-    coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
-    coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
+    if f["any_beta"]:
+        coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
+        coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
+    else:  # the factors are constant along every segment
+        coef_a = mbar * (2.0 * adt) / (8.0 * ell2)
+        coef_b = np.zeros(2 * npc)
     # the outline factor q on the convex side of bevel and round joints: a lower bound and
     # a bound of |dq/ds| over the joint's wedge (a point near both joints takes both
     # factors: their product, and the sum of the slopes). In the wedge the rib's tip is
@@ -175,6 +233,8 @@ def line_tables(smap):
             np.add.at(diff, r_hi + 1, -1)
             fb |= np.cumsum(diff)[: npc + 2] > 0
     ok = ~fb[1:-1]  # segments that need no fallback (the extensions have no bound terms)
+    if np.all(ok):
+        ok = slice(None)
     return {
         "bounds": bounds, "bounds2": np.repeat(bounds, 2),
         "bpx2": np.repeat(px, 2), "bpy2": np.repeat(py, 2),

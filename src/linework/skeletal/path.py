@@ -102,12 +102,16 @@ class SortedKnots:
         # no bucket narrower than the closest knots need, nor more than 4 per knot
         h = 2.0 ** math.floor(math.log2(max(float(gaps.min()), span / (4.0 * n))))
         nb = int(span / h) + 1  # exact: h is a power of two
-        first = np.searchsorted(kn, np.arange(nb) * h, side="left")
-        per = np.diff(np.append(first, n))
+        # knots per bucket, and before each bucket: a knot lies before bucket b's start
+        # b h exactly when floor(knot / h) < b (dividing by a power of two is exact)
+        per = np.bincount((kn * (1.0 / h)).astype(np.intp), minlength=nb)
         self._per = int(per.max())
         if self._per > self._MAX_PER_BUCKET:
             return
-        self._first = first.astype(np.intp)
+        first = np.empty(nb, np.intp)
+        first[0] = 0
+        np.cumsum(per[:-1], out=first[1:])
+        self._first = first
         self._inv_h = 1.0 / h
         self._span = span
         self._nb = nb
@@ -162,17 +166,48 @@ class Path:
 
     def __init__(self, kinds, ctrl, arcs, theta, closed=False):
         self.kinds = np.asarray(kinds, dtype=np.int64)
-        self.ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
+        self._ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
         self.arcs = np.asarray(arcs, dtype=np.float64).reshape(-1, 6)
         self.theta = np.asarray(theta, dtype=np.float64).reshape(-1, 2)
         self.closed = bool(closed)
         if len(self.kinds) == 0:
             raise _error("path has no segments")
         self.all_lines = bool(np.all(self.kinds == LINE))
+        self._verts = None
+        self._chords = None
+        self._start()
+        self._build_table()
+
+    def _start(self):
+        """The lazily built lookups, empty."""
         self._knot_index = None
         self._end_tan = None
+        self._tan_cols = None
         self._map_cache = {}  # SkeletalMap tables along this path, by their parameters
-        self._build_table()
+
+    @property
+    def ctrl(self):
+        """Control points, shape (P, 4, 2); a polyline's lines have theirs at thirds.
+
+        A path made by :meth:`polyline` builds them on first use only: the maps along it
+        read its vertices and chords instead.
+        """
+        if self._ctrl is None:
+            pts = self._verts
+            ctrl = np.empty((len(pts) - 1, 4, 2))
+            d = pts[1:] - pts[:-1]
+            ctrl[:, 0], ctrl[:, 3] = pts[:-1], pts[1:]
+            ctrl[:, 1] = pts[:-1] + d / 3.0
+            ctrl[:, 2] = pts[:-1] + 2.0 * d / 3.0
+            self._ctrl = ctrl
+        return self._ctrl
+
+    def chords(self):
+        """Each piece's chord from its start to its end point, as columns of shape (P,)."""
+        if self._chords is None:
+            c = self.ctrl
+            self._chords = (c[:, 3, 0] - c[:, 0, 0], c[:, 3, 1] - c[:, 0, 1])
+        return self._chords
 
     # -- construction --------------------------------------------------------------------------
 
@@ -225,23 +260,38 @@ class Path:
 
     @classmethod
     def polyline(cls, points, closed=False):
-        """A polyline through ``points`` of shape (N, 2); repeated points are dropped."""
+        """A polyline through ``points`` of shape (N, 2); repeated points are dropped.
+
+        Built from the vertices directly: the chords and the arc-length table in a few
+        passes over the points, the control points only when asked for (:attr:`ctrl`).
+        """
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         if closed and len(pts) > 1 and not np.array_equal(pts[0], pts[-1]):
             pts = np.vstack([pts, pts[:1]])
         if len(pts) < 2:
             raise _error("zero-length path: a polyline needs at least two distinct points")
-        keep = np.ones(len(pts), bool)
-        keep[1:] = np.any(pts[1:] != pts[:-1], axis=1)
-        pts = pts[keep]
-        if len(pts) < 2:
-            raise _error("zero-length path: all its points coincide")
+        d = pts[1:] - pts[:-1]
+        dx, dy = d[:, 0].copy(), d[:, 1].copy()
+        moves = (dx != 0.0) | (dy != 0.0)
+        if not np.all(moves):
+            keep = np.concatenate([[True], moves])
+            pts = pts[keep]
+            if len(pts) < 2:
+                raise _error("zero-length path: all its points coincide")
+            dx, dy = dx[moves], dy[moves]
         n = len(pts) - 1
-        ctrl = np.empty((n, 4, 2))
-        ctrl[:, 0], ctrl[:, 3] = pts[:-1], pts[1:]
-        ctrl[:, 1] = pts[:-1] + (pts[1:] - pts[:-1]) / 3.0
-        ctrl[:, 2] = pts[:-1] + 2.0 * (pts[1:] - pts[:-1]) / 3.0
-        return cls(np.full(n, LINE), ctrl, np.zeros((n, 6)), np.zeros((n, 2)), closed)
+        path = cls.__new__(cls)
+        path.kinds = np.zeros(n, dtype=np.int64)  # LINE
+        path._ctrl = None
+        path.arcs = np.zeros((n, 6))
+        path.theta = np.zeros((n, 2))
+        path.closed = bool(closed)
+        path.all_lines = True
+        path._verts = np.ascontiguousarray(pts)
+        path._chords = (dx, dy)
+        path._start()
+        path._build_table()
+        return path
 
     @classmethod
     def arc(cls, centre, radius, theta0, dtheta):
@@ -321,20 +371,22 @@ class Path:
 
     def _build_table(self):
         npieces = len(self.kinds)
-        c = self.ctrl
         if self.all_lines:
             # one sub-interval per line: the table is the cumulative chord lengths
-            dx, dy = c[:, 3, 0] - c[:, 0, 0], c[:, 3, 1] - c[:, 0, 1]
+            dx, dy = self.chords()
             ln = np.sqrt(dx * dx + dy * dy)
             self._sub_piece = np.arange(npieces)
             self._sub_t0, self._sub_t1 = np.zeros(npieces), np.ones(npieces)
-            self._sub_cum = np.concatenate([[0.0], np.cumsum(ln)])
+            self._sub_cum = np.empty(npieces + 1)
+            self._sub_cum[0] = 0.0
+            np.cumsum(ln, out=self._sub_cum[1:])
             self.length = float(self._sub_cum[-1])
             if not self.length > 0.0:
                 raise _error("zero-length path: its total length is 0")
             self.piece_length = ln
             self.piece_start = self._sub_cum[:-1]
             return
+        c = self.ctrl
         line_len = np.linalg.norm(c[:, 3] - c[:, 0], axis=1)
         scale = max(float(np.max(np.abs(c))), float(np.max(np.abs(self.arcs[:, :4]))), 1.0)
         # seed every curved piece with 8 sub-intervals, then halve where halves disagree
@@ -495,6 +547,19 @@ class Path:
         """Signed curvature at arc lengths ``s``, shape (M,)."""
         return self.frame(np.atleast_1d(s))[3]
 
+    def start_columns(self):
+        """Start point of every piece, columns of shape (P,)."""
+        if self._verts is not None:
+            return self._verts[:-1, 0].copy(), self._verts[:-1, 1].copy()
+        return self.ctrl[:, 0, 0].copy(), self.ctrl[:, 0, 1].copy()
+
+    def tangent_columns(self):
+        """A polyline's unit tangents (its chords' directions), columns of shape (P,)."""
+        if self._tan_cols is None:
+            dx, dy = self.chords()
+            self._tan_cols = (dx / self.piece_length, dy / self.piece_length)
+        return self._tan_cols
+
     def end_tangents(self):
         """Unit tangents at the start and end of every piece, shapes (P, 2) and (P, 2)."""
         if self._end_tan is None:
@@ -506,9 +571,8 @@ class Path:
         n = len(self.kinds)
         if self.all_lines:
             # a line's derivative is its chord at both ends
-            c = self.ctrl
-            d1 = c[:, 3] - c[:, 0]
-            t = d1 / np.linalg.norm(d1, axis=1)[:, None]
+            t = np.empty((n, 2))
+            t[:, 0], t[:, 1] = self.tangent_columns()
             return t, t
         idx = np.arange(n)
         # evaluate by piece directly (a lookup at a shared s would pick the neighbour)
@@ -531,6 +595,8 @@ class Path:
     def vertices(self):
         """Start point of every piece and the path's end point, shape (P + 1, 2)."""
         n = len(self.kinds)
+        if self._verts is not None:
+            return self._verts.copy()
         if self.all_lines:
             c = self.ctrl
             return np.vstack([c[:, 0], c[-1, 0] + (c[-1, 3] - c[-1, 0])])
