@@ -118,7 +118,10 @@ class _Joints:
 
     def __init__(self, path, tau0, tau1, start_joint, end_joint, s, turn, half, cross, dot,
                  ta, tb, kind, smooth):
-        self._path = path
+        # the vertices and closedness, not the path: the path keeps its maps' tables, which
+        # keep these joints (a cycle would leave them all to the garbage collector)
+        self._verts = path._verts if path._verts is not None else path.vertices()
+        self._closed = path.closed
         self.tau0, self.tau1 = tau0, tau1
         self.start_joint, self.end_joint = start_joint, end_joint
         self.s, self.turn, self.half, self.cross, self.dot = s, turn, half, cross, dot
@@ -134,8 +137,8 @@ class _Joints:
     @cached_property
     def point(self):
         """(J, 2) joint positions."""
-        verts = self._path.vertices()
-        if self._path.closed:  # the closing joint is at the start
+        verts = self._verts
+        if self._closed:  # the closing joint is at the start
             return np.vstack([verts[1:-1], verts[:1]])
         return verts[1:-1]
 

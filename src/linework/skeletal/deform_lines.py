@@ -35,6 +35,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from linework.skeletal.polyline_tables import joint_of, joint_outlines
+
 _MAX_PIECES = 4096  # most equal pieces of one interval; beyond, adaptive subdivision
 
 
@@ -52,12 +54,6 @@ def _raise_malloc_mmap_threshold():
 
 
 _raise_malloc_mmap_threshold()
-
-
-def _sides(right, left):
-    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
-    out[0::2], out[1::2] = right, left
-    return out
 
 
 def _leaves_far_side(smap, k, end):
@@ -79,24 +75,26 @@ def _leaves_far_side(smap, k, end):
     ndarray of shape (M,), bool
     """
     f = smap._fast
-    col = 2 * k + end
-    o = f["outl"]
+    jid = joint_of(f, 2 * k + end)[0]
+    jo = joint_outlines(f)
     ell = smap.path.piece_length.take(k)
-    be = o[8].take(col) * o[9].take(col)
+    be = jo[5].take(jid) * jo[6].take(jid)  # σ D
     a0 = -end * ell + be * f["tau0"].take(k)
     a1 = ell + be * f["dtau"].take(k)
-    # far side: the other segment's normal (N_b after an end joint, N_a before a start)
-    far, near = ((2, 3), (0, 1)) if end == 1 else ((0, 1), (2, 3))
+    # far side: the other segment's normal (N_b after an end joint, N_a before a start),
+    # met where the tip's coordinate across it vanishes; T_a × N_b = T_b × N_a = T_a · T_b
+    # and N_a × N_b = T_a × T_b
     with np.errstate(divide="ignore", invalid="ignore"):
-        a_star = -be * o[far[1]].take(col) / o[far[0]].take(col)
+        a_star = be * jo[1].take(jid) / jo[0].take(jid)
+        if end == 1:
+            a_star = -a_star
         sig = (a_star - a0) / a1
-        side = a_star * o[near[0]].take(col) + be * o[near[1]].take(col)
-        inside = (side > 0) if end == 1 else (side < 0)
+        inside = (a_star > 0) if end == 1 else (a_star < 0)
         return (sig >= 0.0) & (sig <= 1.0) & inside & np.isfinite(sig)
 
 
 def _boundary_ribs(smap):
-    """The map's point and rib vector per side at every knot of the arc-length table.
+    """The map's point and rib vectors at every knot of the arc-length table.
 
     Knot ``i < P`` is segment ``i`` at ``σ = 0``, the last one segment ``P − 1`` at
     ``σ = 1``. There the lateral factor is the end factor times the outline factor of the
@@ -106,9 +104,11 @@ def _boundary_ribs(smap):
 
     Returns
     -------
-    px, py, rx, ry : ndarray of shape (P + 1,)
-    m_r, m_l : ndarray of shape (P + 1,)
-        The lateral factor on the right and left.
+    px, py : ndarray of shape (P + 1,)
+        The path's point.
+    vx, vy : ndarray of shape (2 (P + 1),)
+        The rib vector times the lateral factor, per knot and side (``2 i + side``): the
+        map there is ``p + d v``.
     """
     path = smap.path
     f = smap._fast
@@ -118,9 +118,7 @@ def _boundary_ribs(smap):
     bounds = path._sub_cum
     # σ and τ at the end, as the map computes them there
     sig = min(max((bounds[-1] - f["ps"][last]) * f["inv"][last], 0.0), 1.0)
-    tau = np.empty(nb)
-    tau[:-1] = f["tau0"]
-    tau[-1] = f["tau0"][last] + sig * f["dtau"][last]
+    tau_end = f["tau0"][last] + sig * f["dtau"][last]
     px = np.empty(nb)
     py = np.empty(nb)
     px[:-1], py[:-1] = f["ax"], f["ay"]
@@ -128,12 +126,14 @@ def _boundary_ribs(smap):
     py[-1] = f["ay"][last] + sig * f["ey"][last]
     rx = np.empty(nb)
     ry = np.empty(nb)
-    rx[:-1] = f["nx"] + tau[:-1] * f["tx"]
-    ry[:-1] = f["ny"] + tau[:-1] * f["ty"]
-    rx[-1] = f["nx"][last] + tau[-1] * f["tx"][last]
-    ry[-1] = f["ny"][last] + tau[-1] * f["ty"][last]
-    m = np.empty(2 * nb)  # 2 i + side
-    m[:-2] = f["m0"] * f["q0"]
+    np.multiply(f["tau0"], f["tx"], out=rx[:-1])
+    np.add(rx[:-1], f["nx"], out=rx[:-1])
+    np.multiply(f["tau0"], f["ty"], out=ry[:-1])
+    np.add(ry[:-1], f["ny"], out=ry[:-1])
+    rx[-1] = f["nx"][last] + tau_end * f["tx"][last]
+    ry[-1] = f["ny"][last] + tau_end * f["ty"][last]
+    m = np.empty(2 * nb)  # per knot and side, 2 i + side
+    np.multiply(f["m0"], f["q0"], out=m[:-2])
     end = slice(2 * last, 2 * npc)
     m[-2:] = f["m0"][end] * np.exp(f["beta"][end] * sig) * f["q1"][end]
     if smap._cap is not None:
@@ -151,7 +151,7 @@ def _boundary_ribs(smap):
         for side in (0, 1):
             m[2 * ko + side] = smap._line_factor(k_, sig_, tau_, ext_,
                                                  np.full(len(ko), bool(side)), bounds[ko])
-    return px, py, rx, ry, m[0::2], m[1::2]
+    return px, py, _times(m, rx), _times(m, ry)
 
 
 def line_tables(smap):
@@ -170,53 +170,63 @@ def line_tables(smap):
     f = smap._fast
     npc = len(path.kinds)
     bounds = path._sub_cum
-    px, py, rx, ry, m_r, m_l = _boundary_ribs(smap)
+    px, py, vx, vy = _boundary_ribs(smap)
     ell = path.piece_length
-    ell2 = np.repeat(ell, 2)
-    beta = np.abs(f["beta"])
-    mbar = f["c"] * np.maximum(f["f0"], f["f1"])  # the largest m on the segment
-    tau0, dtau = f["tau0"], f["dtau"]
-    taum = np.maximum(np.abs(tau0), np.abs(tau0 + dtau))
-    rmax = np.repeat(np.sqrt(1.0 + taum * taum), 2)  # |N + τT| ≤ √(1 + τ²)
-    adt = np.repeat(np.abs(dtau), 2)
+    taum = f["taum"]
+    rmax = np.sqrt(1.0 + taum * taum)  # |N + τT| ≤ √(1 + τ²)
+    adt = np.abs(f["dtau"])
+    # per segment and side: the largest m on the segment (1 where nothing is compressed
+    # and no joint needs a correction)
+    unit = f["matched"] and not f["squeezed"]
+    mbar = f["c"] if f["matched"] else f["c"] * np.maximum(f["f0"], f["f1"])
     # |X''| ≤ |(dm)''| |r| + 2 |(dm)'| |Δτ| / ℓ, with (dm)' = δ m + d m β / ℓ and
-    # (dm)'' = 2 δ m β / ℓ + d m β² / ℓ²; the 1/8 of the interpolation error folded in
+    # (dm)'' = 2 δ m β / ℓ + d m β² / ℓ²; the 1/8 of the interpolation error folded in.
+    # Only the largest values per side are needed here (line_details builds the rest)
     if f["any_beta"]:
-        coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
-        coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
+        beta = np.abs(f["beta"])
+        coef_a = mbar * (2.0 * beta * _per_segment(rmax) + 2.0 * _per_segment(adt)) / (
+            8.0 * _per_segment(ell))
+        coef_b = mbar * (beta * beta * _per_segment(rmax) + 2.0 * beta * _per_segment(adt)) / (
+            8.0 * _per_segment(ell * ell))
     else:  # the factors are constant along every segment
-        coef_a = mbar * (2.0 * adt) / (8.0 * ell2)
-        coef_b = np.zeros(2 * npc)
-    # the outline factor q on the convex side of bevel and round joints: a lower bound and
-    # a bound of |dq/ds| over the joint's wedge (a point near both joints takes both
-    # factors: their product, and the sum of the slopes). In the wedge the rib's tip is
-    # within D τ_max of the joint along T, and so is the hit Z of the outline:
-    # round: q = λ / D = √(D² − ζ²) / D with ζ the hit's T coordinate, |ζ| ≤ D τ_max, and
-    #   ζ = ξ ± τ λ gives ζ' = (1 ± κ λ) / (1 ± τ ζ / λ);
+        beta = None
+        ca = (2.0 * adt) / (8.0 * ell)
+        coef_a = ca if unit else _times(mbar, ca)
+        coef_b = None
+    # the outline factor q on the convex side of bevel and round joints: a lower bound
+    # over the joint's wedge (a point near both joints takes both factors: their product).
+    # In the wedge the rib's tip is within D τ_max of the joint along T, and so is the hit
+    # Z of the outline:
+    # round: q = λ / D = √(D² − ζ²) / D with ζ the hit's T coordinate, |ζ| ≤ D τ_max;
     # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
     qlo = np.ones(2 * npc)
-    outl = f["outl"]
-    for end, wcol in ((0, f["w0"]), (1, f["w1"])):
-        on = np.flatnonzero(wcol >= 0)
-        if len(on) == 0:
-            continue
-        k = on >> 1
-        col = 2 * k + end
-        tm = taum.take(k)
-        with np.errstate(invalid="ignore"):
-            # cos and sin of half the turn: the bisector against N and T
-            cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
-            den_b = cs - tm * sn
-            q_b = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
-        qlo[on] *= np.where(outl[7].take(col) > 0, np.sqrt(np.maximum(1.0 - tm * tm, 0.0)),
-                            q_b)
+    if f["outline"]:
+        jo = joint_outlines(f)
+        q_round = np.sqrt(np.maximum(1.0 - taum * taum, 0.0))
+        for end, wcol in ((0, f["w0"]), (1, f["w1"])):
+            on = np.flatnonzero(wcol >= 0)
+            if len(on) == 0:
+                continue
+            k = on >> 1
+            jid = joint_of(f, 2 * k + end)[0]
+            q_end = q_round.take(k)
+            bev = np.flatnonzero(jo[4].take(jid) == 0)
+            if len(bev):
+                tm = taum.take(k[bev])
+                cs, sn = jo[2].take(jid[bev]), np.abs(jo[3].take(jid[bev]))
+                den_b = cs - tm * sn
+                with np.errstate(invalid="ignore"):
+                    q_end[bev] = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
+            qlo[on] *= q_end
     # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
     # most 2 max|Y| ≤ |d| w
-    coef_w = 2.0 * mbar * rmax * (1.0 - qlo)
+    coef_w = _times(1.0 - qlo, 2.0 * rmax)
+    if not unit:
+        coef_w *= mbar
     # fallback regions: where the caps act, and a closed path's extensions (its first
     # segment's joint outline reaches into them)
     fb = np.zeros(npc + 2, bool)
-    fb[[0, -1]] = path.closed
+    fb[0] = fb[-1] = path.closed
     if smap._cap is not None:
         cs, cl, cr = smap._cap
         act = np.flatnonzero((cl < 1.0) | (cr < 1.0))
@@ -233,22 +243,46 @@ def line_tables(smap):
             np.add.at(diff, r_hi + 1, -1)
             fb |= np.cumsum(diff)[: npc + 2] > 0
     ok = ~fb[1:-1]  # segments that need no fallback (the extensions have no bound terms)
-    if np.all(ok):
-        ok = slice(None)
+    ok = None if np.all(ok) else ok
     return {
-        "bounds": bounds, "bounds2": np.repeat(bounds, 2),
-        "bpx2": np.repeat(px, 2), "bpy2": np.repeat(py, 2),
-        "bvx": _sides(m_r * rx, m_l * rx), "bvy": _sides(m_r * ry, m_l * ry),
+        "bounds": bounds, "bpx": px, "bpy": py, "bvx": vx, "bvy": vy,
         "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]),
         "ell_max": float(ell.max()),
         # per side (rows): the largest a, b, w over the segments that need no fallback
-        "max": np.array([[float(c[side::2][ok].max(initial=0.0))
-                          for c in (coef_a, coef_b, coef_w)] for side in (0, 1)]),
+        "max": np.array([[_side_max(coef, side, ok, npc) for coef in (coef_a, coef_b, coef_w)]
+                         for side in (0, 1)]),
         # kept for the per-interval bounds (line_details)
-        "seg": {"a": coef_a, "b": coef_b, "w": coef_w, "qlo": qlo, "mbar": mbar,
-                "rmax": rmax, "beta": beta, "taum": taum},
+        "seg": {"mbar": mbar, "beta": beta, "rmax": rmax, "adt": adt, "qlo": qlo,
+                "taum": taum},
         "detail": None,
     }
+
+
+def _per_segment(values):
+    """Per-segment ``values`` (P,) for both sides, shape (2 P,)."""
+    return np.repeat(values, 2)
+
+
+def _times(per_side, per_segment):
+    """``per_side`` (2 P,) times ``per_segment`` (P,) side by side, shape (2 P,)."""
+    out = np.empty(len(per_side))
+    np.multiply(per_side[0::2], per_segment, out=out[0::2])
+    np.multiply(per_side[1::2], per_segment, out=out[1::2])
+    return out
+
+
+def _side_max(coef, side, ok, npc):
+    """The largest ``coef`` on one side over the segments ``ok`` (all where ``None``).
+
+    ``coef`` is per segment and side (2 P,), per segment alone (P,: the same on both
+    sides), or ``None`` (0 everywhere).
+    """
+    if coef is None:
+        return 0.0
+    col = coef[side::2] if len(coef) == 2 * npc else coef
+    if ok is not None:
+        col = col[ok]
+    return float(col.max(initial=0.0))
 
 
 def line_details(smap, tab):
@@ -267,7 +301,13 @@ def line_details(smap, tab):
     g = tab["seg"]
     ell = path.piece_length
     ell2 = np.repeat(ell, 2)
-    taum, qlo, mbar, rmax, beta = g["taum"], g["qlo"], g["mbar"], g["rmax"], g["beta"]
+    taum, qlo, mbar = g["taum"], g["qlo"], g["mbar"]
+    rmax, adt = np.repeat(g["rmax"], 2), np.repeat(g["adt"], 2)
+    beta = np.zeros(2 * npc) if g["beta"] is None else g["beta"]
+    # the bounds of line_tables, per segment and side
+    coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
+    coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
+    coef_w = 2.0 * mbar * rmax * (1.0 - qlo)
     # a bound of |dq/ds| over each wedge (a point near both joints takes both factors:
     # the sum of the slopes). In the wedge the rib's tip is within D τ_max of the joint
     # along T, and so is the hit Z of the outline:
@@ -277,22 +317,22 @@ def line_details(smap, tab):
     dq = np.zeros(2 * npc)
     kap_p = np.abs(f["dtau"]) / ell
     kap = np.repeat(kap_p, 2)
-    outl = f["outl"]
+    jo = joint_outlines(f)
     for end, wcol in ((0, f["w0"]), (1, f["w1"])):
         on = np.flatnonzero(wcol >= 0)
         if len(on) == 0:
             continue
         k = on >> 1
-        col = 2 * k + end
-        tm, kp, dd = taum.take(k), kap_p.take(k), outl[9].take(col)
+        jid = joint_of(f, 2 * k + end)[0]
+        tm, kp, dd = taum.take(k), kap_p.take(k), jo[6].take(jid)
         with np.errstate(divide="ignore", invalid="ignore"):
             c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
             den_r = c * (1.0 - tm * tm / c)
             dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
-            cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
+            cs, sn = jo[2].take(jid), np.abs(jo[3].take(jid))
             den_b = cs - tm * sn
             dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
-        rnd = outl[7].take(col) > 0
+        rnd = jo[4].take(jid) > 0
         dq[on] += np.where(_leaves_far_side(smap, k, end), np.inf, np.where(rnd, dq_r, dq_b))
     # the chord error of Y is also at most h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
     # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|
@@ -310,7 +350,7 @@ def line_details(smap, tab):
         return np.concatenate([[fill, fill], col, [fill, fill]])
 
     tab["detail"] = {
-        "a": regions(g["a"], 0.0), "b": regions(g["b"], 0.0), "w": regions(g["w"], 0.0),
+        "a": regions(coef_a, 0.0), "b": regions(coef_b, 0.0), "w": regions(coef_w, 0.0),
         "w1": regions(coef_w1, 0.0), "w2": regions(coef_w2, 0.0),
         "qlo": regions(qlo, 1.0), "dq": regions(dq, 0.0),
         "z0": regions(z0, -np.inf), "z1": regions(z1, np.inf),
@@ -401,7 +441,8 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     step2 = np.where(inc, 2, -2)
     c0 = 2 * np.where(inc, ilo, ihi - 1) + side - step2 * koff
     bk = c0.take(rep) + step2.take(rep) * np.arange(nk)
-    bs = tab["bounds2"].take(bk)
+    bidx = bk >> 1
+    bs = tab["bounds"].take(bidx)
     # d and t are affine in s along each line: d = d0 + s δ, t = τ0 + s τ1
     dsa = sb - sa
     # lines along a rib (no crossings) keep 0 here
@@ -409,8 +450,8 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     dsl = (db - da) * inv_ds
     tsl = (t1 - t0) * inv_ds
     dk = (da - sa * dsl).take(rep) + bs * dsl.take(rep)
-    xk = tab["bpx2"].take(bk) + dk * tab["bvx"].take(bk)
-    yk = tab["bpy2"].take(bk) + dk * tab["bvy"].take(bk)
+    xk = tab["bpx"].take(bidx) + dk * tab["bvx"].take(bk)
+    yk = tab["bpy"].take(bidx) + dk * tab["bvy"].take(bk)
     tk = (t0 - sa * tsl).take(rep) + bs * tsl.take(rep)
     # intervals: each line's start, then one per crossing
     n_iv = nsub + nk
@@ -443,7 +484,6 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
         out[:, 1] = iv_y
         return seg_iv, iv_t, out, end
     # the per-interval bound where the cheap test fails
-    bidx = bk // 2
     iv_s = np.empty(n_iv)
     iv_s[first] = sa
     iv_s[kpos] = bs

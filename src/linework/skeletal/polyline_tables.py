@@ -4,25 +4,27 @@ On a polyline segment the curvature is 0, so the rib tilt ``τ`` is linear in th
 parameter ``σ``, ``κ_eff = −Δτ / ℓ`` is a constant and so is the compression; only the
 joint outlines (bevel and round) and the non-local caps vary along a segment. Everything
 the map of :class:`~linework.skeletal.deform.SkeletalMap` needs there is a per-segment
-constant or a closed form, built here from the joints' columns (:class:`_Joints` in
+constant or a closed form, built here from the joints' columns (``_Joints`` in
 :mod:`~linework.skeletal.deform`) in a few passes over the segments:
 
-* :func:`polyline_geometry`: the segments' frames, tilts, compressions, joint wedges and
-  joint outlines in each segment's frame;
+* :func:`polyline_geometry`: the segments' frames, tilts, compressions and joint wedges;
 * :func:`polyline_end_factors`: the lateral factors at both ends of every segment and the
   corrections that make them agree across each joint. At a joint the rib is the bisector
   ``N_a − h T_a`` (``h = tan(θ/2)``), whose outer tip lies on the bisector inside the
   joint's wedge: there a round outline leaves ``q = 1 / √(1 + h²) = cos(θ/2)`` and a bevel
-  ``q = 1 / (1 + h²) = cos²(θ/2)``, the same from both sides of the joint. Only where the
-  wedge of a segment's other joint reaches across the whole segment is the outline
-  evaluated point by point (:func:`outline_lines`);
+  ``q = 1 / (1 + h²) = cos²(θ/2)``, the same from both sides of the joint. So where no
+  segment is compressed and no joint's wedge reaches across a whole segment the factors
+  agree already and every correction is 1; otherwise they are matched joint by joint, the
+  outline evaluated point by point (:func:`outline_lines`) only where a segment's other
+  joint reaches across it;
 * :func:`far_from_itself`: the cheap proof that the non-local fold analysis has nothing to
   do;
-* :func:`finish_tables`: the factors' exponential blend along each segment.
+* :func:`joint_outlines`: the joints' outline geometry that :func:`outline_lines` reads,
+  built on first use.
 
 Per-segment columns are kept separate and contiguous (one ``take`` each is far cheaper than
-gathering rows of a table); side-dependent ones are interleaved as ``2 k + side`` (side 1
-on the left) so that the map reads them with one ``take``.
+gathering rows of a table). Side-dependent ones are arrays of shape (P, 2), side 0 the
+right and 1 the left, kept raveled: entry ``2 k + side``, read by the map with one ``take``.
 """
 
 from __future__ import annotations
@@ -30,13 +32,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-
-
-def _sides(right, left):
-    """Interleave per-segment values of the right and left side as ``2 k + side``."""
-    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
-    out[0::2], out[1::2] = right, left
-    return out
 
 
 def _at_starts(values, n, closed, fill):
@@ -68,6 +63,15 @@ def polyline_geometry(smap):
     -------
     dict or None
         ``None`` unless the path is all lines and the width and twist are constants.
+        Per segment (P,): ``ps`` (arc length at the start), ``inv`` (1 / length), ``ax``,
+        ``ay`` (start point), ``ex``, ``ey`` (chord), ``tx``, ``ty``, ``nx``, ``ny``
+        (tangent, normal), ``tau0``, ``dtau`` (tilt at the start and its change), ``taum``
+        (largest |tilt|), ``keff``, ``cl``, ``cr`` (compression), ``wedge0``, ``wedge1``
+        (how far into the segment, as a fraction, each joint's wedge can reach; -1 without
+        a joint), ``has0``, ``has1`` (an outlined joint at the start, the end). Per segment
+        and side (2 P,): ``c`` (compression), ``w0``, ``w1`` (the wedges on the joints'
+        convex side only). Per joint (J,): ``joint_sgn`` (its convex side, +1 left),
+        ``outlined`` (bevel or round, with a turn).
     """
     path = smap.path
     if not path.all_lines or not all(hasattr(f, "constant")
@@ -75,7 +79,7 @@ def polyline_geometry(smap):
         return None
     j = smap._j
     n = len(path.kinds)
-    nj = len(j.s)
+    closed = path.closed
     ell = path.piece_length
     ex, ey = path.chords()
     tx, ty = path.tangent_columns()
@@ -85,89 +89,85 @@ def polyline_geometry(smap):
     w = smap._width.constant * math.cos(smap._twist.constant)
     dl, dr = smap._extents(np.array([w]))
     dl, dr = float(dl[0]), float(dr[0])
-    with np.errstate(divide="ignore", invalid="ignore"):
-        cl = np.where(keff * dl > 1.0, 1.0 / (keff * dl), 1.0)
-        cr = np.where(-keff * dr > 1.0, -1.0 / (keff * dr), 1.0)
+    # the compression on the concave side: 1 / (κ_eff D) where that exceeds 1
+    kdl, kdr = keff * dl, keff * dr
+    cl, cr = np.ones(n), np.ones(n)
+    squeeze_l, squeeze_r = kdl > 1.0, kdr < -1.0
+    if np.any(squeeze_l):
+        cl[squeeze_l] = 1.0 / kdl[squeeze_l]
+    if np.any(squeeze_r):
+        cr[squeeze_r] = -1.0 / kdr[squeeze_r]
+    c = np.empty((n, 2))
+    c[:, 0], c[:, 1] = cr, cl
     # how far from each joint (as a fraction of the segment) a ray's full-width point
     # can fall in the joint's wedge: tip·T = σℓ ± D τ, so only where σℓ < D max|τ|
-    reach = max(dl, dr) * np.maximum(np.abs(j.tau0), np.abs(j.tau1)) / ell
-    reach = np.minimum(reach * (1 + 1e-9), 1.0)
+    taum = np.maximum(np.abs(j.tau0), np.abs(j.tau1))
+    reach = np.minimum(taum * (max(dl, dr) * (1 + 1e-9)) / ell, 1.0)
     wedge0 = np.where(j.start_joint >= 0, reach, -1.0)
     wedge1 = np.where(j.end_joint >= 0, reach, -1.0)
-    # the convex side of a left turn is the right (-1); only there do bevel and round
-    # joints have an outline: elsewhere the wedge test is skipped outright (-1: no σ is
-    # that close)
+    # only the convex side of a bevel or round joint has an outline (the convex side of
+    # a left turn is the right): elsewhere the wedge test is skipped outright (-1: no σ
+    # is that close)
     sgn = -np.sign(j.turn)
     outlined = (j.kind > 0) & ~j.smooth
-    has0 = _at_starts(outlined, n, path.closed, False)
-    has1 = _at_ends(outlined, n, False)
-    left0 = _at_starts(sgn > 0, n, path.closed, False)
-    left1 = _at_ends(sgn > 0, n, False)
-    w0 = _sides(np.where(has0 & ~left0, wedge0, -1.0), np.where(has0 & left0, wedge0, -1.0))
-    w1 = _sides(np.where(has1 & ~left1, wedge1, -1.0), np.where(has1 & left1, wedge1, -1.0))
+    side = (sgn > 0).view(np.int8)
+    jo = np.flatnonzero(outlined)
+    w0 = np.full(2 * n, -1.0)
+    w1 = np.full(2 * n, -1.0)
+    if len(jo):
+        k1 = jo  # joint i ends segment i...
+        k0 = jo + 1  # ...and starts segment i + 1
+        if closed:
+            k0[-1] %= n
+        sj = side.take(jo)
+        w1[2 * k1 + sj] = reach.take(k1)
+        w0[2 * k0 + sj] = reach.take(k0)
     return {
         "ps": path.piece_start, "inv": 1.0 / ell, "ax": ax, "ay": ay, "ex": ex, "ey": ey,
-        "tx": tx, "ty": ty, "nx": -ty, "ny": tx, "tau0": j.tau0, "dtau": dtau,
-        "keff": keff, "cl": cl, "cr": cr, "c": _sides(cr, cl),
+        "tx": tx, "ty": ty, "nx": -ty, "ny": tx, "tau0": j.tau0, "dtau": dtau, "taum": taum,
+        "keff": keff, "cl": cl, "cr": cr, "c": c.ravel(), "squeezed": bool(
+            np.any(squeeze_l) or np.any(squeeze_r)),
         "w0": w0, "w1": w1, "wedge0": wedge0, "wedge1": wedge1,
-        "dl": dl, "dr": dr, "outline": bool(np.any(outlined)),
-        # per joint: its convex side (+1 left), whether it has an outline; per segment:
-        # whether the joint at its start, its end has one
-        "joint_sgn": sgn, "outlined": outlined, "has0": has0, "has1": has1,
-        "outl": _outline_table(j, n, nj, path.closed, tx, ty, sgn, dl, dr), "ell": ell,
+        "has0": _at_starts(outlined, n, closed, False), "has1": _at_ends(outlined, n, False),
+        "dl": dl, "dr": dr, "outline": len(jo) > 0, "joint_sgn": sgn, "outlined": outlined,
+        "ell": ell, "closed": closed, "joints": j, "jo": None,
     }
 
 
-def _outline_table(j, n, nj, closed, tx, ty, sgn, dl, dr):
-    """The joint outlines in each segment's frame ``(T, N)``, per segment end.
+def joint_outlines(geo):
+    """The joints' outline geometry, per joint (built on first use, kept in ``geo``).
 
-    A point at distance ``ξ`` from the joint along ``T``, rib ``N + τT``, convex side
-    ``σ = ±1``, extent ``D`` has its rib's tip at ``(ξ + σDτ) T + σD N``; see
-    :func:`outline_lines`. Columns ``2 k + end`` (0 start, 1 end) of one table, one row per
-    quantity: ``T × N_a``, ``N × N_a``, ``T × N_b``, ``N × N_b``, ``N_a · B``, ``T · B``,
-    ``N · B`` (``B`` the bisector's unit vector), round or not, ``σ``, ``D``. At a
-    segment's end joint its frame is the joint's incoming one (``T = T_a``), at its start
-    joint the outgoing one, so the cross products are the joint's turn (``T_a × T_b`` and
-    ``T_a · T_b``) or 0 and 1. Ends without a joint hold zeros.
+    Rows of one (7, J) table: ``T_a · T_b``, ``T_a × T_b``, ``cos h`` and ``sin h`` (``h``
+    half the turn: the bisector ``B`` has ``N_a · B = N_b · B = cos h`` and
+    ``T_b · B = −T_a · B = sin h``), round or not, the convex side ``σ`` and the picture's
+    extent ``D`` there.
     """
-    outl = np.zeros((10, 2 * n))
-    if nj == 0:
-        return outl
-    tax, tay, tbx, tby = j.tax, j.tay, j.tbx, j.tby
-    mx = -tay - j.half * tax  # the mitre vector N_a − h T_a
-    my = tax - j.half * tay
-    inv = 1.0 / np.sqrt(mx * mx + my * my)
-    bx, by = mx * inv, my * inv
-    nab = -tay * bx + tax * by  # N_a · B
-    rnd = (j.kind == 2).astype(np.float64)
-    side_d = np.where(sgn > 0, dl, dr)
-    one = tx * tx + ty * ty  # T × N of the segment's own frame
-    start = outl[:, 0::2]
-    end = outl[:, 1::2]
-    rows_end = (None, None, j.dot, j.cross, nab, tax * bx + tay * by, nab, rnd, sgn, side_d)
-    rows_start = (j.dot, -j.cross, None, None, nab, tbx * bx + tby * by, -tby * bx + tbx * by,
-                  rnd, sgn, side_d)
-    for row, (ve, vs) in enumerate(zip(rows_end, rows_start, strict=True)):
-        if ve is not None:
-            end[row, :nj] = ve
-        if vs is not None:
-            start[row, 1:] = vs[: n - 1]
-            if closed:
-                start[row, 0] = vs[-1]
-    end[0, :nj] = one[:nj]
-    if closed:
-        start[2] = one
-    else:
-        start[2, 1:] = one[1:]
-    return outl
+    if geo["jo"] is None:
+        j = geo["joints"]
+        cos_h = 1.0 / np.sqrt(1.0 + j.half * j.half)
+        sgn = geo["joint_sgn"]
+        geo["jo"] = np.array([j.dot, j.cross, cos_h, j.half * cos_h, j.kind == 2, sgn,
+                              np.where(sgn > 0, geo["dl"], geo["dr"])])
+    return geo["jo"]
+
+
+def joint_of(geo, row):
+    """The joint at ``row = 2 k + end`` (segment ``k``'s start or end), and ``end``."""
+    end = row & 1
+    # segment k starts at joint k - 1 (a closed path's first at the last) and ends at k
+    jid = (row - 1) >> 1
+    if geo["closed"]:
+        jid %= len(geo["ps"])
+    return jid, end
 
 
 def outline_lines(geo, row, xi, tau):
     """The outline factor ``q`` on polyline segments, for points on the convex side.
 
-    The geometry of the general map's joint outlines in the segment's frame: the point lies
-    at ``ξ`` along ``T`` from the joint, its ray ``σ(N + τT)`` reaches the tip
-    ``(ξ + σDτ) T + σD N``.
+    The geometry of the general map's joint outlines in the segment's frame ``(T, N)``:
+    the point lies at ``ξ`` along ``T`` from the joint, its ray ``σ(N + τT)`` (``σ`` the
+    convex side) reaches the tip ``(ξ + σDτ) T + σD N``. At a segment's end joint the
+    frame is the joint's incoming one (``T = T_a``), at its start joint the outgoing one.
 
     Parameters
     ----------
@@ -184,19 +184,23 @@ def outline_lines(geo, row, xi, tau):
     ndarray of shape (M,)
         The factor ``q`` (1 outside the joint's wedge).
     """
-    o = geo["outl"].take(row, axis=1)
-    sg, dd = o[8], o[9]
+    jid, end = joint_of(geo, row)
+    o = joint_outlines(geo).take(jid, axis=1)
+    sg, dd = o[5], o[6]
     al = xi + sg * dd * tau
     be = sg * dd
-    # past the incoming normal's foot and before the outgoing one's
-    wedge = ((al * o[2] + be * o[3]) < 0) & ((al * o[0] + be * o[1]) > 0)
+    # past the incoming normal's foot and before the outgoing one's: tip × N_a > 0 and
+    # tip × N_b < 0, with T_a × N_b = T_b × N_a = T_a · T_b and N_a × N_b = T_a × T_b
+    u = al * o[0]
+    v = be * o[1]
+    wedge = np.where(end == 1, (u + v < 0) & (al > 0), (al < 0) & (u - v > 0))
     q = np.ones(len(row))
     sel = np.flatnonzero(wedge)
     if len(sel) == 0:
         return q
     if len(sel) < len(row):
-        o, xi, tau, sg, dd = o[:, sel], xi[sel], tau[sel], sg[sel], dd[sel]
-    rnd = o[7] > 0
+        o, xi, tau, sg, dd, end = o[:, sel], xi[sel], tau[sel], sg[sel], dd[sel], end[sel]
+    rnd = o[4] > 0
     with np.errstate(divide="ignore", invalid="ignore"):
         # round: |ξT + λσ(N + τT)| = D, the larger root
         a = 1.0 + tau * tau
@@ -204,10 +208,12 @@ def outline_lines(geo, row, xi, tau):
         disc = b * b - 4.0 * a * (xi * xi - dd * dd)
         okr = rnd & (disc >= 0)
         lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
-        # bevel: the chord between the feet, across the bisector
-        den = o[6] + tau * o[5]
+        # bevel: the chord between the feet, across the bisector (N · B = cos h,
+        # T · B = ∓ sin h before and after the joint)
+        tb = np.where(end == 1, -o[3], o[3])
+        den = o[2] + tau * tb
         okb = ~rnd & (den > 0)
-        lam = np.where(okb, (dd * o[4] - sg * xi * o[5]) / den, lam)
+        lam = np.where(okb, (dd * o[2] - sg * xi * tb) / den, lam)
         qs = np.where(np.isfinite(lam) & (lam > 0), lam / dd, 1.0)
     q[sel] = np.clip(qs, 1e-300, 1.0)
     return q
@@ -220,7 +226,8 @@ def polyline_end_factors(smap, geo):
     joint there (on its convex side) and, where the other joint's wedge reaches across the
     whole segment, the smaller of the two outline factors. Every joint (smooth ones too)
     takes the smaller factor of its two sides; each segment's end corrections are that over
-    its own (at most 1).
+    its own (at most 1). Also keeps in ``geo`` the outline factors at the segments' ends
+    (``q0``, ``q1``, per segment and side), which the map's knot table reads.
 
     Returns
     -------
@@ -231,50 +238,55 @@ def polyline_end_factors(smap, geo):
     path = smap.path
     j = smap._j
     n = len(path.kinds)
-    nj = len(j.s)
     closed = path.closed
     # the outline factor at the joint itself, on its convex side (1 for mitres and on the
     # concave side)
-    sgn = geo["joint_sgn"]
     h2 = 1.0 + j.half * j.half
-    q = np.where(geo["outlined"], np.where(j.kind == 2, 1.0 / np.sqrt(h2), 1.0 / h2), 1.0)
-    q_left = np.where(sgn > 0, q, 1.0)
-    q_right = np.where(sgn < 0, q, 1.0)
-    ql = [_at_starts(q_left, n, closed, 1.0), _at_ends(q_left, n, 1.0).copy()]
-    qr = [_at_starts(q_right, n, closed, 1.0), _at_ends(q_right, n, 1.0).copy()]
-    # the map at the segments' ends (deform_lines' boundary ribs) takes these
-    geo["q0"] = _sides(qr[0], ql[0])
-    geo["q1"] = _sides(qr[1], ql[1])
+    q = np.where(j.kind == 2, 1.0 / np.sqrt(h2), 1.0 / h2)
+    q0 = np.ones(2 * n)
+    q1 = np.ones(2 * n)
+    w0, w1 = geo["w0"], geo["w1"]
+    at0 = np.flatnonzero(w0 >= 0)  # entries 2 k + side where the start joint's outline acts
+    at1 = np.flatnonzero(w1 >= 0)
+    q0[at0] = q.take(joint_of(geo, (at0 >> 1) << 1)[0])
+    q1[at1] = q.take(joint_of(geo, ((at1 >> 1) << 1) | 1)[0])
+    geo["q0"], geo["q1"] = q0, q1
     # the other joint, where its wedge covers the whole segment
-    has = (geo["has0"], geo["has1"])
-    for sig in (0, 1):
-        reach = geo["wedge1"] if sig == 0 else geo["wedge0"]
-        k = np.flatnonzero(has[1 - sig] & (reach >= 1.0))
+    across = []
+    for sig, has, reach in ((0, geo["has1"], geo["wedge1"]), (1, geo["has0"], geo["wedge0"])):
+        k = np.flatnonzero(has & (reach >= 1.0))
         if len(k) == 0:
             continue
         end = 1 - sig
         qo = outline_lines(geo, 2 * k + end, (sig - end) * geo["ell"][k],
                            geo["tau0"][k] + sig * geo["dtau"][k])
-        left = geo["outl"][8, 2 * k + end] > 0
-        ql[sig][k[left]] = np.minimum(ql[sig][k[left]], qo[left])
-        qr[sig][k[~left]] = np.minimum(qr[sig][k[~left]], qo[~left])
-    out = {}
-    for name, c, qs in (("l", geo["cl"], ql), ("r", geo["cr"], qr)):
-        a0, a1 = c * qs[0], c * qs[1]
-        f0 = np.ones(n)
-        f1 = np.ones(n)
-        # joint i joins the end of segment i and the start of segment i + 1
-        if closed:
-            a0n = np.roll(a0, -1)
-            shared = np.minimum(a1, a0n)
-            f1[:] = shared / a1
-            f0[:] = np.roll(shared / a0n, 1)
-        elif nj:
-            shared = np.minimum(a1[:-1], a0[1:])
-            f1[:-1] = shared / a1[:-1]
-            f0[1:] = shared / a0[1:]
-        out[name] = (np.minimum(f0, 1.0, out=f0), np.minimum(f1, 1.0, out=f1))
-    return out
+        side = (geo["joint_sgn"].take(joint_of(geo, 2 * k + end)[0]) > 0).view(np.int8)
+        across.append((sig, 2 * k + side, qo))
+    geo["matched"] = not geo["squeezed"] and not across
+    if geo["matched"]:
+        # both ends of every joint have the same factor: nothing to correct
+        ones = np.ones(n)
+        return {"l": (ones, ones), "r": (ones, ones)}
+    a0 = geo["c"] * q0
+    a1 = geo["c"] * q1
+    for sig, col, qo in across:
+        a = a0 if sig == 0 else a1
+        a[col] = geo["c"][col] * np.minimum(q0[col] if sig == 0 else q1[col], qo)
+    f0 = np.ones(2 * n)
+    f1 = np.ones(2 * n)
+    # joint i joins the end of segment i and the start of segment i + 1 (both sides)
+    if closed:
+        a0n = np.roll(a0, -2)
+        shared = np.minimum(a1, a0n)
+        f1[:] = shared / a1
+        f0[:] = np.roll(shared / a0n, 2)
+    elif n > 1:
+        shared = np.minimum(a1[:-2], a0[2:])
+        f1[:-2] = shared / a1[:-2]
+        f0[2:] = shared / a0[2:]
+    np.minimum(f0, 1.0, out=f0)
+    np.minimum(f1, 1.0, out=f1)
+    return {"l": (f0[1::2].copy(), f1[1::2].copy()), "r": (f0[0::2].copy(), f1[0::2].copy())}
 
 
 def finish_tables(geo, f):
@@ -285,9 +297,18 @@ def finish_tables(geo, f):
     """
     fl0, fl1 = f["l"]
     fr0, fr1 = f["r"]
-    f0 = _sides(fr0, fl0)
-    f1 = _sides(fr1, fl1)
-    beta = np.zeros(len(f0))
+    n = len(fl0)
+    if geo.get("matched"):
+        ones = np.ones(2 * n)
+        geo.update({"m0": geo["c"], "f0": ones, "f1": ones, "beta": np.zeros(2 * n),
+                    "any_beta": False})
+        return geo
+    f0 = np.empty((n, 2))
+    f1 = np.empty((n, 2))
+    f0[:, 0], f0[:, 1] = fr0, fl0
+    f1[:, 0], f1[:, 1] = fr1, fl1
+    f0, f1 = f0.ravel(), f1.ravel()
+    beta = np.zeros(2 * n)
     nz = np.flatnonzero(f0 != f1)
     if len(nz):
         beta[nz] = np.log(f1[nz]) - np.log(f0[nz])
@@ -327,8 +348,7 @@ def far_from_itself(smap, geo):
         return False
     from scipy.spatial import cKDTree
 
-    j = smap._j
-    taum = max(float(np.max(np.abs(j.tau0))), float(np.max(np.abs(j.tau1))))
+    taum = float(np.max(geo["taum"]))
     radius = (2.0 * max(geo["dl"], geo["dr"]) * math.sqrt(1.0 + taum * taum)
               + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
     step = 0.5 * dmax
