@@ -124,9 +124,26 @@ class _Joints:
         self._closed = path.closed
         self.tau0, self.tau1 = tau0, tau1
         self.start_joint, self.end_joint = start_joint, end_joint
-        self.s, self.turn, self.half, self.cross, self.dot = s, turn, half, cross, dot
+        self.s, self.half, self.cross, self.dot = s, half, cross, dot
+        if turn is not None:
+            self.__dict__["turn"] = turn
         (self.tax, self.tay), (self.tbx, self.tby) = ta, tb
         self.kind, self.smooth = kind, smooth
+        self.any_smooth = bool(np.any(smooth))
+
+    def turns_right(self):
+        """(J,) bool: the joints that turn clockwise (``turn < 0``; convex on the left)."""
+        if "turn" in self.__dict__:
+            return self.turn < 0
+        return self.cross < 0  # every turn below 90°: its sign is the cross product's
+
+    @cached_property
+    def turn(self):
+        """(J,) signed turning angle, clipped short of a full reversal."""
+        turn = np.arctan2(self.cross, self.dot)
+        np.minimum(turn, _MAX_TURN, out=turn)
+        np.maximum(turn, -_MAX_TURN, out=turn)
+        return turn
 
     @staticmethod
     def _pairs(x, y):
@@ -180,25 +197,40 @@ def _joints(path, joint, miter_limit):
     nj = len(tax)
     cross = tax * tby - tay * tbx
     dot = tax * tbx + tay * tby
-    turn = np.arctan2(cross, dot)
-    np.minimum(turn, _MAX_TURN, out=turn)
-    np.maximum(turn, -_MAX_TURN, out=turn)
-    half = np.tan(0.5 * turn)
-    smooth = np.abs(turn) < 1e-12
-    tilt = np.where(smooth, 0.0, half)
-    jidx = np.where(smooth, -1, np.arange(nj))
-    # piece i ends at joint i; piece i + 1 starts at it
-    tau0 = np.zeros(n)
-    tau1 = np.zeros(n)
-    start_joint = np.full(n, -1)
-    end_joint = np.full(n, -1)
-    tau1[:nj] = np.where(smooth, 0.0, -half)
-    end_joint[:nj] = jidx
-    tau0[1:nj + 1] = tilt[: n - 1]
-    start_joint[1:nj + 1] = jidx[: n - 1]
+    if nj and float(dot.min()) > 0.0:
+        # no turn of 90° or more: tan(θ/2) = sin θ / (1 + cos θ), and no arctangent (the
+        # angle itself is built on first use)
+        turn = None
+        half = cross / (1.0 + dot)
+        smooth = np.abs(half) < 5e-13  # |θ| < 1e-12
+    else:
+        turn = np.arctan2(cross, dot)
+        np.minimum(turn, _MAX_TURN, out=turn)
+        np.maximum(turn, -_MAX_TURN, out=turn)
+        half = np.tan(0.5 * turn)
+        smooth = np.abs(turn) < 1e-12
+    any_smooth = bool(np.any(smooth))
+    tilt = np.where(smooth, 0.0, half) if any_smooth else half
+    # piece i ends at joint i, piece i + 1 starts at it; a closed path's last joint starts
+    # its first piece
+    tau0 = np.empty(n)
+    tau1 = np.empty(n)
+    np.negative(tilt, out=tau1[:nj])
+    tau1[nj:] = 0.0
+    tau0[1:] = tilt[: n - 1]
+    tau0[0] = tilt[-1] if path.closed else 0.0
+    end_joint = np.arange(n)
+    start_joint = np.arange(-1, n - 1)
     if path.closed:
-        tau0[0] = tilt[-1]
-        start_joint[0] = jidx[-1]
+        start_joint[0] = n - 1
+    else:
+        end_joint[-1] = -1
+    if any_smooth:
+        gone = np.flatnonzero(smooth)
+        tau1[gone] = 0.0
+        end_joint[gone] = -1
+        after = (gone + 1) % n
+        start_joint[after] = -1
     kind = np.full(nj, JOINTS.index(joint))
     if joint == "mitre":
         # SVG's rule: the mitre length over the width is 1 / cos(θ/2) = |mitre vector|

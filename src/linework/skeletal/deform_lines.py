@@ -119,11 +119,7 @@ def _boundary_ribs(smap):
     # σ and τ at the end, as the map computes them there
     sig = min(max((bounds[-1] - f["ps"][last]) * f["inv"][last], 0.0), 1.0)
     tau_end = f["tau0"][last] + sig * f["dtau"][last]
-    px = np.empty(nb)
-    py = np.empty(nb)
-    px[:-1], py[:-1] = f["ax"], f["ay"]
-    px[-1] = f["ax"][last] + sig * f["ex"][last]
-    py[-1] = f["ay"][last] + sig * f["ey"][last]
+    px, py = f["vx"], f["vy"]  # the vertices (the path's end: as the map finds it)
     rx = np.empty(nb)
     ry = np.empty(nb)
     np.multiply(f["tau0"], f["tx"], out=rx[:-1])
@@ -141,10 +137,12 @@ def _boundary_ribs(smap):
         m[0::2] *= np.interp(bounds, cs, cr)
         m[1::2] *= np.interp(bounds, cs, cl)
     # knots in the wedge of the segment's other joint
-    other = np.zeros(nb, bool)
-    other[:-1] = np.maximum(f["w1"][0::2], f["w1"][1::2]) >= 1.0
-    other[-1] = max(f["w0"][end]) >= 1.0
-    ko = np.flatnonzero(other)
+    ko = ()
+    if f["reach_all"]:
+        other = np.zeros(nb, bool)
+        other[:-1] = np.maximum(f["w1"][0::2], f["w1"][1::2]) >= 1.0
+        other[-1] = max(f["w0"][end]) >= 1.0
+        ko = np.flatnonzero(other)
     if len(ko):
         k = np.minimum(ko, last)
         _, _, _, _, k_, sig_, tau_, ext_ = smap._line_frame(bounds[ko], k)
@@ -201,23 +199,25 @@ def line_tables(smap):
     # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
     qlo = np.ones(2 * npc)
     if f["outline"]:
-        jo = joint_outlines(f)
+        jids = f["joint_ids"]
+        bev = () if smap.joint == "round" else np.flatnonzero(smap._j.kind.take(jids) == 1)
         q_round = np.sqrt(np.maximum(1.0 - taum * taum, 0.0))
-        for end, wcol in ((0, f["w0"]), (1, f["w1"])):
-            on = np.flatnonzero(wcol >= 0)
-            if len(on) == 0:
-                continue
-            k = on >> 1
-            jid = joint_of(f, 2 * k + end)[0]
+        if len(bev):
+            jo = joint_outlines(f)
+            cs, sn = jo[2].take(jids[bev]), np.abs(jo[3].take(jids[bev]))
+        # each segment's end joint first (entries 2 k + side, distinct), then its start
+        for first, at in ((True, f["at1"]), (False, f["at0"])):
+            k = at >> 1
             q_end = q_round.take(k)
-            bev = np.flatnonzero(jo[4].take(jid) == 0)
             if len(bev):
                 tm = taum.take(k[bev])
-                cs, sn = jo[2].take(jid[bev]), np.abs(jo[3].take(jid[bev]))
                 den_b = cs - tm * sn
                 with np.errstate(invalid="ignore"):
                     q_end[bev] = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
-            qlo[on] *= q_end
+            if first:
+                qlo[at] = q_end
+            else:
+                qlo[at] *= q_end
     # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
     # most 2 max|Y| ≤ |d| w
     coef_w = _times(1.0 - qlo, 2.0 * rmax)
@@ -242,11 +242,13 @@ def line_tables(smap):
             np.add.at(diff, r_lo, 1)
             np.add.at(diff, r_hi + 1, -1)
             fb |= np.cumsum(diff)[: npc + 2] > 0
-    ok = ~fb[1:-1]  # segments that need no fallback (the extensions have no bound terms)
-    ok = None if np.all(ok) else ok
+    any_fb = bool(fb.any())
+    # segments that need no fallback (the extensions have no bound terms); None: all
+    ok = ~fb[1:-1] if any_fb else None
     return {
         "bounds": bounds, "bpx": px, "bpy": py, "bvx": vx, "bvy": vy,
-        "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]),
+        "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]) if any_fb else np.zeros(
+            npc + 3, np.int64),
         "ell_max": float(ell.max()),
         # per side (rows): the largest a, b, w over the segments that need no fallback
         "max": np.array([[_side_max(coef, side, ok, npc) for coef in (coef_a, coef_b, coef_w)]

@@ -174,6 +174,7 @@ class Path:
             raise _error("path has no segments")
         self.all_lines = bool(np.all(self.kinds == LINE))
         self._verts = None
+        self._vert_cols = None
         self._chords = None
         self._start()
         self._build_table()
@@ -183,6 +184,7 @@ class Path:
         self._knot_index = None
         self._end_tan = None
         self._tan_cols = None
+        self._sub = None  # the arc-length table's sub-intervals: piece, t0, t1
         self._map_cache = {}  # SkeletalMap tables along this path, by their parameters
 
     @property
@@ -270,12 +272,12 @@ class Path:
             pts = np.vstack([pts, pts[:1]])
         if len(pts) < 2:
             raise _error("zero-length path: a polyline needs at least two distinct points")
-        d = pts[1:] - pts[:-1]
-        dx, dy = d[:, 0].copy(), d[:, 1].copy()
+        vx, vy = pts[:, 0].copy(), pts[:, 1].copy()
+        dx, dy = vx[1:] - vx[:-1], vy[1:] - vy[:-1]
         moves = (dx != 0.0) | (dy != 0.0)
         if not np.all(moves):
             keep = np.concatenate([[True], moves])
-            pts = pts[keep]
+            pts, vx, vy = pts[keep], vx[keep], vy[keep]
             if len(pts) < 2:
                 raise _error("zero-length path: all its points coincide")
             dx, dy = dx[moves], dy[moves]
@@ -288,6 +290,7 @@ class Path:
         path.closed = bool(closed)
         path.all_lines = True
         path._verts = np.ascontiguousarray(pts)
+        path._vert_cols = (vx, vy)
         path._chords = (dx, dy)
         path._start()
         path._build_table()
@@ -375,8 +378,6 @@ class Path:
             # one sub-interval per line: the table is the cumulative chord lengths
             dx, dy = self.chords()
             ln = np.sqrt(dx * dx + dy * dy)
-            self._sub_piece = np.arange(npieces)
-            self._sub_t0, self._sub_t1 = np.zeros(npieces), np.ones(npieces)
             self._sub_cum = np.empty(npieces + 1)
             self._sub_cum[0] = 0.0
             np.cumsum(ln, out=self._sub_cum[1:])
@@ -425,7 +426,7 @@ class Path:
         t1 = np.concatenate(sub_t1)
         ln = np.concatenate(sub_len)
         order = np.lexsort((t0, piece))
-        self._sub_piece, self._sub_t0, self._sub_t1 = piece[order], t0[order], t1[order]
+        self._sub = (piece[order], t0[order], t1[order])
         ln = ln[order]
         self._sub_cum = np.concatenate([[0.0], np.cumsum(ln)])
         self.length = float(self._sub_cum[-1])
@@ -434,6 +435,21 @@ class Path:
         self.piece_length = np.bincount(self._sub_piece, weights=ln, minlength=npieces)
         first = np.searchsorted(self._sub_piece, np.arange(npieces))
         self.piece_start = self._sub_cum[first]  # (P,) arc length where each piece starts
+
+    def _subintervals(self):
+        """The arc-length table's sub-intervals: piece, ``t0``, ``t1``, shapes (S,) each.
+
+        A path of lines has one per line, built on first use (the maps along polylines
+        never read them).
+        """
+        if self._sub is None:
+            n = len(self.kinds)
+            self._sub = (np.arange(n), np.zeros(n), np.ones(n))
+        return self._sub
+
+    _sub_piece = property(lambda self: self._subintervals()[0])
+    _sub_t0 = property(lambda self: self._subintervals()[1])
+    _sub_t1 = property(lambda self: self._subintervals()[2])
 
     # -- lookups -------------------------------------------------------------------------------
 
@@ -547,11 +563,12 @@ class Path:
         """Signed curvature at arc lengths ``s``, shape (M,)."""
         return self.frame(np.atleast_1d(s))[3]
 
-    def start_columns(self):
-        """Start point of every piece, columns of shape (P,)."""
-        if self._verts is not None:
-            return self._verts[:-1, 0].copy(), self._verts[:-1, 1].copy()
-        return self.ctrl[:, 0, 0].copy(), self.ctrl[:, 0, 1].copy()
+    def vertex_columns(self):
+        """Start point of every piece and the path's end point, columns of shape (P + 1,)."""
+        if self._vert_cols is None:
+            v = self.vertices()
+            self._vert_cols = (v[:, 0].copy(), v[:, 1].copy())
+        return self._vert_cols
 
     def tangent_columns(self):
         """A polyline's unit tangents (its chords' directions), columns of shape (P,)."""

@@ -66,12 +66,12 @@ def polyline_geometry(smap):
         Per segment (P,): ``ps`` (arc length at the start), ``inv`` (1 / length), ``ax``,
         ``ay`` (start point), ``ex``, ``ey`` (chord), ``tx``, ``ty``, ``nx``, ``ny``
         (tangent, normal), ``tau0``, ``dtau`` (tilt at the start and its change), ``taum``
-        (largest |tilt|), ``keff``, ``cl``, ``cr`` (compression), ``wedge0``, ``wedge1``
-        (how far into the segment, as a fraction, each joint's wedge can reach; -1 without
-        a joint), ``has0``, ``has1`` (an outlined joint at the start, the end). Per segment
-        and side (2 P,): ``c`` (compression), ``w0``, ``w1`` (the wedges on the joints'
-        convex side only). Per joint (J,): ``joint_sgn`` (its convex side, +1 left),
-        ``outlined`` (bevel or round, with a turn).
+        (largest |tilt|), ``keff``, ``reach`` (how far into the segment, as a fraction, a
+        joint's wedge can reach). Per segment and side (2 P,): ``c`` (compression), ``w0``,
+        ``w1`` (the reach of the start and end joint's wedge on its convex side, -1
+        elsewhere). Per joint (J,): ``outlined`` (bevel or round, with a turn), ``left``
+        (its convex side is the left); ``joint_ids`` (the outlined ones) with the entries
+        ``at0``, ``at1`` (``2 k + side``) of their wedges at the segments they start and end.
     """
     path = smap.path
     if not path.all_lines or not all(hasattr(f, "constant")
@@ -79,58 +79,61 @@ def polyline_geometry(smap):
         return None
     j = smap._j
     n = len(path.kinds)
+    nj = len(j.s)
     closed = path.closed
     ell = path.piece_length
+    inv = 1.0 / ell
     ex, ey = path.chords()
     tx, ty = path.tangent_columns()
-    ax, ay = path.start_columns()
+    vx, vy = path.vertex_columns()
     dtau = j.tau1 - j.tau0
-    keff = -dtau / ell
+    keff = -dtau * inv
     w = smap._width.constant * math.cos(smap._twist.constant)
     dl, dr = smap._extents(np.array([w]))
     dl, dr = float(dl[0]), float(dr[0])
-    # the compression on the concave side: 1 / (κ_eff D) where that exceeds 1
+    # bends tight for the width (|κ_eff| D > 1/2), and the compression on the concave side,
+    # 1 / (κ_eff D) where that exceeds 1
     kdl, kdr = keff * dl, keff * dr
-    cl, cr = np.ones(n), np.ones(n)
-    squeeze_l, squeeze_r = kdl > 1.0, kdr < -1.0
-    if np.any(squeeze_l):
-        cl[squeeze_l] = 1.0 / kdl[squeeze_l]
-    if np.any(squeeze_r):
-        cr[squeeze_r] = -1.0 / kdr[squeeze_r]
-    c = np.empty((n, 2))
-    c[:, 0], c[:, 1] = cr, cl
+    tight = bool(np.any(kdl > 0.5) or np.any(kdr < -0.5))
+    c = np.ones(2 * n)
+    squeezed = False
+    if tight:
+        squeeze_r, squeeze_l = np.flatnonzero(kdr < -1.0), np.flatnonzero(kdl > 1.0)
+        c[2 * squeeze_r] = -1.0 / kdr[squeeze_r]
+        c[2 * squeeze_l + 1] = 1.0 / kdl[squeeze_l]
+        squeezed = len(squeeze_r) + len(squeeze_l) > 0
     # how far from each joint (as a fraction of the segment) a ray's full-width point
     # can fall in the joint's wedge: tip·T = σℓ ± D τ, so only where σℓ < D max|τ|
     taum = np.maximum(np.abs(j.tau0), np.abs(j.tau1))
-    reach = np.minimum(taum * (max(dl, dr) * (1 + 1e-9)) / ell, 1.0)
-    wedge0 = np.where(j.start_joint >= 0, reach, -1.0)
-    wedge1 = np.where(j.end_joint >= 0, reach, -1.0)
+    reach = taum * (max(dl, dr) * (1 + 1e-9))
+    reach *= inv
+    np.minimum(reach, 1.0, out=reach)
     # only the convex side of a bevel or round joint has an outline (the convex side of
-    # a left turn is the right): elsewhere the wedge test is skipped outright (-1: no σ
+    # a right turn is the left): elsewhere the wedge test is skipped outright (-1: no σ
     # is that close)
-    sgn = -np.sign(j.turn)
-    outlined = (j.kind > 0) & ~j.smooth
-    side = (sgn > 0).view(np.int8)
-    jo = np.flatnonzero(outlined)
+    outlined = ~j.smooth if j.any_smooth else np.ones(nj, bool)
+    if not np.all(j.kind > 0):
+        outlined &= j.kind > 0
+    left = j.turns_right()
+    jo = np.arange(nj) if np.all(outlined) else np.flatnonzero(outlined)
+    side = left.view(np.int8) if len(jo) == nj else left.take(jo).view(np.int8)
+    # joint i ends segment i and starts segment i + 1 (a closed path's last one: 0)
+    at1 = 2 * jo + side
+    at0 = at1 + 2
+    if closed and len(jo) and jo[-1] == n - 1:
+        at0[-1] -= 2 * n
     w0 = np.full(2 * n, -1.0)
     w1 = np.full(2 * n, -1.0)
-    if len(jo):
-        k1 = jo  # joint i ends segment i...
-        k0 = jo + 1  # ...and starts segment i + 1
-        if closed:
-            k0[-1] %= n
-        sj = side.take(jo)
-        w1[2 * k1 + sj] = reach.take(k1)
-        w0[2 * k0 + sj] = reach.take(k0)
+    w1[at1] = reach[:nj] if len(jo) == nj else reach.take(jo)
+    w0[at0] = reach.take(at0 >> 1)
     return {
-        "ps": path.piece_start, "inv": 1.0 / ell, "ax": ax, "ay": ay, "ex": ex, "ey": ey,
+        "ps": path.piece_start, "inv": inv, "ax": vx[:-1], "ay": vy[:-1], "ex": ex, "ey": ey,
         "tx": tx, "ty": ty, "nx": -ty, "ny": tx, "tau0": j.tau0, "dtau": dtau, "taum": taum,
-        "keff": keff, "cl": cl, "cr": cr, "c": c.ravel(), "squeezed": bool(
-            np.any(squeeze_l) or np.any(squeeze_r)),
-        "w0": w0, "w1": w1, "wedge0": wedge0, "wedge1": wedge1,
-        "has0": _at_starts(outlined, n, closed, False), "has1": _at_ends(outlined, n, False),
-        "dl": dl, "dr": dr, "outline": len(jo) > 0, "joint_sgn": sgn, "outlined": outlined,
-        "ell": ell, "closed": closed, "joints": j, "jo": None,
+        "keff": keff, "tight": tight, "c": c, "squeezed": squeezed, "reach": reach,
+        "reach_all": bool(len(jo)) and float(np.max(reach)) >= 1.0,
+        "w0": w0, "w1": w1, "dl": dl, "dr": dr, "outline": len(jo) > 0,
+        "outlined": outlined, "left": left, "joint_ids": jo, "at0": at0, "at1": at1,
+        "vx": vx, "vy": vy, "ell": ell, "closed": closed, "joints": j, "jo": None,
     }
 
 
@@ -145,9 +148,10 @@ def joint_outlines(geo):
     if geo["jo"] is None:
         j = geo["joints"]
         cos_h = 1.0 / np.sqrt(1.0 + j.half * j.half)
-        sgn = geo["joint_sgn"]
+        left = geo["left"]
+        sgn = np.where(left, 1.0, -1.0)
         geo["jo"] = np.array([j.dot, j.cross, cos_h, j.half * cos_h, j.kind == 2, sgn,
-                              np.where(sgn > 0, geo["dl"], geo["dr"])])
+                              np.where(left, geo["dl"], geo["dr"])])
     return geo["jo"]
 
 
@@ -226,8 +230,9 @@ def polyline_end_factors(smap, geo):
     joint there (on its convex side) and, where the other joint's wedge reaches across the
     whole segment, the smaller of the two outline factors. Every joint (smooth ones too)
     takes the smaller factor of its two sides; each segment's end corrections are that over
-    its own (at most 1). Also keeps in ``geo`` the outline factors at the segments' ends
-    (``q0``, ``q1``, per segment and side), which the map's knot table reads.
+    its own (at most 1). Also keeps in ``geo`` the outline factors of the segments' own
+    joints at their ends (``q0``, ``q1``, per segment and side), which the map's knot table
+    reads, and ``matched``: whether every correction is 1.
 
     Returns
     -------
@@ -238,30 +243,34 @@ def polyline_end_factors(smap, geo):
     path = smap.path
     j = smap._j
     n = len(path.kinds)
-    closed = path.closed
+    jo = geo["joint_ids"]
     # the outline factor at the joint itself, on its convex side (1 for mitres and on the
     # concave side)
-    h2 = 1.0 + j.half * j.half
-    q = np.where(j.kind == 2, 1.0 / np.sqrt(h2), 1.0 / h2)
+    half = j.half if len(jo) == len(j.half) else j.half.take(jo)
+    h2 = half * half
+    h2 += 1.0
+    kind = j.kind if len(jo) == len(j.kind) else j.kind.take(jo)
+    q = np.sqrt(h2) if np.all(kind == 2) else h2 if np.all(kind == 1) else np.where(
+        kind == 2, np.sqrt(h2), h2)
+    np.divide(1.0, q, out=q)
     q0 = np.ones(2 * n)
     q1 = np.ones(2 * n)
-    w0, w1 = geo["w0"], geo["w1"]
-    at0 = np.flatnonzero(w0 >= 0)  # entries 2 k + side where the start joint's outline acts
-    at1 = np.flatnonzero(w1 >= 0)
-    q0[at0] = q.take(joint_of(geo, (at0 >> 1) << 1)[0])
-    q1[at1] = q.take(joint_of(geo, ((at1 >> 1) << 1) | 1)[0])
+    q0[geo["at0"]] = q
+    q1[geo["at1"]] = q
     geo["q0"], geo["q1"] = q0, q1
     # the other joint, where its wedge covers the whole segment
     across = []
-    for sig, has, reach in ((0, geo["has1"], geo["wedge1"]), (1, geo["has0"], geo["wedge0"])):
-        k = np.flatnonzero(has & (reach >= 1.0))
-        if len(k) == 0:
-            continue
-        end = 1 - sig
-        qo = outline_lines(geo, 2 * k + end, (sig - end) * geo["ell"][k],
-                           geo["tau0"][k] + sig * geo["dtau"][k])
-        side = (geo["joint_sgn"].take(joint_of(geo, 2 * k + end)[0]) > 0).view(np.int8)
-        across.append((sig, 2 * k + side, qo))
+    if geo["reach_all"]:
+        for sig, at in ((0, geo["at1"]), (1, geo["at0"])):
+            k = at >> 1
+            sel = np.flatnonzero(geo["reach"].take(k) >= 1.0)
+            if len(sel) == 0:
+                continue
+            k = k[sel]
+            end = 1 - sig
+            qo = outline_lines(geo, 2 * k + end, (sig - end) * geo["ell"][k],
+                               geo["tau0"][k] + sig * geo["dtau"][k])
+            across.append((sig, at[sel], qo))
     geo["matched"] = not geo["squeezed"] and not across
     if geo["matched"]:
         # both ends of every joint have the same factor: nothing to correct
@@ -270,12 +279,14 @@ def polyline_end_factors(smap, geo):
     a0 = geo["c"] * q0
     a1 = geo["c"] * q1
     for sig, col, qo in across:
-        a = a0 if sig == 0 else a1
-        a[col] = geo["c"][col] * np.minimum(q0[col] if sig == 0 else q1[col], qo)
+        if sig == 0:
+            a0[col] = geo["c"][col] * np.minimum(q0[col], qo)
+        else:
+            a1[col] = geo["c"][col] * np.minimum(q1[col], qo)
     f0 = np.ones(2 * n)
     f1 = np.ones(2 * n)
     # joint i joins the end of segment i and the start of segment i + 1 (both sides)
-    if closed:
+    if path.closed:
         a0n = np.roll(a0, -2)
         shared = np.minimum(a1, a0n)
         f1[:] = shared / a1
@@ -343,8 +354,7 @@ def far_from_itself(smap, geo):
     dmax = abs(smap._width.constant * math.cos(smap._twist.constant)) * max(smap._ext)
     if not dmax > 0:
         return True
-    keff = geo["keff"]
-    if np.any(keff * geo["dl"] > 0.5) or np.any(-keff * geo["dr"] > 0.5):
+    if geo["tight"]:
         return False
     from scipy.spatial import cKDTree
 
