@@ -19,6 +19,7 @@ import pytest
 from linework.skeletal.deform import SkeletalMap, _deform_adaptive, deform_segments
 from linework.skeletal.deform_lines import deform_lines
 from linework.skeletal.path import Path
+from linework.skeletal.polyline_tables import any_far_chunks
 
 REFERENCE = FsPath(__file__).resolve().parent / "data" / "skeletal_setup_reference.npz"
 _TOL = 1e-12  # relative to the path's size
@@ -129,10 +130,11 @@ def _write():
             return _deform_adaptive(smap_, sub, *args)
 
         deform_lines(smap, ctrl, tol, 24, adaptive)
-        f = smap._fast
+        j = smap._j
         out[f"{case[0]}/fallback_lines"] = np.array(sum(taken))
-        out[f"{case[0]}/wedge_across"] = np.array(
-            int(np.sum((f["wedge0"] >= 1.0) | (f["wedge1"] >= 1.0))))
+        # segments with a joint whose wedge can reach across the whole segment
+        out[f"{case[0]}/wedge_across"] = np.array(int(np.sum(
+            (smap._fast["reach"] >= 1.0) & ((j.start_joint >= 0) | (j.end_joint >= 0)))))
     np.savez_compressed(REFERENCE, **out)
 
 
@@ -178,3 +180,46 @@ def test_the_cases_cover_what_they_claim(reference):
 
 if __name__ == "__main__" and "--write" in sys.argv:
     _write()
+
+
+def _brute_far(px, py, cs, closed, reach, dmax, step):
+    """Every pair of chunks, as the fold analysis tests them."""
+    i, k = np.triu_indices(len(cs), 1)
+    dsc = cs[k] - cs[i]
+    if closed:
+        dsc = np.minimum(dsc, cs[-1] - dsc)
+    dist = np.hypot(px[k] - px[i], py[k] - py[i])
+    return bool(np.any((dist <= reach) & (dsc > 2 * dmax) & (dsc > 2 * dist - 3 * step)))
+
+
+def test_far_chunks_match_every_pair():
+    # the blocked search finds a pair near in space and far along the path exactly when
+    # one exists: walks, circles and spirals (open and closed), hairpins, waves
+    rng = np.random.default_rng(5)
+    found = 0
+    for trial in range(600):
+        kind = trial % 4
+        m = int(rng.integers(2, 160))
+        dmax = rng.uniform(0.5, 3.0)
+        step = 0.5 * dmax
+        cs = np.linspace(0, m * step * rng.uniform(0.9, 1.0), m + 1)
+        if kind == 0:
+            head = np.cumsum(rng.normal(0, rng.uniform(0.05, 1.0), m + 1))
+        elif kind == 1:
+            head = cs / rng.uniform(0.5, 20.0)
+        elif kind == 2:
+            head = np.where(cs > cs[-1] / 2, np.pi, 0.0) + rng.normal(0, 0.01, m + 1)
+        else:
+            head = np.sin(cs / rng.uniform(1, 10)) * rng.uniform(0.5, 3)
+        h = cs[1] - cs[0]
+        px = np.concatenate([[0], np.cumsum(h * np.cos(head[:-1]))])
+        py = np.concatenate([[0], np.cumsum(h * np.sin(head[:-1]))])
+        closed = kind == 1 and bool(rng.integers(0, 2))
+        if closed:
+            px[-1], py[-1] = px[0], py[0]
+        reach = rng.uniform(1.5, 3.5) * dmax
+        want = _brute_far(px, py, cs, closed, reach, dmax, step)
+        found += want
+        for block in (2, 6, 9):
+            assert any_far_chunks(px, py, cs, closed, reach, dmax, step, block) == want, trial
+    assert 100 < found < 500  # both answers are exercised

@@ -755,11 +755,13 @@ class SkeletalMap:
 
     def _line_frame(self, s, k=None):
         """Point ``p`` and rib ``r`` on a polyline at arc lengths ``s`` (straight beyond the
-        ends), with the segment ``k``, its parameter ``σ``, the tilt ``τ`` and the distance
-        ``ext`` beyond the path's ends, all of shape (M,)."""
+        ends), with the segment ``k``, its parameter ``σ`` and the tilt ``τ``, all of shape
+        (M,), and the distance ``ext`` beyond the path's ends (``None`` when every ``s`` is
+        on the path)."""
         f = self._fast
         path = self.path
-        sc = np.clip(s, 0.0, path.length)
+        inside = len(s) == 0 or (float(s.min()) >= 0.0 and float(s.max()) <= path.length)
+        sc = s if inside else np.clip(s, 0.0, path.length)
         if k is None:
             k = path.knot_index().counts(sc)[0] - 1
             np.clip(k, 0, len(path.kinds) - 1, out=k)
@@ -769,13 +771,17 @@ class SkeletalMap:
         px = f["ax"].take(k) + sigma * f["ex"].take(k)
         py = f["ay"].take(k) + sigma * f["ey"].take(k)
         tau = f["tau0"].take(k) + sigma * f["dtau"].take(k)
-        ext = s - sc
-        if np.any(ext != 0):
+        ext = None
+        if not inside:
+            ext = s - sc
             px += ext * tx
             py += ext * ty
             tau[ext != 0] = 0.0
-        rx = f["nx"].take(k) + tau * tx
-        ry = f["ny"].take(k) + tau * ty
+        # r = N + τT with N = (−T_y, T_x)
+        rx = tau * tx
+        rx -= ty
+        ry = tau * ty
+        ry += tx
         return px, py, rx, ry, k, sigma, tau, ext
 
     def _line_factor(self, k, sigma, tau, ext, left, s):
@@ -789,15 +795,18 @@ class SkeletalMap:
             if len(nz):
                 m[nz] *= np.exp(beta[nz] * sigma[nz])
         if f["outline"]:
+            # within reach of the start joint's wedge, and of the end joint's (σ ≥ 1 − w1)
             s0 = np.flatnonzero(sigma <= f["w0"].take(ks))
-            s1 = np.flatnonzero((1.0 - sigma) <= f["w1"].take(ks))
+            s1 = np.flatnonzero(sigma >= f["w1_from"].take(ks))
             if len(s0) or len(s1):
                 # both joints at once (a point near both takes both factors)
                 sub = np.concatenate([s0, s1])
                 end = np.repeat(np.array([0, 1]), [len(s0), len(s1)])
                 ksub = k[sub]
                 # distance from the joint along T (beyond a closed path's ends too)
-                xi = (sigma[sub] - end) * f["ell"].take(ksub) + ext[sub]
+                xi = (sigma[sub] - end) * f["ell"].take(ksub)
+                if ext is not None:
+                    xi += ext[sub]
                 q = self._outline_lines(2 * ksub + end, xi, tau[sub])
                 m[s0] *= q[: len(s0)]
                 m[s1] *= q[len(s0):]

@@ -85,22 +85,29 @@ class SortedKnots:
     ----------
     knots : ndarray of shape (N,)
         Sorted ascending, finite, ``knots[0] == 0`` for the buckets to be used.
+    min_gap : float, optional
+        The smallest positive gap between consecutive knots, where the caller knows it
+        (and that gaps are never negative): it saves a pass over the knots. Only the
+        bucket width depends on it, not the counts.
     """
 
     _MAX_PER_BUCKET = 4
 
-    def __init__(self, knots):
+    def __init__(self, knots, min_gap=None):
         self.knots = np.asarray(knots, dtype=np.float64)
         self._first = None
         kn = self.knots
         n = len(kn)
-        if n < 2 or kn[0] != 0.0 or not kn[-1] > 0.0 or not np.all(np.isfinite(kn)):
+        if n < 2 or kn[0] != 0.0 or not kn[-1] > 0.0:
             return
-        gaps = np.diff(kn)
-        gaps = gaps[gaps > 0]
+        if not (min_gap is not None and min_gap > 0.0 and math.isfinite(kn[-1])):
+            if not np.all(np.isfinite(kn)):
+                return
+            gaps = np.diff(kn)
+            min_gap = float(gaps[gaps > 0].min())
         span = float(kn[-1])
         # no bucket narrower than the closest knots need, nor more than 4 per knot
-        h = 2.0 ** math.floor(math.log2(max(float(gaps.min()), span / (4.0 * n))))
+        h = 2.0 ** math.floor(math.log2(max(min_gap, span / (4.0 * n))))
         nb = int(span / h) + 1  # exact: h is a power of two
         # knots per bucket, and before each bucket: a knot lies before bucket b's start
         # b h exactly when floor(knot / h) < b (dividing by a power of two is exact)
@@ -456,7 +463,10 @@ class Path:
     def knot_index(self):
         """The arc-length table's knots (``_sub_cum``; piece boundaries for polylines)."""
         if self._knot_index is None:
-            self._knot_index = SortedKnots(self._sub_cum)
+            # a polyline's knots are the cumulative chord lengths, all positive: the
+            # shortest chord sets the buckets
+            gap = float(self.piece_length.min()) if self._verts is not None else None
+            self._knot_index = SortedKnots(self._sub_cum, gap)
         return self._knot_index
 
     def locate(self, s):

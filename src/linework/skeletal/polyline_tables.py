@@ -64,14 +64,16 @@ def polyline_geometry(smap):
     dict or None
         ``None`` unless the path is all lines and the width and twist are constants.
         Per segment (P,): ``ps`` (arc length at the start), ``inv`` (1 / length), ``ax``,
-        ``ay`` (start point), ``ex``, ``ey`` (chord), ``tx``, ``ty``, ``nx``, ``ny``
-        (tangent, normal), ``tau0``, ``dtau`` (tilt at the start and its change), ``taum``
-        (largest |tilt|), ``keff``, ``reach`` (how far into the segment, as a fraction, a
-        joint's wedge can reach). Per segment and side (2 P,): ``c`` (compression), ``w0``,
-        ``w1`` (the reach of the start and end joint's wedge on its convex side, -1
-        elsewhere). Per joint (J,): ``outlined`` (bevel or round, with a turn), ``left``
+        ``ay`` (start point), ``ex``, ``ey`` (chord), ``tx``, ``ty`` (tangent), ``tau0``,
+        ``dtau`` (tilt at the start and its change), ``taum`` (largest |tilt|), ``keff``,
+        ``reach`` (how far into the segment, as a fraction, a joint's wedge can reach).
+        Per segment and side (2 P,): ``c`` (compression), ``w0``, ``w1`` (the reach of the
+        start and end joint's wedge on its convex side, -1 elsewhere), ``w1_from``
+        (``1 − w1``). Per joint (J,): ``outlined`` (bevel or round, with a turn), ``left``
         (its convex side is the left); ``joint_ids`` (the outlined ones) with the entries
-        ``at0``, ``at1`` (``2 k + side``) of their wedges at the segments they start and end.
+        ``at0``, ``at1`` (``2 k + side``) of their wedges at the segments they start and
+        end. Flags: ``tight`` (a bend tight for the width), ``squeezed`` (a segment
+        compressed), ``reach_all`` (a wedge across a whole segment), ``outline``.
     """
     path = smap.path
     if not path.all_lines or not all(hasattr(f, "constant")
@@ -87,17 +89,18 @@ def polyline_geometry(smap):
     tx, ty = path.tangent_columns()
     vx, vy = path.vertex_columns()
     dtau = j.tau1 - j.tau0
-    keff = -dtau * inv
+    keff = dtau * inv  # κ_eff = −Δτ / ℓ, negated below
+    np.negative(keff, out=keff)
     w = smap._width.constant * math.cos(smap._twist.constant)
     dl, dr = smap._extents(np.array([w]))
     dl, dr = float(dl[0]), float(dr[0])
-    # bends tight for the width (|κ_eff| D > 1/2), and the compression on the concave side,
-    # 1 / (κ_eff D) where that exceeds 1
-    kdl, kdr = keff * dl, keff * dr
-    tight = bool(np.any(kdl > 0.5) or np.any(kdr < -0.5))
+    # bends tight for the width (|κ_eff| D > 1/2; D > 0 scales keep the extremes), and the
+    # compression on the concave side, 1 / (κ_eff D) where that exceeds 1
+    tight = bool(len(keff)) and (float(keff.max()) * dl > 0.5 or float(keff.min()) * dr < -0.5)
     c = np.ones(2 * n)
     squeezed = False
     if tight:
+        kdl, kdr = keff * dl, keff * dr
         squeeze_r, squeeze_l = np.flatnonzero(kdr < -1.0), np.flatnonzero(kdl > 1.0)
         c[2 * squeeze_r] = -1.0 / kdr[squeeze_r]
         c[2 * squeeze_l + 1] = 1.0 / kdl[squeeze_l]
@@ -126,12 +129,13 @@ def polyline_geometry(smap):
     w1 = np.full(2 * n, -1.0)
     w1[at1] = reach[:nj] if len(jo) == nj else reach.take(jo)
     w0[at0] = reach.take(at0 >> 1)
+    w1_from = 1.0 - w1  # the end joint's wedge starts at σ = 1 − w1 (2: nowhere)
     return {
         "ps": path.piece_start, "inv": inv, "ax": vx[:-1], "ay": vy[:-1], "ex": ex, "ey": ey,
-        "tx": tx, "ty": ty, "nx": -ty, "ny": tx, "tau0": j.tau0, "dtau": dtau, "taum": taum,
+        "tx": tx, "ty": ty, "tau0": j.tau0, "dtau": dtau, "taum": taum,
         "keff": keff, "tight": tight, "c": c, "squeezed": squeezed, "reach": reach,
         "reach_all": bool(len(jo)) and float(np.max(reach)) >= 1.0,
-        "w0": w0, "w1": w1, "dl": dl, "dr": dr, "outline": len(jo) > 0,
+        "w0": w0, "w1": w1, "w1_from": w1_from, "dl": dl, "dr": dr, "outline": len(jo) > 0,
         "outlined": outlined, "left": left, "joint_ids": jo, "at0": at0, "at1": at1,
         "vx": vx, "vy": vy, "ell": ell, "closed": closed, "joints": j, "jo": None,
     }
@@ -147,7 +151,9 @@ def joint_outlines(geo):
     """
     if geo["jo"] is None:
         j = geo["joints"]
-        cos_h = 1.0 / np.sqrt(1.0 + j.half * j.half)
+        cos_h = geo.get("cos_h")
+        if cos_h is None:
+            cos_h = 1.0 / np.sqrt(1.0 + j.half * j.half)
         left = geo["left"]
         sgn = np.where(left, 1.0, -1.0)
         geo["jo"] = np.array([j.dot, j.cross, cos_h, j.half * cos_h, j.kind == 2, sgn,
@@ -250,9 +256,12 @@ def polyline_end_factors(smap, geo):
     h2 = half * half
     h2 += 1.0
     kind = j.kind if len(jo) == len(j.kind) else j.kind.take(jo)
-    q = np.sqrt(h2) if np.all(kind == 2) else h2 if np.all(kind == 1) else np.where(
+    all_round = smap.joint == "round"  # no mitre limit turns these into bevels
+    q = np.sqrt(h2) if all_round else h2 if np.all(kind == 1) else np.where(
         kind == 2, np.sqrt(h2), h2)
     np.divide(1.0, q, out=q)
+    if all_round and len(jo) == len(j.half):
+        geo["cos_h"] = q  # cos(θ/2) of every joint, which joint_outlines needs too
     q0 = np.ones(2 * n)
     q1 = np.ones(2 * n)
     q0[geo["at0"]] = q
@@ -310,7 +319,8 @@ def finish_tables(geo, f):
     fr0, fr1 = f["r"]
     n = len(fl0)
     if geo.get("matched"):
-        ones = np.ones(2 * n)
+        # every correction is 1: the compression alone (c, itself 1 where not squeezed)
+        ones = geo["c"] if not geo["squeezed"] else np.ones(2 * n)
         geo.update({"m0": geo["c"], "f0": ones, "f1": ones, "beta": np.zeros(2 * n),
                     "any_beta": False})
         return geo
@@ -345,10 +355,9 @@ def far_from_itself(smap, geo):
     The same two tests that start it (``SkeletalMap._nonlocal_caps``), from per-segment
     constants and without sampling any rib: no bend tight for the width
     (``|κ_eff| D > 1/2`` on some segment) and no pair of path chunks near each other but
-    far apart along the path, searched with a radius at least as large as the one the
-    analysis uses (every rib reaches at most ``D √(1 + τ²)``, the lateral factors being at
-    most 1). A polyline that is far from itself then costs one neighbour query of its coarse
-    chunks.
+    far apart along the path (:func:`any_far_chunks`), searched with a radius at least as
+    large as the one the analysis uses (every rib reaches at most ``D √(1 + τ²)``, the
+    lateral factors being at most 1).
     """
     path = smap.path
     dmax = abs(smap._width.constant * math.cos(smap._twist.constant)) * max(smap._ext)
@@ -356,24 +365,112 @@ def far_from_itself(smap, geo):
         return True
     if geo["tight"]:
         return False
-    from scipy.spatial import cKDTree
-
     taum = float(np.max(geo["taum"]))
     radius = (2.0 * max(geo["dl"], geo["dr"]) * math.sqrt(1.0 + taum * taum)
               + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
     step = 0.5 * dmax
     cs = np.linspace(0.0, path.length, int(math.ceil(path.length / step)) + 1)
-    cp = np.empty((len(cs), 2))
-    cp[:, 0], cp[:, 1] = positions(geo, path, cs)
-    # the pairs found do not depend on how the tree is balanced: the quickest build
-    tree = cKDTree(cp, balanced_tree=False, compact_nodes=False)
-    cpairs = tree.query_pairs(radius + step, output_type="ndarray")
-    if len(cpairs) == 0:
-        return True
-    i, k = cpairs[:, 0], cpairs[:, 1]
-    dx, dy = cp[i, 0] - cp[k, 0], cp[i, 1] - cp[k, 1]
-    dist = np.sqrt(dx * dx + dy * dy)
-    dsc = np.abs(cs[i] - cs[k])
-    if path.closed:
-        dsc = np.minimum(dsc, path.length - dsc)
-    return not np.any(dsc > np.maximum(2.0 * dmax, 2.0 * dist - 3.0 * step))
+    px, py = positions(geo, path, cs)
+    return not any_far_chunks(px, py, cs, path.closed, radius + step, dmax, step)
+
+
+def _far(dsc, dist, reach, dmax, step):
+    """The fold analysis' test of chunk pairs: near in space, far along the path."""
+    return (dist <= reach) & (dsc > 2.0 * dmax) & (dsc > 2.0 * dist - 3.0 * step)
+
+
+def _shifted_rows(values, first, rows, n):
+    """Rows ``values[first + r : first + r + n]`` for ``r < rows``, a read-only view."""
+    step = values.strides[0]
+    return np.lib.stride_tricks.as_strided(values[first:], shape=(rows, n),
+                                           strides=(step, step), writeable=False)
+
+
+def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
+    """Whether two chunks of a path lie within ``reach`` but far apart along it.
+
+    Chunk ``i`` is at ``(px[i], py[i])``, arc length ``cs[i]`` (evenly spaced, from 0 to the
+    path's length; a closed path's last chunk is its first). A pair is far when
+    ``Δs > max(2 D, 2 dist − 3 step)``, ``Δs`` the arc length between them (the shorter way
+    round a closed path), as ``SkeletalMap._nonlocal_caps`` decides. Exact, without a
+    neighbour search over all chunks: pairs at most ``2 block − 1`` chunks apart are tested
+    one by one (one pass per gap, gaps at which ``Δs ≤ 2 D`` skipped); pairs farther apart
+    lie in blocks of ``block`` consecutive chunks that are not neighbours, and only blocks
+    whose bounding circles come within ``reach`` have their pairs tested.
+
+    Parameters
+    ----------
+    px, py, cs : ndarray of shape (M + 1,)
+    closed : bool
+    reach, dmax, step : float
+
+    Returns
+    -------
+    bool
+    """
+    m = len(cs) - 1
+    if m < 1:
+        return False
+    length = float(cs[-1])
+    if closed:  # the chunks round the loop, the seam included
+        px, py, cs = px[:-1], py[:-1], cs[:-1]
+    n = len(cs)
+    h = length / m
+    wide = 2 * block - 1
+    first_gap = max(1, int(2.0 * dmax * (1.0 - 1e-9) / h))  # below it, Δs ≤ 2 D
+    # pairs up to `wide` apart, all gaps at once: row g of a sliding window over the chunks
+    # (extended by the loop's start round a closed path, by NaN, never near, past an open
+    # path's end) is the chunk g further on
+    last_gap = min(wide, n // 2 if closed else n - 1)
+    if last_gap >= first_gap:
+        if closed:
+            ext = (px[:wide], py[:wide], cs[:wide] + length)
+        else:
+            ext = (np.full(wide, np.nan),) * 3
+        rows = last_gap + 1 - first_gap
+        qx, qy, qs = (_shifted_rows(np.concatenate([v, e]), first_gap, rows, n)
+                      for v, e in zip((px, py, cs), ext, strict=True))
+        dx, dy, dsc = qx - px, qy - py, qs - cs
+        if closed:
+            np.minimum(dsc, length - dsc, out=dsc)
+        with np.errstate(invalid="ignore"):
+            if np.any(_far(dsc, np.sqrt(dx * dx + dy * dy), reach, dmax, step)):
+                return True
+    if (n // 2 if closed else n - 1) <= wide:
+        return False  # no pair is farther apart
+    # farther pairs lie in blocks that are not neighbours (round a loop too): those whose
+    # bounding circles come within reach
+    starts = np.arange(0, n, block)
+    nblk = len(starts)
+    x0, x1 = np.minimum.reduceat(px, starts), np.maximum.reduceat(px, starts)
+    y0, y1 = np.minimum.reduceat(py, starts), np.maximum.reduceat(py, starts)
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    rad = 0.5 * np.sqrt((x1 - x0) ** 2 + (y1 - y0) ** 2)
+    from scipy.spatial import cKDTree
+
+    centres = np.empty((nblk, 2))
+    centres[:, 0], centres[:, 1] = cx, cy
+    tree = cKDTree(centres, balanced_tree=False, compact_nodes=False)
+    pairs = tree.query_pairs(reach + 2.0 * float(rad.max()), output_type="ndarray")
+    if len(pairs) == 0:
+        return False
+    a, b = pairs.T.copy()
+    sep = np.abs(b - a)
+    if closed:
+        sep = np.minimum(sep, nblk - sep)
+    dcx, dcy = cx.take(b) - cx.take(a), cy.take(b) - cy.take(a)
+    near = (sep >= 2) & (np.sqrt(dcx * dcx + dcy * dcy) <= reach + rad.take(a) + rad.take(b))
+    a, b = a[near], b[near]
+    if len(a) == 0:
+        return False
+    # every pair of chunks of those blocks (past the end: the last chunk again)
+    off = np.arange(block)
+    i = np.minimum((starts.take(a)[:, None, None] + off[None, :, None]), n - 1)
+    k = np.minimum((starts.take(b)[:, None, None] + off[None, None, :]), n - 1)
+    i, k = np.broadcast_arrays(i, k)
+    i, k = i.ravel(), k.ravel()
+    dsc = np.abs(cs.take(k) - cs.take(i))
+    if closed:
+        dsc = np.minimum(dsc, length - dsc)
+    dx, dy = px.take(k) - px.take(i), py.take(k) - py.take(i)
+    return bool(np.any(_far(dsc, np.sqrt(dx * dx + dy * dy), reach, dmax, step)))
