@@ -5,17 +5,19 @@
 skia's ``Path1DPathEffect`` with ``kMorph_Style`` maps the picture's control points only (its
 lines become quadratics through the mapped midpoint), with no joints or fold avoidance;
 linework maps the picture with joints, compression and adaptive subdivision to ``--tol``.
-skia's paths are built once outside the timing (its time is the effect alone: measuring the
-path and mapping); linework's full time includes building its Path and SkeletalMap from
-arrays (the arc-length table, joints, fold analysis, the line tables), "map only" reuses
-them, and "same path again" builds a new SkeletalMap with the same parameters on the same
-Path (its tables are shared) and maps. Each run times all of them in turn. Both get the
+Both sides' inputs are built once outside the timing: skia's paths (its time is the effect
+alone: measuring the path and mapping) and linework's picture segments. linework's full
+time ("path setup + map") is building its Path and SkeletalMap from the polyline's array
+(the arc-length table, joints, fold analysis, the line tables) and mapping; "map only"
+reuses them, and "same path again" builds a new SkeletalMap with the same parameters on the
+same Path (its tables are shared) and maps. Each run times all of them in turn. Both get the
 same picture (a closed wavy band of ``--nodes`` line segments, scaled for skia
 to the path's length and the stroke width) and the same path (a polyline of ``--segments``
 segments winding along a sine). Prints the medians, input picture nodes per second on each
 side, their ratio (linework / skia: the target is at least 0.5), output point counts, and
 each side's largest distance from the exact map: from linework's output chords (7 samples
 each), and for skia between its quadratic and the exact map at a quarter of each line.
+``--json`` also records the time to build linework's picture segments (``picture_s``).
 """
 
 from __future__ import annotations
@@ -51,12 +53,11 @@ def segments_from_ring(ring):
     return np.stack([a, a + (b - a) / 3.0, a + 2.0 * (b - a) / 3.0, b], axis=1)
 
 
-def run_linework(path_pts, ring, width, tol, joint="round", path=None):
-    """Build the path (unless given) and the map, and deform the picture."""
+def run_linework(path_pts, ctrl, width, tol, joint="round", path=None):
+    """Build the path (unless given) and the map, and deform the picture segments."""
     if path is None:
         path = Path.polyline(path_pts)
     smap = SkeletalMap(path, width=width, joint=joint, extent=(0.5, 0.5))
-    ctrl = segments_from_ring(ring)
     return smap, deform_segments(smap, ctrl, np.ones(len(ctrl), bool), tolerance=tol)
 
 
@@ -105,18 +106,20 @@ def main():
     path_pts = backbone(args.segments)
 
     sk_path, paint = skia_inputs(path_pts, ring, args.width)
-    t_lw, t_sk, t_map, t_again = [], [], [], []
+    t_lw, t_sk, t_map, t_again, t_pic = [], [], [], [], []
     for _ in range(args.runs):
         t0 = time.perf_counter()
-        smap, (seg, t, pts, end) = run_linework(path_pts, ring, args.width, args.tol,
+        ctrl = segments_from_ring(ring)
+        t_pic.append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        smap, (seg, t, pts, end) = run_linework(path_pts, ctrl, args.width, args.tol,
                                                 args.joint)
         t_lw.append(time.perf_counter() - t0)
-        ctrl = segments_from_ring(ring)
         t0 = time.perf_counter()
         deform_segments(smap, ctrl, np.ones(len(ctrl), bool), tolerance=args.tol)
         t_map.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
-        run_linework(path_pts, ring, args.width, args.tol, args.joint, path=smap.path)
+        run_linework(path_pts, ctrl, args.width, args.tol, args.joint, path=smap.path)
         t_again.append(time.perf_counter() - t0)
         t0 = time.perf_counter()
         dst = run_skia(sk_path, paint)
@@ -153,7 +156,7 @@ def main():
     res = {
         "joint": args.joint, "nodes": len(ring), "segments": args.segments, "tolerance": args.tol,
         "linework_s": lw, "linework_map_only_s": mp, "linework_same_path_s": again,
-        "skia_s": sk, "ratio_same_path": sk / again,
+        "skia_s": sk, "ratio_same_path": sk / again, "picture_s": float(np.median(t_pic)),
         "linework_nodes_per_s": len(ring) / lw, "linework_map_only_nodes_per_s": len(ring) / mp,
         "skia_nodes_per_s": len(ring) / sk, "ratio": sk / lw, "ratio_map_only": sk / mp,
         "linework_output_points": int(len(pts)), "skia_output_points": int(dst.countPoints()),

@@ -19,7 +19,7 @@ import pytest
 from linework.skeletal.deform import SkeletalMap, _deform_adaptive, deform_segments
 from linework.skeletal.deform_lines import deform_lines
 from linework.skeletal.path import Path
-from linework.skeletal.polyline_tables import any_far_chunks
+from linework.skeletal.polyline_tables import _near_blocks, any_far_chunks
 
 REFERENCE = FsPath(__file__).resolve().parent / "data" / "skeletal_setup_reference.npz"
 _TOL = 1e-12  # relative to the path's size
@@ -223,3 +223,19 @@ def test_far_chunks_match_every_pair():
         for block in (2, 6, 9):
             assert any_far_chunks(px, py, cs, closed, reach, dmax, step, block) == want, trial
     assert 100 < found < 500  # both answers are exercised
+
+
+def test_near_blocks_match_all_pairs():
+    # the neighbour search among blocks finds every pair of non-neighbours whose circles
+    # come within reach
+    rng = np.random.default_rng(8)
+    for closed in (False, True):
+        cx, cy = np.cumsum(rng.normal(0, 1, (2, 300)), axis=1)
+        rad = rng.uniform(0.1, 1.0, 300)
+        a, b = np.triu_indices(300, 2)
+        if closed:
+            a, b = a[300 - (b - a) >= 2], b[300 - (b - a) >= 2]
+        near = np.hypot(cx[b] - cx[a], cy[b] - cy[a]) <= 1.5 + rad[a] + rad[b]
+        found = _near_blocks(cx, cy, rad, 1.5, closed)
+        assert np.sum(near) > 20
+        assert sorted(zip(*found, strict=True)) == sorted(zip(a[near], b[near], strict=True))

@@ -788,7 +788,8 @@ class SkeletalMap:
         """The lateral factor ``m`` on the ``left`` (bool, shape (M,)) or right side."""
         f = self._fast
         ks = 2 * k + left
-        m = f["m0"].take(ks)
+        # 1 everywhere where nothing is compressed and the joints need no correction
+        m = np.ones(len(ks)) if f["unit"] else f["m0"].take(ks)
         if f["any_beta"]:
             beta = f["beta"].take(ks)
             nz = np.flatnonzero(beta)

@@ -248,8 +248,8 @@ def line_tables(smap):
     ok = ~fb[1:-1] if any_fb else None
     return {
         "bounds": bounds, "bpx": px, "bpy": py, "bvx": vx, "bvy": vy,
-        "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]) if any_fb else np.zeros(
-            npc + 3, np.int64),
+        "fb": fb, "any_fb": any_fb,
+        "fb_cum": np.concatenate([[0], np.cumsum(fb)]) if any_fb else np.zeros(npc + 3, np.int64),
         "ell_max": float(ell.max()),
         # per side (rows): the largest a, b, w over the segments that need no fallback
         "max": np.array([[_side_max(coef, side, ok, npc) for coef in (coef_a, coef_b, coef_w)]
@@ -473,11 +473,18 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     # a cheap test per line first: every interval is at most min(Δs, ℓ_max) long
     dabs = np.maximum(np.abs(da), np.abs(db))
     span = np.minimum(np.abs(sb - sa), tab["ell_max"])
-    amax, bmax, wmax = (tab["max"][:, c].take(side) for c in range(3))
-    coarse = np.abs(db - da) * span * amax + dabs * (span * span * bmax + wmax)
-    fbc = tab["fb_cum"]
-    line_ok = (coarse <= tolerance) & (fbc.take(np.maximum(ilo, ihi) + 1)
-                                       == fbc.take(np.minimum(ilo, ihi)))
+    # the largest bound terms on the line's side (one number where both sides agree)
+    amax, bmax, wmax = (float(col[0]) if col[0] == col[1] else col.take(side)
+                        for col in tab["max"].T)
+    coarse = np.abs(db - da) * span * amax
+    if isinstance(bmax, float) and bmax == 0.0:
+        coarse += dabs * wmax
+    else:
+        coarse += dabs * (span * span * bmax + wmax)
+    line_ok = coarse <= tolerance
+    if tab["any_fb"]:
+        fbc = tab["fb_cum"]
+        line_ok &= (fbc.take(np.maximum(ilo, ihi) + 1) == fbc.take(np.minimum(ilo, ihi)))
     seg_iv = np.repeat(sub_seg, cnt + 1)
     end = np.empty((k, 2))
     end[:, 0] = xn.take(end_node)

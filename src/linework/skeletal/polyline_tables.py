@@ -322,7 +322,7 @@ def finish_tables(geo, f):
         # every correction is 1: the compression alone (c, itself 1 where not squeezed)
         ones = geo["c"] if not geo["squeezed"] else np.ones(2 * n)
         geo.update({"m0": geo["c"], "f0": ones, "f1": ones, "beta": np.zeros(2 * n),
-                    "any_beta": False})
+                    "any_beta": False, "unit": not geo["squeezed"]})
         return geo
     f0 = np.empty((n, 2))
     f1 = np.empty((n, 2))
@@ -334,19 +334,8 @@ def finish_tables(geo, f):
     if len(nz):
         beta[nz] = np.log(f1[nz]) - np.log(f0[nz])
     geo.update({"m0": geo["c"] * f0, "f0": f0, "f1": f1, "beta": beta,
-                "any_beta": bool(len(nz))})
+                "any_beta": bool(len(nz)), "unit": False})
     return geo
-
-
-def positions(geo, path, s):
-    """Points of the polyline at arc lengths ``s`` (clamped to the path), columns (M,)."""
-    sc = np.clip(s, 0.0, path.length)
-    k = path.knot_index().counts(sc)[0] - 1
-    np.clip(k, 0, len(path.kinds) - 1, out=k)
-    sigma = (sc - geo["ps"].take(k)) * geo["inv"].take(k)
-    np.clip(sigma, 0.0, 1.0, out=sigma)
-    return geo["ax"].take(k) + sigma * geo["ex"].take(k), geo["ay"].take(k) + sigma * geo[
-        "ey"].take(k)
 
 
 def far_from_itself(smap, geo):
@@ -370,20 +359,26 @@ def far_from_itself(smap, geo):
               + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
     step = 0.5 * dmax
     cs = np.linspace(0.0, path.length, int(math.ceil(path.length / step)) + 1)
-    px, py = positions(geo, path, cs)
+    # the chunks' points: the polyline is linear in arc length between its vertices
+    px = np.interp(cs, path._sub_cum, geo["vx"])
+    py = np.interp(cs, path._sub_cum, geo["vy"])
     return not any_far_chunks(px, py, cs, path.closed, radius + step, dmax, step)
 
 
 def _far(dsc, dist, reach, dmax, step):
     """The fold analysis' test of chunk pairs: near in space, far along the path."""
-    return (dist <= reach) & (dsc > 2.0 * dmax) & (dsc > 2.0 * dist - 3.0 * step)
+    return (dist <= reach) & (dsc > np.maximum(2.0 * dist - 3.0 * step, 2.0 * dmax))
 
 
 def _shifted_rows(values, first, rows, n):
-    """Rows ``values[first + r : first + r + n]`` for ``r < rows``, a read-only view."""
-    step = values.strides[0]
-    return np.lib.stride_tricks.as_strided(values[first:], shape=(rows, n),
-                                           strides=(step, step), writeable=False)
+    """``values[:, first + r : first + r + n]`` for ``r < rows``, shape (C, rows, n).
+
+    A read-only view of ``values`` (shape (C, N)): no copy.
+    """
+    values = values[:, first:]
+    s0, s1 = values.strides
+    return np.lib.stride_tricks.as_strided(values, shape=(len(values), rows, n),
+                                           strides=(s0, s1, s1), writeable=False)
 
 
 def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
@@ -394,9 +389,9 @@ def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
     ``Δs > max(2 D, 2 dist − 3 step)``, ``Δs`` the arc length between them (the shorter way
     round a closed path), as ``SkeletalMap._nonlocal_caps`` decides. Exact, without a
     neighbour search over all chunks: pairs at most ``2 block − 1`` chunks apart are tested
-    one by one (one pass per gap, gaps at which ``Δs ≤ 2 D`` skipped); pairs farther apart
-    lie in blocks of ``block`` consecutive chunks that are not neighbours, and only blocks
-    whose bounding circles come within ``reach`` have their pairs tested.
+    all at once (gaps at which ``Δs ≤ 2 D`` skipped); pairs farther apart lie in blocks of
+    ``block`` consecutive chunks that are not neighbours, and only blocks whose bounding
+    circles come within ``reach`` have their pairs tested.
 
     Parameters
     ----------
@@ -412,25 +407,24 @@ def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
     if m < 1:
         return False
     length = float(cs[-1])
+    pts = np.stack([px, py, cs])  # rows x, y, s
     if closed:  # the chunks round the loop, the seam included
-        px, py, cs = px[:-1], py[:-1], cs[:-1]
-    n = len(cs)
-    h = length / m
+        pts = pts[:, :-1]
+    n = pts.shape[1]
     wide = 2 * block - 1
-    first_gap = max(1, int(2.0 * dmax * (1.0 - 1e-9) / h))  # below it, Δs ≤ 2 D
-    # pairs up to `wide` apart, all gaps at once: row g of a sliding window over the chunks
-    # (extended by the loop's start round a closed path, by NaN, never near, past an open
-    # path's end) is the chunk g further on
+    first_gap = max(1, int(2.0 * dmax * (1.0 - 1e-9) / (length / m)))  # below: Δs ≤ 2 D
     last_gap = min(wide, n // 2 if closed else n - 1)
     if last_gap >= first_gap:
+        # pairs up to `wide` apart, all gaps at once: row g of a sliding window over the
+        # chunks (extended by the loop's start round a closed path, by NaN, never near, past
+        # an open path's end) is the chunk g further on
         if closed:
-            ext = (px[:wide], py[:wide], cs[:wide] + length)
+            ext = pts[:, :wide] + np.array([[0.0], [0.0], [length]])
         else:
-            ext = (np.full(wide, np.nan),) * 3
-        rows = last_gap + 1 - first_gap
-        qx, qy, qs = (_shifted_rows(np.concatenate([v, e]), first_gap, rows, n)
-                      for v, e in zip((px, py, cs), ext, strict=True))
-        dx, dy, dsc = qx - px, qy - py, qs - cs
+            ext = np.full((3, wide), np.nan)
+        rows = _shifted_rows(np.concatenate([pts, ext], axis=1), first_gap,
+                             last_gap + 1 - first_gap, n)
+        dx, dy, dsc = rows - pts[:, None, :]
         if closed:
             np.minimum(dsc, length - dsc, out=dsc)
         with np.errstate(invalid="ignore"):
@@ -441,36 +435,47 @@ def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
     # farther pairs lie in blocks that are not neighbours (round a loop too): those whose
     # bounding circles come within reach
     starts = np.arange(0, n, block)
-    nblk = len(starts)
-    x0, x1 = np.minimum.reduceat(px, starts), np.maximum.reduceat(px, starts)
-    y0, y1 = np.minimum.reduceat(py, starts), np.maximum.reduceat(py, starts)
-    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
-    rad = 0.5 * np.sqrt((x1 - x0) ** 2 + (y1 - y0) ** 2)
-    from scipy.spatial import cKDTree
-
-    centres = np.empty((nblk, 2))
-    centres[:, 0], centres[:, 1] = cx, cy
-    tree = cKDTree(centres, balanced_tree=False, compact_nodes=False)
-    pairs = tree.query_pairs(reach + 2.0 * float(rad.max()), output_type="ndarray")
-    if len(pairs) == 0:
-        return False
-    a, b = pairs.T.copy()
-    sep = np.abs(b - a)
-    if closed:
-        sep = np.minimum(sep, nblk - sep)
-    dcx, dcy = cx.take(b) - cx.take(a), cy.take(b) - cy.take(a)
-    near = (sep >= 2) & (np.sqrt(dcx * dcx + dcy * dcy) <= reach + rad.take(a) + rad.take(b))
-    a, b = a[near], b[near]
+    lo = np.minimum.reduceat(pts[:2], starts, axis=1)
+    hi = np.maximum.reduceat(pts[:2], starts, axis=1)
+    cx, cy = 0.5 * (lo + hi)
+    rad = 0.5 * np.hypot(*(hi - lo))
+    a, b = _near_blocks(cx, cy, rad, reach, closed)
     if len(a) == 0:
         return False
     # every pair of chunks of those blocks (past the end: the last chunk again)
     off = np.arange(block)
     i = np.minimum((starts.take(a)[:, None, None] + off[None, :, None]), n - 1)
     k = np.minimum((starts.take(b)[:, None, None] + off[None, None, :]), n - 1)
-    i, k = np.broadcast_arrays(i, k)
-    i, k = i.ravel(), k.ravel()
-    dsc = np.abs(cs.take(k) - cs.take(i))
+    i, k = (v.ravel() for v in np.broadcast_arrays(i, k))
+    x, y, s = pts
+    dsc = np.abs(s.take(k) - s.take(i))
     if closed:
         dsc = np.minimum(dsc, length - dsc)
-    dx, dy = px.take(k) - px.take(i), py.take(k) - py.take(i)
+    dx, dy = x.take(k) - x.take(i), y.take(k) - y.take(i)
     return bool(np.any(_far(dsc, np.sqrt(dx * dx + dy * dy), reach, dmax, step)))
+
+
+def _near_blocks(cx, cy, rad, reach, closed):
+    """Pairs of blocks, not neighbours, whose bounding circles come within ``reach``.
+
+    Returns
+    -------
+    a, b : ndarray of shape (K,), int
+        ``a < b``.
+    """
+    from scipy.spatial import cKDTree
+
+    nblk = len(cx)
+    centres = np.empty((nblk, 2))
+    centres[:, 0], centres[:, 1] = cx, cy
+    # the pairs found do not depend on how the tree is balanced: the quickest build
+    tree = cKDTree(centres, balanced_tree=False, compact_nodes=False)
+    a, b = tree.query_pairs(reach + 2.0 * float(rad.max()), output_type="ndarray").T
+    far_apart = b - a >= 2
+    a, b = a[far_apart], b[far_apart]
+    if closed:  # the first and the last block are neighbours round the loop
+        keep = nblk - (b - a) >= 2
+        a, b = a[keep], b[keep]
+    dcx, dcy = cx.take(b) - cx.take(a), cy.take(b) - cy.take(a)
+    near = np.flatnonzero(np.sqrt(dcx * dcx + dcy * dcy) <= reach + rad.take(a) + rad.take(b))
+    return a.take(near), b.take(near)
