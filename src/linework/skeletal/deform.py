@@ -383,6 +383,15 @@ class SkeletalMap:
         flip = w < 0
         return aw * np.where(flip, er, el), aw * np.where(flip, el, er)
 
+    def _extents_of(self, w):
+        """:meth:`_extents` for one width ``w`` (a float): ``(left, right)`` floats."""
+        el, er = self._ext
+        if self.reverse:
+            el, er = er, el
+        if w < 0:
+            el, er = er, el
+        return abs(w) * el, abs(w) * er
+
     # -- frames and lateral factors ----------------------------------------------------------
 
     def _frame(self, s):

@@ -130,7 +130,10 @@ def _boundary_ribs(smap):
     rx[-1] = tau_end * f["tx"][last] - f["ty"][last]
     ry[-1] = tau_end * f["ty"][last] + f["tx"][last]
     m = np.empty(2 * nb)  # per knot and side, 2 i + side
-    np.multiply(f["m0"], f["q0"], out=m[:-2])
+    if f["unit"]:
+        m[:-2] = f["q0"]
+    else:
+        np.multiply(f["m0"], f["q0"], out=m[:-2])
     end = slice(2 * last, 2 * npc)
     m[-2:] = f["m0"][end] * np.exp(f["beta"][end] * sig) * f["q1"][end]
     if smap._cap is not None:
@@ -172,7 +175,8 @@ def line_tables(smap):
     px, py, vx, vy = _boundary_ribs(smap)
     ell = path.piece_length
     taum = f["taum"]
-    rmax = np.sqrt(1.0 + taum * taum)  # |N + τT| ≤ √(1 + τ²)
+    taum2 = taum * taum
+    rmax = np.sqrt(1.0 + taum2)  # |N + τT| ≤ √(1 + τ²)
     adt = np.abs(f["dtau"])
     # per segment and side: the largest m on the segment (1 where nothing is compressed
     # and no joint needs a correction)
@@ -202,7 +206,7 @@ def line_tables(smap):
     if f["outline"]:
         jids = f["joint_ids"]
         bev = () if smap.joint == "round" else np.flatnonzero(smap._j.kind.take(jids) == 1)
-        q_round = np.sqrt(np.maximum(1.0 - taum * taum, 0.0))
+        q_round = np.sqrt(np.maximum(1.0 - taum2, 0.0))
         if len(bev):
             jo = joint_outlines(f)
             cs, sn = jo[2].take(jids[bev]), np.abs(jo[3].take(jids[bev]))
@@ -220,14 +224,15 @@ def line_tables(smap):
             else:
                 qlo[at] *= q_end
     # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
-    # most 2 max|Y| ≤ |d| w
-    coef_w = _times(1.0 - qlo, 2.0 * rmax)
+    # most 2 max|Y| ≤ |d| w, w = 2 m r (1 − q) (per side, its largest value below)
+    coef_w = 1.0 - qlo
     if not unit:
         coef_w *= mbar
     # fallback regions: where the caps act, and a closed path's extensions (its first
     # segment's joint outline reaches into them)
     fb = np.zeros(npc + 2, bool)
     fb[0] = fb[-1] = path.closed
+    any_fb = path.closed
     if smap._cap is not None:
         cs, cl, cr = smap._cap
         act = np.flatnonzero((cl < 1.0) | (cr < 1.0))
@@ -243,17 +248,19 @@ def line_tables(smap):
             np.add.at(diff, r_lo, 1)
             np.add.at(diff, r_hi + 1, -1)
             fb |= np.cumsum(diff)[: npc + 2] > 0
-    any_fb = bool(fb.any())
+            any_fb = bool(fb.any())
     # segments that need no fallback (the extensions have no bound terms); None: all
     ok = ~fb[1:-1] if any_fb else None
+    a_max = [_side_max(coef_a, side, ok, npc) for side in (0, 1)]
+    b_max = [_side_max(coef_b, side, ok, npc) for side in (0, 1)]
+    w_max = [2.0 * _side_max(coef_w, side, ok, npc, rmax) for side in (0, 1)]
     return {
         "bounds": bounds, "bpx": px, "bpy": py, "bvx": vx, "bvy": vy,
         "fb": fb, "any_fb": any_fb,
         "fb_cum": np.concatenate([[0], np.cumsum(fb)]) if any_fb else np.zeros(npc + 3, np.int64),
-        "ell_max": float(ell.max()),
+        "ell_max": f["ell_max"],
         # per side (rows): the largest a, b, w over the segments that need no fallback
-        "max": np.array([[_side_max(coef, side, ok, npc) for coef in (coef_a, coef_b, coef_w)]
-                         for side in (0, 1)]),
+        "max": np.array([a_max, b_max, w_max]).T,
         # kept for the per-interval bounds (line_details)
         "seg": {"mbar": mbar, "beta": beta, "rmax": rmax, "adt": adt, "qlo": qlo,
                 "taum": taum},
@@ -274,15 +281,18 @@ def _times(per_side, per_segment):
     return out
 
 
-def _side_max(coef, side, ok, npc):
-    """The largest ``coef`` on one side over the segments ``ok`` (all where ``None``).
+def _side_max(coef, side, ok, npc, times=None):
+    """The largest ``coef`` (times ``times``) on one side over the segments ``ok``.
 
     ``coef`` is per segment and side (2 P,), per segment alone (P,: the same on both
-    sides), or ``None`` (0 everywhere).
+    sides), or ``None`` (0 everywhere); ``times`` per segment (P,) or ``None``; ``ok`` a
+    mask of segments, ``None`` for all.
     """
     if coef is None:
         return 0.0
     col = coef[side::2] if len(coef) == 2 * npc else coef
+    if times is not None:
+        col = col * times
     if ok is not None:
         col = col[ok]
     return float(col.max(initial=0.0))

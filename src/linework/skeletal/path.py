@@ -174,8 +174,8 @@ class Path:
     def __init__(self, kinds, ctrl, arcs, theta, closed=False):
         self.kinds = np.asarray(kinds, dtype=np.int64)
         self._ctrl = np.asarray(ctrl, dtype=np.float64).reshape(-1, 4, 2)
-        self.arcs = np.asarray(arcs, dtype=np.float64).reshape(-1, 6)
-        self.theta = np.asarray(theta, dtype=np.float64).reshape(-1, 2)
+        self._arcs = np.asarray(arcs, dtype=np.float64).reshape(-1, 6)
+        self._theta = np.asarray(theta, dtype=np.float64).reshape(-1, 2)
         self.closed = bool(closed)
         if len(self.kinds) == 0:
             raise _error("path has no segments")
@@ -210,6 +210,20 @@ class Path:
             ctrl[:, 2] = pts[:-1] + 2.0 * d / 3.0
             self._ctrl = ctrl
         return self._ctrl
+
+    @property
+    def arcs(self):
+        """``cx, cy, rx, ry, phi, 0`` per piece, shape (P, 6) (zeros but for arcs)."""
+        if self._arcs is None:
+            self._arcs = np.zeros((len(self.kinds), 6))
+        return self._arcs
+
+    @property
+    def theta(self):
+        """``theta0, dtheta`` per piece, shape (P, 2) (zeros but for arcs)."""
+        if self._theta is None:
+            self._theta = np.zeros((len(self.kinds), 2))
+        return self._theta
 
     def chords(self):
         """Each piece's chord from its start to its end point, as columns of shape (P,)."""
@@ -292,8 +306,7 @@ class Path:
         path = cls.__new__(cls)
         path.kinds = np.zeros(n, dtype=np.int64)  # LINE
         path._ctrl = None
-        path.arcs = np.zeros((n, 6))
-        path.theta = np.zeros((n, 2))
+        path._arcs = path._theta = None  # no arcs: zeros, built when asked for
         path.closed = bool(closed)
         path.all_lines = True
         path._verts = np.ascontiguousarray(pts)

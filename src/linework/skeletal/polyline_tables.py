@@ -92,8 +92,7 @@ def polyline_geometry(smap):
     keff = dtau * inv  # κ_eff = −Δτ / ℓ, negated below
     np.negative(keff, out=keff)
     w = smap._width.constant * math.cos(smap._twist.constant)
-    dl, dr = smap._extents(np.array([w]))
-    dl, dr = float(dl[0]), float(dr[0])
+    dl, dr = smap._extents_of(w)
     # bends tight for the width (|κ_eff| D > 1/2; D > 0 scales keep the extremes), and the
     # compression on the concave side, 1 / (κ_eff D) where that exceeds 1
     tight = bool(len(keff)) and (float(keff.max()) * dl > 0.5 or float(keff.min()) * dr < -0.5)
@@ -137,7 +136,8 @@ def polyline_geometry(smap):
         "reach_all": bool(len(jo)) and float(np.max(reach)) >= 1.0,
         "w0": w0, "w1": w1, "w1_from": w1_from, "dl": dl, "dr": dr, "outline": len(jo) > 0,
         "outlined": outlined, "left": left, "joint_ids": jo, "at0": at0, "at1": at1,
-        "vx": vx, "vy": vy, "ell": ell, "closed": closed, "joints": j, "jo": None,
+        "vx": vx, "vy": vy, "ell": ell, "ell_max": float(ell.max()), "closed": closed,
+        "joints": j, "jo": None,
     }
 
 
@@ -155,9 +155,13 @@ def joint_outlines(geo):
         if cos_h is None:
             cos_h = 1.0 / np.sqrt(1.0 + j.half * j.half)
         left = geo["left"]
-        sgn = np.where(left, 1.0, -1.0)
-        geo["jo"] = np.array([j.dot, j.cross, cos_h, j.half * cos_h, j.kind == 2, sgn,
-                              np.where(left, geo["dl"], geo["dr"])])
+        jo = np.empty((7, len(cos_h)))
+        jo[0], jo[1], jo[2] = j.dot, j.cross, cos_h
+        np.multiply(j.half, cos_h, out=jo[3])
+        np.equal(j.kind, 2, out=jo[4])
+        np.copyto(jo[5], np.where(left, 1.0, -1.0))
+        np.copyto(jo[6], np.where(left, geo["dl"], geo["dr"]))
+        geo["jo"] = jo
     return geo["jo"]
 
 
@@ -356,7 +360,7 @@ def far_from_itself(smap, geo):
         return False
     taum = float(np.max(geo["taum"]))
     radius = (2.0 * max(geo["dl"], geo["dr"]) * math.sqrt(1.0 + taum * taum)
-              + 0.5 * float(np.max(path.piece_length))) * (1.0 + 1e-9)
+              + 0.5 * geo["ell_max"]) * (1.0 + 1e-9)
     step = 0.5 * dmax
     cs = np.linspace(0.0, path.length, int(math.ceil(path.length / step)) + 1)
     # the chunks' points: the polyline is linear in arc length between its vertices
@@ -375,10 +379,10 @@ def _shifted_rows(values, first, rows, n):
 
     A read-only view of ``values`` (shape (C, N)): no copy.
     """
-    values = values[:, first:]
     s0, s1 = values.strides
-    return np.lib.stride_tricks.as_strided(values, shape=(len(values), rows, n),
-                                           strides=(s0, s1, s1), writeable=False)
+    view = np.ndarray((len(values), rows, n), values.dtype, values, first * s1, (s0, s1, s1))
+    view.flags.writeable = False
+    return view
 
 
 def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
@@ -407,7 +411,8 @@ def any_far_chunks(px, py, cs, closed, reach, dmax, step, block=6):
     if m < 1:
         return False
     length = float(cs[-1])
-    pts = np.stack([px, py, cs])  # rows x, y, s
+    pts = np.empty((3, len(cs)))  # rows x, y, s
+    pts[0], pts[1], pts[2] = px, py, cs
     if closed:  # the chunks round the loop, the seam included
         pts = pts[:, :-1]
     n = pts.shape[1]
