@@ -116,20 +116,40 @@ class _Joints:
         Joints without a turn (no joint zone: ``start_joint``, ``end_joint`` are -1 there).
     """
 
-    def __init__(self, path, tau0, tau1, start_joint, end_joint, s, turn, half, cross, dot,
-                 ta, tb, kind, smooth):
+    def __init__(self, path, tau0, tau1, s, turn, half, cross, dot, ta, tb, kind, smooth,
+                 any_smooth):
         # the vertices and closedness, not the path: the path keeps its maps' tables, which
         # keep these joints (a cycle would leave them all to the garbage collector)
         self._verts = path._verts if path._verts is not None else path.vertices()
         self._closed = path.closed
         self.tau0, self.tau1 = tau0, tau1
-        self.start_joint, self.end_joint = start_joint, end_joint
         self.s, self.half, self.cross, self.dot = s, half, cross, dot
         if turn is not None:
             self.__dict__["turn"] = turn
         (self.tax, self.tay), (self.tbx, self.tby) = ta, tb
-        self.kind, self.smooth = kind, smooth
-        self.any_smooth = bool(np.any(smooth))
+        self.kind, self.smooth, self.any_smooth = kind, smooth, any_smooth
+
+    @cached_property
+    def end_joint(self):
+        """(P,) joint index at each piece's end, -1 for a cap or a smooth joint."""
+        n = len(self.tau0)
+        end_joint = np.arange(n)  # piece i ends at joint i
+        if not self._closed:
+            end_joint[-1] = -1
+        if self.any_smooth:
+            end_joint[np.flatnonzero(self.smooth)] = -1
+        return end_joint
+
+    @cached_property
+    def start_joint(self):
+        """(P,) joint index at each piece's start, -1 for a cap or a smooth joint."""
+        n = len(self.tau0)
+        start_joint = np.arange(-1, n - 1)  # piece i + 1 starts at joint i
+        if self._closed:
+            start_joint[0] = n - 1
+        if self.any_smooth:
+            start_joint[(np.flatnonzero(self.smooth) + 1) % n] = -1
+        return start_joint
 
     def turns_right(self):
         """(J,) bool: the joints that turn clockwise (``turn < 0``; convex on the left)."""
@@ -219,18 +239,8 @@ def _joints(path, joint, miter_limit):
     tau1[nj:] = 0.0
     tau0[1:] = tilt[: n - 1]
     tau0[0] = tilt[-1] if path.closed else 0.0
-    end_joint = np.arange(n)
-    start_joint = np.arange(-1, n - 1)
-    if path.closed:
-        start_joint[0] = n - 1
-    else:
-        end_joint[-1] = -1
     if any_smooth:
-        gone = np.flatnonzero(smooth)
-        tau1[gone] = 0.0
-        end_joint[gone] = -1
-        after = (gone + 1) % n
-        start_joint[after] = -1
+        tau1[np.flatnonzero(smooth)] = 0.0  # not −0
     kind = np.full(nj, JOINTS.index(joint))
     if joint == "mitre":
         # SVG's rule: the mitre length over the width is 1 / cos(θ/2) = |mitre vector|
@@ -240,8 +250,8 @@ def _joints(path, joint, miter_limit):
         kind[too_long] = 1
     # the closing joint of a closed path sits at its start
     s = np.roll(path.piece_start, -1) if path.closed else path.piece_start[1:]
-    return _Joints(path, tau0, tau1, start_joint, end_joint, s, turn, half, cross, dot,
-                   ta, tb, kind, smooth)
+    return _Joints(path, tau0, tau1, s, turn, half, cross, dot, ta, tb, kind, smooth,
+                   any_smooth)
 
 
 @dataclass

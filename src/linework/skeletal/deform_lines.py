@@ -129,13 +129,17 @@ def _boundary_ribs(smap):
     np.add(ry[:-1], f["tx"], out=ry[:-1])
     rx[-1] = tau_end * f["tx"][last] - f["ty"][last]
     ry[-1] = tau_end * f["ty"][last] + f["tx"][last]
-    m = np.empty(2 * nb)  # per knot and side, 2 i + side
-    if f["unit"]:
-        m[:-2] = f["q0"]
-    else:
-        np.multiply(f["m0"], f["q0"], out=m[:-2])
+    # the lateral factor per knot and side (2 i + side): m0 times the outline factor of
+    # the segment's start joint, at the last knot its end joint's
+    m = np.ones(2 * nb)
+    m[f["at0"]] = f["q_joint"]
     end = slice(2 * last, 2 * npc)
-    m[-2:] = f["m0"][end] * np.exp(f["beta"][end] * sig) * f["q1"][end]
+    q_end = np.ones(2)
+    if len(f["at1"]) and f["at1"][-1] >> 1 == last:  # a closed path's closing joint
+        q_end[f["at1"][-1] & 1] = f["q_joint"][-1]
+    if not f["unit"]:
+        m[:-2] *= f["m0"]
+    m[-2:] = q_end * f["m0"][end] * np.exp(f["beta"][end] * sig)
     if smap._cap is not None:
         cs, cl, cr = smap._cap
         m[0::2] *= np.interp(bounds, cs, cr)

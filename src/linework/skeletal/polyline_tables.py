@@ -96,14 +96,16 @@ def polyline_geometry(smap):
     # bends tight for the width (|κ_eff| D > 1/2; D > 0 scales keep the extremes), and the
     # compression on the concave side, 1 / (κ_eff D) where that exceeds 1
     tight = bool(len(keff)) and (float(keff.max()) * dl > 0.5 or float(keff.min()) * dr < -0.5)
-    c = np.ones(2 * n)
+    c = np.broadcast_to(1.0, 2 * n)  # read-only ones, no memory
     squeezed = False
     if tight:
         kdl, kdr = keff * dl, keff * dr
         squeeze_r, squeeze_l = np.flatnonzero(kdr < -1.0), np.flatnonzero(kdl > 1.0)
-        c[2 * squeeze_r] = -1.0 / kdr[squeeze_r]
-        c[2 * squeeze_l + 1] = 1.0 / kdl[squeeze_l]
         squeezed = len(squeeze_r) + len(squeeze_l) > 0
+        if squeezed:
+            c = np.ones(2 * n)
+            c[2 * squeeze_r] = -1.0 / kdr[squeeze_r]
+            c[2 * squeeze_l + 1] = 1.0 / kdl[squeeze_l]
     # how far from each joint (as a fraction of the segment) a ray's full-width point
     # can fall in the joint's wedge: tip·T = σℓ ± D τ, so only where σℓ < D max|τ|
     taum = np.maximum(np.abs(j.tau0), np.abs(j.tau1))
@@ -114,7 +116,7 @@ def polyline_geometry(smap):
     # a right turn is the left): elsewhere the wedge test is skipped outright (-1: no σ
     # is that close)
     outlined = ~j.smooth if j.any_smooth else np.ones(nj, bool)
-    if not np.all(j.kind > 0):
+    if smap.joint == "mitre":  # only those past the mitre limit are bevelled
         outlined &= j.kind > 0
     left = j.turns_right()
     jo = np.arange(nj) if np.all(outlined) else np.flatnonzero(outlined)
@@ -240,9 +242,9 @@ def polyline_end_factors(smap, geo):
     joint there (on its convex side) and, where the other joint's wedge reaches across the
     whole segment, the smaller of the two outline factors. Every joint (smooth ones too)
     takes the smaller factor of its two sides; each segment's end corrections are that over
-    its own (at most 1). Also keeps in ``geo`` the outline factors of the segments' own
-    joints at their ends (``q0``, ``q1``, per segment and side), which the map's knot table
-    reads, and ``matched``: whether every correction is 1.
+    its own (at most 1). Also keeps in ``geo`` the outline factor at each outlined joint
+    (``q_joint``), which the map's knot table reads, and ``matched``: whether every
+    correction is 1.
 
     Returns
     -------
@@ -266,11 +268,7 @@ def polyline_end_factors(smap, geo):
     np.divide(1.0, q, out=q)
     if all_round and len(jo) == len(j.half):
         geo["cos_h"] = q  # cos(θ/2) of every joint, which joint_outlines needs too
-    q0 = np.ones(2 * n)
-    q1 = np.ones(2 * n)
-    q0[geo["at0"]] = q
-    q1[geo["at1"]] = q
-    geo["q0"], geo["q1"] = q0, q1
+    geo["q_joint"] = q  # per outlined joint, at its wedges' entries at0 and at1
     # the other joint, where its wedge covers the whole segment
     across = []
     if geo["reach_all"]:
@@ -286,9 +284,11 @@ def polyline_end_factors(smap, geo):
             across.append((sig, at[sel], qo))
     geo["matched"] = not geo["squeezed"] and not across
     if geo["matched"]:
-        # both ends of every joint have the same factor: nothing to correct
-        ones = np.ones(n)
+        # both ends of every joint have the same factor: nothing to correct (read-only
+        # ones, no memory)
+        ones = np.broadcast_to(1.0, n)
         return {"l": (ones, ones), "r": (ones, ones)}
+    q0, q1 = outline_at_ends(geo)
     a0 = geo["c"] * q0
     a1 = geo["c"] * q1
     for sig, col, qo in across:
@@ -313,6 +313,22 @@ def polyline_end_factors(smap, geo):
     return {"l": (f0[1::2].copy(), f1[1::2].copy()), "r": (f0[0::2].copy(), f1[0::2].copy())}
 
 
+def outline_at_ends(geo):
+    """The outline factors of each segment's own joints at its ends, per segment and side.
+
+    Returns
+    -------
+    q0, q1 : ndarray of shape (2 P,)
+        At ``σ = 0`` and ``σ = 1`` (1 on the concave side and without an outline).
+    """
+    n = len(geo["ps"])
+    q0 = np.ones(2 * n)
+    q1 = np.ones(2 * n)
+    q0[geo["at0"]] = geo["q_joint"]
+    q1[geo["at1"]] = geo["q_joint"]
+    return q0, q1
+
+
 def finish_tables(geo, f):
     """The fast map's tables: :func:`polyline_geometry`'s and the end factors' blend.
 
@@ -324,8 +340,8 @@ def finish_tables(geo, f):
     n = len(fl0)
     if geo.get("matched"):
         # every correction is 1: the compression alone (c, itself 1 where not squeezed)
-        ones = geo["c"] if not geo["squeezed"] else np.ones(2 * n)
-        geo.update({"m0": geo["c"], "f0": ones, "f1": ones, "beta": np.zeros(2 * n),
+        ones = np.broadcast_to(1.0, 2 * n)
+        geo.update({"m0": geo["c"], "f0": ones, "f1": ones, "beta": np.broadcast_to(0.0, 2 * n),
                     "any_beta": False, "unit": not geo["squeezed"]})
         return geo
     f0 = np.empty((n, 2))
