@@ -1,13 +1,17 @@
 """The polyline map's setup against stored results: the same maps, to 1e-12 of the path size.
 
 ``tests/data/skeletal_setup_reference.npz`` holds what the map made of each case below before
-its setup was restructured for speed (commit 18c4375): ``map_uv`` at random picture points
-(beyond the path's ends too), ``breaks``, and the full output of ``deform_segments`` on
-random picture lines. The cases are polylines of every joint, open and closed, reversed,
-sheared, twisted, wide and narrow, with sharp turns (bevel fallbacks, lines that go to the
-general subdivision), segments shorter than a joint's wedge, and hairpins where the
+its setup was restructured for speed (computed with commit 18c4375): ``map_uv`` at random
+picture points (beyond the path's ends too), ``breaks``, and the output of
+``deform_segments`` on random picture lines (the vertex count of every line, 300 of the
+vertices). The cases are polylines of every joint, open and closed, reversed, sheared,
+twisted, wide and narrow, with sharp turns (bevel fallbacks, lines that go to the general
+subdivision), segments shorter than a joint's wedge, hairpins and a spiral where the
 non-local fold caps act. Regenerate the file (only to record a deliberate change of the
 map) with ``PYTHONPATH=src python tests/test_skeletal_setup.py --write``.
+
+The search for path chunks near each other but far apart along the path, which decides
+whether the fold analysis runs, is checked against a test of every pair.
 """
 
 import sys
@@ -79,6 +83,14 @@ def _cases():
     cases.append(("straight-runs", np.array([(0, 0), (1, 0), (2, 0), (3, 0), (3, 1), (3, 2),
                                              (4, 3)], float), False,
                   {"width": 0.8, "joint": "bevel"}))
+    # gentle turns near each other: no bend is tight, the fold analysis runs all the same
+    ang = np.linspace(0.0, np.radians(345.0), 121)
+    cases.append(("near-loop-round", 20.0 * np.c_[np.cos(ang), np.sin(ang)], False,
+                  {"width": 6.0, "joint": "round"}))
+    ang = np.linspace(0.0, np.radians(470.0), 161)
+    rad = np.linspace(20.0, 14.0, 161)
+    cases.append(("spiral-bevel", np.c_[rad * np.cos(ang), rad * np.sin(ang)], False,
+                  {"width": 6.0, "joint": "bevel"}))
     return cases
 
 
@@ -176,6 +188,7 @@ def test_the_cases_cover_what_they_claim(reference):
     assert not bool(reference["short-bevel/capped"])
     assert int(reference["no-folds-round/fallback_lines"]) > 0
     assert int(reference["straight-runs/fallback_lines"]) > 0
+    assert bool(reference["spiral-bevel/capped"])  # found without a tight bend
 
 
 if __name__ == "__main__" and "--write" in sys.argv:
