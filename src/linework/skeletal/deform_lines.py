@@ -35,6 +35,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from linework.skeletal.polyline_tables import joint_of, joint_outlines
+
 _MAX_PIECES = 4096  # most equal pieces of one interval; beyond, adaptive subdivision
 
 
@@ -52,12 +54,6 @@ def _raise_malloc_mmap_threshold():
 
 
 _raise_malloc_mmap_threshold()
-
-
-def _sides(right, left):
-    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
-    out[0::2], out[1::2] = right, left
-    return out
 
 
 def _leaves_far_side(smap, k, end):
@@ -79,20 +75,89 @@ def _leaves_far_side(smap, k, end):
     ndarray of shape (M,), bool
     """
     f = smap._fast
-    col = 2 * k + end
-    o = f["outl"]
+    jid = joint_of(f, 2 * k + end)[0]
+    jo = joint_outlines(f)
     ell = smap.path.piece_length.take(k)
-    be = o[8].take(col) * o[9].take(col)
+    be = jo[5].take(jid) * jo[6].take(jid)  # σ D
     a0 = -end * ell + be * f["tau0"].take(k)
     a1 = ell + be * f["dtau"].take(k)
-    # far side: the other segment's normal (N_b after an end joint, N_a before a start)
-    far, near = ((2, 3), (0, 1)) if end == 1 else ((0, 1), (2, 3))
+    # far side: the other segment's normal (N_b after an end joint, N_a before a start),
+    # met where the tip's coordinate across it vanishes; T_a × N_b = T_b × N_a = T_a · T_b
+    # and N_a × N_b = T_a × T_b
     with np.errstate(divide="ignore", invalid="ignore"):
-        a_star = -be * o[far[1]].take(col) / o[far[0]].take(col)
+        a_star = be * jo[1].take(jid) / jo[0].take(jid)
+        if end == 1:
+            a_star = -a_star
         sig = (a_star - a0) / a1
-        side = a_star * o[near[0]].take(col) + be * o[near[1]].take(col)
-        inside = (side > 0) if end == 1 else (side < 0)
+        inside = (a_star > 0) if end == 1 else (a_star < 0)
         return (sig >= 0.0) & (sig <= 1.0) & inside & np.isfinite(sig)
+
+
+def _boundary_ribs(smap):
+    """The map's point and rib vectors at every knot of the arc-length table.
+
+    Knot ``i < P`` is segment ``i`` at ``σ = 0``, the last one segment ``P − 1`` at
+    ``σ = 1``. There the lateral factor is the end factor times the outline factor of the
+    joint itself (closed form, :mod:`~linework.skeletal.polyline_tables`), and the caps; a
+    knot in the wedge of the segment's other joint (a wedge across the whole segment) is
+    evaluated as the map does.
+
+    Returns
+    -------
+    px, py : ndarray of shape (P + 1,)
+        The path's point.
+    vx, vy : ndarray of shape (2 (P + 1),)
+        The rib vector times the lateral factor, per knot and side (``2 i + side``): the
+        map there is ``p + d v``.
+    """
+    path = smap.path
+    f = smap._fast
+    npc = len(path.kinds)
+    nb = npc + 1
+    last = npc - 1
+    bounds = path._sub_cum
+    # σ and τ at the end, as the map computes them there
+    sig = min(max((bounds[-1] - f["ps"][last]) * f["inv"][last], 0.0), 1.0)
+    tau_end = f["tau0"][last] + sig * f["dtau"][last]
+    px, py = f["vx"], f["vy"]  # the vertices (the path's end: as the map finds it)
+    # the rib N + τT, N = (−T_y, T_x)
+    rx = np.empty(nb)
+    ry = np.empty(nb)
+    np.multiply(f["tau0"], f["tx"], out=rx[:-1])
+    np.subtract(rx[:-1], f["ty"], out=rx[:-1])
+    np.multiply(f["tau0"], f["ty"], out=ry[:-1])
+    np.add(ry[:-1], f["tx"], out=ry[:-1])
+    rx[-1] = tau_end * f["tx"][last] - f["ty"][last]
+    ry[-1] = tau_end * f["ty"][last] + f["tx"][last]
+    # the lateral factor per knot and side (2 i + side): m0 times the outline factor of
+    # the segment's start joint, at the last knot its end joint's
+    m = np.ones(2 * nb)
+    m[f["at0"]] = f["q_joint"]
+    end = slice(2 * last, 2 * npc)
+    q_end = np.ones(2)
+    if len(f["at1"]) and f["at1"][-1] >> 1 == last:  # a closed path's closing joint
+        q_end[f["at1"][-1] & 1] = f["q_joint"][-1]
+    if not f["unit"]:
+        m[:-2] *= f["m0"]
+    m[-2:] = q_end * f["m0"][end] * np.exp(f["beta"][end] * sig)
+    if smap._cap is not None:
+        cs, cl, cr = smap._cap
+        m[0::2] *= np.interp(bounds, cs, cr)
+        m[1::2] *= np.interp(bounds, cs, cl)
+    # knots in the wedge of the segment's other joint
+    ko = ()
+    if f["reach_all"]:
+        other = np.zeros(nb, bool)
+        other[:-1] = np.maximum(f["w1"][0::2], f["w1"][1::2]) >= 1.0
+        other[-1] = max(f["w0"][end]) >= 1.0
+        ko = np.flatnonzero(other)
+    if len(ko):
+        k = np.minimum(ko, last)
+        _, _, _, _, k_, sig_, tau_, ext_ = smap._line_frame(bounds[ko], k)
+        for side in (0, 1):
+            m[2 * ko + side] = smap._line_factor(k_, sig_, tau_, ext_,
+                                                 np.full(len(ko), bool(side)), bounds[ko])
+    return px, py, _times(m, rx), _times(m, ry)
 
 
 def line_tables(smap):
@@ -111,54 +176,67 @@ def line_tables(smap):
     f = smap._fast
     npc = len(path.kinds)
     bounds = path._sub_cum
-    nb = len(bounds)
-    kb = np.minimum(np.arange(nb), npc - 1)
-    # the map at a boundary is p + d m r with one factor m per side
-    px, py, rx, ry, k_, sig_, tau_, ext_ = smap._line_frame(bounds, kb)
-    m_r = smap._line_factor(k_, sig_, tau_, ext_, np.zeros(nb, bool), bounds)
-    m_l = smap._line_factor(k_, sig_, tau_, ext_, np.ones(nb, bool), bounds)
+    px, py, vx, vy = _boundary_ribs(smap)
     ell = path.piece_length
-    ell2 = np.repeat(ell, 2)
-    beta = np.abs(f["lf1"] - f["lf0"])
-    mbar = f["c"] * np.exp(np.maximum(f["lf0"], f["lf1"]))  # the largest m on the segment
-    tau0, dtau = f["tau0"], f["dtau"]
-    taum = np.maximum(np.abs(tau0), np.abs(tau0 + dtau))
-    rmax = np.repeat(np.sqrt(1.0 + taum * taum), 2)  # |N + τT| ≤ √(1 + τ²)
-    adt = np.repeat(np.abs(dtau), 2)
+    taum = f["taum"]
+    taum2 = taum * taum
+    rmax = np.sqrt(1.0 + taum2)  # |N + τT| ≤ √(1 + τ²)
+    adt = np.abs(f["dtau"])
+    # per segment and side: the largest m on the segment (1 where nothing is compressed
+    # and no joint needs a correction)
+    unit = f["matched"] and not f["squeezed"]
+    mbar = f["c"] if f["matched"] else f["c"] * np.maximum(f["f0"], f["f1"])
     # |X''| ≤ |(dm)''| |r| + 2 |(dm)'| |Δτ| / ℓ, with (dm)' = δ m + d m β / ℓ and
-    # (dm)'' = 2 δ m β / ℓ + d m β² / ℓ²; the 1/8 of the interpolation error folded in
-    coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
-    coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
-    # the outline factor q on the convex side of bevel and round joints: a lower bound and
-    # a bound of |dq/ds| over the joint's wedge (a point near both joints takes both
-    # factors: their product, and the sum of the slopes). In the wedge the rib's tip is
-    # within D τ_max of the joint along T, and so is the hit Z of the outline:
-    # round: q = λ / D = √(D² − ζ²) / D with ζ the hit's T coordinate, |ζ| ≤ D τ_max, and
-    #   ζ = ξ ± τ λ gives ζ' = (1 ± κ λ) / (1 ± τ ζ / λ);
+    # (dm)'' = 2 δ m β / ℓ + d m β² / ℓ²; the 1/8 of the interpolation error folded in.
+    # Only the largest values per side are needed here (line_details builds the rest)
+    if f["any_beta"]:
+        beta = np.abs(f["beta"])
+        coef_a = mbar * (2.0 * beta * _per_segment(rmax) + 2.0 * _per_segment(adt)) / (
+            8.0 * _per_segment(ell))
+        coef_b = mbar * (beta * beta * _per_segment(rmax) + 2.0 * beta * _per_segment(adt)) / (
+            8.0 * _per_segment(ell * ell))
+    else:  # the factors are constant along every segment
+        beta = None
+        ca = (2.0 * adt) / (8.0 * ell)
+        coef_a = ca if unit else _times(mbar, ca)
+        coef_b = None
+    # the outline factor q on the convex side of bevel and round joints: a lower bound
+    # over the joint's wedge (a point near both joints takes both factors: their product).
+    # In the wedge the rib's tip is within D τ_max of the joint along T, and so is the hit
+    # Z of the outline:
+    # round: q = λ / D = √(D² − ζ²) / D with ζ the hit's T coordinate, |ζ| ≤ D τ_max;
     # bevel: q = (D cos h ∓ ξ sin h) / (D (cos h ± τ sin h)), h half the turn.
     qlo = np.ones(2 * npc)
-    outl = f["outl"]
-    for end, wcol in ((0, f["w0"]), (1, f["w1"])):
-        on = np.flatnonzero(wcol >= 0)
-        if len(on) == 0:
-            continue
-        k = on >> 1
-        col = 2 * k + end
-        tm = taum.take(k)
-        with np.errstate(invalid="ignore"):
-            # cos and sin of half the turn: the bisector against N and T
-            cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
-            den_b = cs - tm * sn
-            q_b = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
-        qlo[on] *= np.where(outl[7].take(col) > 0, np.sqrt(np.maximum(1.0 - tm * tm, 0.0)),
-                            q_b)
+    if f["outline"]:
+        jids = f["joint_ids"]
+        bev = () if smap.joint == "round" else np.flatnonzero(smap._j.kind.take(jids) == 1)
+        q_round = np.sqrt(np.maximum(1.0 - taum2, 0.0))
+        if len(bev):
+            jo = joint_outlines(f)
+            cs, sn = jo[2].take(jids[bev]), np.abs(jo[3].take(jids[bev]))
+        # each segment's end joint first (entries 2 k + side, distinct), then its start
+        for first, at in ((True, f["at1"]), (False, f["at0"])):
+            k = at >> 1
+            q_end = q_round.take(k)
+            if len(bev):
+                tm = taum.take(k[bev])
+                den_b = cs - tm * sn
+                with np.errstate(invalid="ignore"):
+                    q_end[bev] = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
+            if first:
+                qlo[at] = q_end
+            else:
+                qlo[at] *= q_end
     # Y = d m (1 − q) r, what the outline takes off the smooth map: its chord error is at
-    # most 2 max|Y| ≤ |d| w
-    coef_w = 2.0 * mbar * rmax * (1.0 - qlo)
+    # most 2 max|Y| ≤ |d| w, w = 2 m r (1 − q) (per side, its largest value below)
+    coef_w = 1.0 - qlo
+    if not unit:
+        coef_w *= mbar
     # fallback regions: where the caps act, and a closed path's extensions (its first
     # segment's joint outline reaches into them)
     fb = np.zeros(npc + 2, bool)
-    fb[[0, -1]] = path.closed
+    fb[0] = fb[-1] = path.closed
+    any_fb = path.closed
     if smap._cap is not None:
         cs, cl, cr = smap._cap
         act = np.flatnonzero((cl < 1.0) | (cr < 1.0))
@@ -174,21 +252,54 @@ def line_tables(smap):
             np.add.at(diff, r_lo, 1)
             np.add.at(diff, r_hi + 1, -1)
             fb |= np.cumsum(diff)[: npc + 2] > 0
-    ok = ~fb[1:-1]  # segments that need no fallback (the extensions have no bound terms)
+            any_fb = bool(fb.any())
+    # segments that need no fallback (the extensions have no bound terms); None: all
+    ok = ~fb[1:-1] if any_fb else None
+    a_max = [_side_max(coef_a, side, ok, npc) for side in (0, 1)]
+    b_max = [_side_max(coef_b, side, ok, npc) for side in (0, 1)]
+    w_max = [2.0 * _side_max(coef_w, side, ok, npc, rmax) for side in (0, 1)]
     return {
-        "bounds": bounds, "bounds2": np.repeat(bounds, 2),
-        "bpx2": np.repeat(px, 2), "bpy2": np.repeat(py, 2),
-        "bvx": _sides(m_r * rx, m_l * rx), "bvy": _sides(m_r * ry, m_l * ry),
-        "fb": fb, "fb_cum": np.concatenate([[0], np.cumsum(fb)]),
-        "ell_max": float(ell.max()),
+        "bounds": bounds, "bpx": px, "bpy": py, "bvx": vx, "bvy": vy,
+        "fb": fb, "any_fb": any_fb,
+        "fb_cum": np.concatenate([[0], np.cumsum(fb)]) if any_fb else np.zeros(npc + 3, np.int64),
+        "ell_max": f["ell_max"],
         # per side (rows): the largest a, b, w over the segments that need no fallback
-        "max": np.array([[float(c[side::2][ok].max(initial=0.0))
-                          for c in (coef_a, coef_b, coef_w)] for side in (0, 1)]),
+        "max": np.array([a_max, b_max, w_max]).T,
         # kept for the per-interval bounds (line_details)
-        "seg": {"a": coef_a, "b": coef_b, "w": coef_w, "qlo": qlo, "mbar": mbar,
-                "rmax": rmax, "beta": beta, "taum": taum},
+        "seg": {"mbar": mbar, "beta": beta, "rmax": rmax, "adt": adt, "qlo": qlo,
+                "taum": taum},
         "detail": None,
     }
+
+
+def _per_segment(values):
+    """Per-segment ``values`` (P,) for both sides, shape (2 P,)."""
+    return np.repeat(values, 2)
+
+
+def _times(per_side, per_segment):
+    """``per_side`` (2 P,) times ``per_segment`` (P,) side by side, shape (2 P,)."""
+    out = np.empty(len(per_side))
+    np.multiply(per_side[0::2], per_segment, out=out[0::2])
+    np.multiply(per_side[1::2], per_segment, out=out[1::2])
+    return out
+
+
+def _side_max(coef, side, ok, npc, times=None):
+    """The largest ``coef`` (times ``times``) on one side over the segments ``ok``.
+
+    ``coef`` is per segment and side (2 P,), per segment alone (P,: the same on both
+    sides), or ``None`` (0 everywhere); ``times`` per segment (P,) or ``None``; ``ok`` a
+    mask of segments, ``None`` for all.
+    """
+    if coef is None:
+        return 0.0
+    col = coef[side::2] if len(coef) == 2 * npc else coef
+    if times is not None:
+        col = col * times
+    if ok is not None:
+        col = col[ok]
+    return float(col.max(initial=0.0))
 
 
 def line_details(smap, tab):
@@ -207,7 +318,13 @@ def line_details(smap, tab):
     g = tab["seg"]
     ell = path.piece_length
     ell2 = np.repeat(ell, 2)
-    taum, qlo, mbar, rmax, beta = g["taum"], g["qlo"], g["mbar"], g["rmax"], g["beta"]
+    taum, qlo, mbar = g["taum"], g["qlo"], g["mbar"]
+    rmax, adt = np.repeat(g["rmax"], 2), np.repeat(g["adt"], 2)
+    beta = np.zeros(2 * npc) if g["beta"] is None else g["beta"]
+    # the bounds of line_tables, per segment and side
+    coef_a = mbar * (2.0 * beta * rmax + 2.0 * adt) / (8.0 * ell2)
+    coef_b = mbar * (beta * beta * rmax + 2.0 * beta * adt) / (8.0 * ell2 * ell2)
+    coef_w = 2.0 * mbar * rmax * (1.0 - qlo)
     # a bound of |dq/ds| over each wedge (a point near both joints takes both factors:
     # the sum of the slopes). In the wedge the rib's tip is within D τ_max of the joint
     # along T, and so is the hit Z of the outline:
@@ -217,22 +334,22 @@ def line_details(smap, tab):
     dq = np.zeros(2 * npc)
     kap_p = np.abs(f["dtau"]) / ell
     kap = np.repeat(kap_p, 2)
-    outl = f["outl"]
+    jo = joint_outlines(f)
     for end, wcol in ((0, f["w0"]), (1, f["w1"])):
         on = np.flatnonzero(wcol >= 0)
         if len(on) == 0:
             continue
         k = on >> 1
-        col = 2 * k + end
-        tm, kp, dd = taum.take(k), kap_p.take(k), outl[9].take(col)
+        jid = joint_of(f, 2 * k + end)[0]
+        tm, kp, dd = taum.take(k), kap_p.take(k), jo[6].take(jid)
         with np.errstate(divide="ignore", invalid="ignore"):
             c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
             den_r = c * (1.0 - tm * tm / c)
             dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
-            cs, sn = outl[4].take(col), np.abs(outl[5].take(col))
+            cs, sn = jo[2].take(jid), np.abs(jo[3].take(jid))
             den_b = cs - tm * sn
             dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
-        rnd = outl[7].take(col) > 0
+        rnd = jo[4].take(jid) > 0
         dq[on] += np.where(_leaves_far_side(smap, k, end), np.inf, np.where(rnd, dq_r, dq_b))
     # the chord error of Y is also at most h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
     # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|
@@ -250,7 +367,7 @@ def line_details(smap, tab):
         return np.concatenate([[fill, fill], col, [fill, fill]])
 
     tab["detail"] = {
-        "a": regions(g["a"], 0.0), "b": regions(g["b"], 0.0), "w": regions(g["w"], 0.0),
+        "a": regions(coef_a, 0.0), "b": regions(coef_b, 0.0), "w": regions(coef_w, 0.0),
         "w1": regions(coef_w1, 0.0), "w2": regions(coef_w2, 0.0),
         "qlo": regions(qlo, 1.0), "dq": regions(dq, 0.0),
         "z0": regions(z0, -np.inf), "z1": regions(z1, np.inf),
@@ -315,15 +432,16 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
         two = np.ones(k, np.intp)
         two[cross] = 2
         sub_seg = np.repeat(na, two)
-        first = np.cumsum(two) - two
+        # the first half of the i-th split line lands at cross[i] + i, the second after it
+        first = cross + np.arange(len(cross))
         na = sub_seg.copy()
         nb = end_node.take(sub_seg)
         t0 = np.zeros(len(sub_seg))
         t1 = np.ones(len(sub_seg))
-        nb[first[cross]] = vnode
-        na[first[cross] + 1] = vnode
-        t1[first[cross]] = tv
-        t0[first[cross] + 1] = tv
+        nb[first] = vnode
+        na[first + 1] = vnode
+        t1[first] = tv
+        t0[first + 1] = tv
     le, lt = path.knot_index().counts(s)
     xn, yn = smap._map_lines_xy(s, d, np.clip(le - 1, 0, npc - 1))
     sa, sb, da, db = s.take(na), s.take(nb), d.take(na), d.take(nb)
@@ -341,7 +459,8 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     step2 = np.where(inc, 2, -2)
     c0 = 2 * np.where(inc, ilo, ihi - 1) + side - step2 * koff
     bk = c0.take(rep) + step2.take(rep) * np.arange(nk)
-    bs = tab["bounds2"].take(bk)
+    bidx = bk >> 1
+    bs = tab["bounds"].take(bidx)
     # d and t are affine in s along each line: d = d0 + s δ, t = τ0 + s τ1
     dsa = sb - sa
     # lines along a rib (no crossings) keep 0 here
@@ -349,8 +468,8 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     dsl = (db - da) * inv_ds
     tsl = (t1 - t0) * inv_ds
     dk = (da - sa * dsl).take(rep) + bs * dsl.take(rep)
-    xk = tab["bpx2"].take(bk) + dk * tab["bvx"].take(bk)
-    yk = tab["bpy2"].take(bk) + dk * tab["bvy"].take(bk)
+    xk = tab["bpx"].take(bidx) + dk * tab["bvx"].take(bk)
+    yk = tab["bpy"].take(bidx) + dk * tab["bvy"].take(bk)
     tk = (t0 - sa * tsl).take(rep) + bs * tsl.take(rep)
     # intervals: each line's start, then one per crossing
     n_iv = nsub + nk
@@ -368,11 +487,18 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
     # a cheap test per line first: every interval is at most min(Δs, ℓ_max) long
     dabs = np.maximum(np.abs(da), np.abs(db))
     span = np.minimum(np.abs(sb - sa), tab["ell_max"])
-    amax, bmax, wmax = (tab["max"][:, c].take(side) for c in range(3))
-    coarse = np.abs(db - da) * span * amax + dabs * (span * span * bmax + wmax)
-    fbc = tab["fb_cum"]
-    line_ok = (coarse <= tolerance) & (fbc.take(np.maximum(ilo, ihi) + 1)
-                                       == fbc.take(np.minimum(ilo, ihi)))
+    # the largest bound terms on the line's side (one number where both sides agree)
+    amax, bmax, wmax = (float(col[0]) if col[0] == col[1] else col.take(side)
+                        for col in tab["max"].T)
+    coarse = np.abs(db - da) * span * amax
+    if isinstance(bmax, float) and bmax == 0.0:
+        coarse += dabs * wmax
+    else:
+        coarse += dabs * (span * span * bmax + wmax)
+    line_ok = coarse <= tolerance
+    if tab["any_fb"]:
+        fbc = tab["fb_cum"]
+        line_ok &= (fbc.take(np.maximum(ilo, ihi) + 1) == fbc.take(np.minimum(ilo, ihi)))
     seg_iv = np.repeat(sub_seg, cnt + 1)
     end = np.empty((k, 2))
     end[:, 0] = xn.take(end_node)
@@ -383,7 +509,6 @@ def deform_lines(smap, ctrl, tolerance, max_depth, adaptive):
         out[:, 1] = iv_y
         return seg_iv, iv_t, out, end
     # the per-interval bound where the cheap test fails
-    bidx = bk // 2
     iv_s = np.empty(n_iv)
     iv_s[first] = sa
     iv_s[kpos] = bs
