@@ -209,20 +209,27 @@ def line_tables(smap):
     qlo = np.ones(2 * npc)
     if f["outline"]:
         jids = f["joint_ids"]
-        bev = () if smap.joint == "round" else np.flatnonzero(smap._j.kind.take(jids) == 1)
-        q_round = np.sqrt(np.maximum(1.0 - taum2, 0.0))
-        if len(bev):
+        if smap.joint == "round":
+            bev = ()
+        else:
+            kind = smap._j.kind.take(jids)
+            bev = slice(None) if smap.joint == "bevel" else np.flatnonzero(kind == 1)
             jo = joint_outlines(f)
-            cs, sn = jo[2].take(jids[bev]), np.abs(jo[3].take(jids[bev]))
+            jb = jids[bev]
+            cs, sn = jo[2].take(jb), np.abs(jo[3].take(jb))
+        q_round = None if smap.joint == "bevel" else np.sqrt(np.maximum(1.0 - taum2, 0.0))
         # each segment's end joint first (entries 2 k + side, distinct), then its start
         for first, at in ((True, f["at1"]), (False, f["at0"])):
             k = at >> 1
-            q_end = q_round.take(k)
-            if len(bev):
+            q_end = np.empty(len(k)) if q_round is None else q_round.take(k)
+            if smap.joint != "round":
                 tm = taum.take(k[bev])
                 den_b = cs - tm * sn
-                with np.errstate(invalid="ignore"):
-                    q_end[bev] = np.where(den_b > 0, den_b / (cs + tm * sn), 0.0)
+                with np.errstate(invalid="ignore", divide="ignore"):
+                    q_b = den_b / (cs + tm * sn)
+                if not den_b.min(initial=1.0) > 0:
+                    q_b[~(den_b > 0)] = 0.0
+                q_end[bev] = q_b
             if first:
                 qlo[at] = q_end
             else:
