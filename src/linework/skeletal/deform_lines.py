@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from linework.skeletal.polyline_tables import joint_of, joint_outlines
+from linework.skeletal.polyline_tables import cos_half_turns, joint_of, joint_sides
 
 _MAX_PIECES = 4096  # most equal pieces of one interval; beyond, adaptive subdivision
 
@@ -75,17 +75,18 @@ def _leaves_far_side(smap, k, end):
     ndarray of shape (M,), bool
     """
     f = smap._fast
+    j = smap._j
     jid = joint_of(f, 2 * k + end)[0]
-    jo = joint_outlines(f)
+    sg, dd = joint_sides(f, jid)
     ell = smap.path.piece_length.take(k)
-    be = jo[5].take(jid) * jo[6].take(jid)  # σ D
+    be = sg * dd
     a0 = -end * ell + be * f["tau0"].take(k)
     a1 = ell + be * f["dtau"].take(k)
     # far side: the other segment's normal (N_b after an end joint, N_a before a start),
     # met where the tip's coordinate across it vanishes; T_a × N_b = T_b × N_a = T_a · T_b
     # and N_a × N_b = T_a × T_b
     with np.errstate(divide="ignore", invalid="ignore"):
-        a_star = be * jo[1].take(jid) / jo[0].take(jid)
+        a_star = be * j.cross.take(jid) / j.dot.take(jid)
         if end == 1:
             a_star = -a_star
         sig = (a_star - a0) / a1
@@ -214,9 +215,9 @@ def line_tables(smap):
         else:
             kind = smap._j.kind.take(jids)
             bev = slice(None) if smap.joint == "bevel" else np.flatnonzero(kind == 1)
-            jo = joint_outlines(f)
             jb = jids[bev]
-            cs, sn = jo[2].take(jb), np.abs(jo[3].take(jb))
+            cs = cos_half_turns(f).take(jb)
+            sn = np.abs(smap._j.half.take(jb)) * cs
         q_round = None if smap.joint == "bevel" else np.sqrt(np.maximum(1.0 - taum2, 0.0))
         # each segment's end joint first (entries 2 k + side, distinct), then its start
         for first, at in ((True, f["at1"]), (False, f["at0"])):
@@ -341,22 +342,22 @@ def line_details(smap, tab):
     dq = np.zeros(2 * npc)
     kap_p = np.abs(f["dtau"]) / ell
     kap = np.repeat(kap_p, 2)
-    jo = joint_outlines(f)
     for end, wcol in ((0, f["w0"]), (1, f["w1"])):
         on = np.flatnonzero(wcol >= 0)
         if len(on) == 0:
             continue
         k = on >> 1
         jid = joint_of(f, 2 * k + end)[0]
-        tm, kp, dd = taum.take(k), kap_p.take(k), jo[6].take(jid)
+        tm, kp, dd = taum.take(k), kap_p.take(k), joint_sides(f, jid)[1]
         with np.errstate(divide="ignore", invalid="ignore"):
             c = np.sqrt(np.maximum(1.0 - tm * tm, 0.0))
             den_r = c * (1.0 - tm * tm / c)
             dq_r = np.where(den_r > 0, tm * (1.0 + kp * dd) / (dd * den_r), np.inf)
-            cs, sn = jo[2].take(jid), np.abs(jo[3].take(jid))
+            cs = cos_half_turns(f).take(jid)
+            sn = np.abs(smap._j.half.take(jid)) * cs
             den_b = cs - tm * sn
             dq_b = np.where(den_b > 0, sn * (1.0 + kp * dd) / (dd * den_b), np.inf)
-        rnd = jo[4].take(jid) > 0
+        rnd = smap._j.kind.take(jid) == 2
         dq[on] += np.where(_leaves_far_side(smap, k, end), np.inf, np.where(rnd, dq_r, dq_b))
     # the chord error of Y is also at most h/2 max|Y'| ≤ (|Δd| w1 + |d| h w2) / 2 where
     # |Y'| ≤ |(dm)'| (1 − q) |r| + |dm| |q'| |r| + |dm| (1 − q) |r'|

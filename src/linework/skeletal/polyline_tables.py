@@ -19,8 +19,8 @@ constant or a closed form, built here from the joints' columns (``_Joints`` in
   joint reaches across it;
 * :func:`far_from_itself`: the cheap proof that the non-local fold analysis has nothing to
   do;
-* :func:`joint_outlines`: the joints' outline geometry that :func:`outline_lines` reads,
-  built on first use.
+* :func:`outline_lines`: the outline factor of bevel and round joints in each segment's
+  frame, for the points in a joint's wedge, from the joints' columns.
 
 Per-segment columns are kept separate and contiguous (one ``take`` each is far cheaper than
 gathering rows of a table). Side-dependent ones are arrays of shape (P, 2), side 0 the
@@ -139,32 +139,36 @@ def polyline_geometry(smap):
         "w0": w0, "w1": w1, "w1_from": w1_from, "dl": dl, "dr": dr, "outline": len(jo) > 0,
         "outlined": outlined, "left": left, "joint_ids": jo, "at0": at0, "at1": at1,
         "vx": vx, "vy": vy, "ell": ell, "ell_max": float(ell.max()), "closed": closed,
-        "joints": j, "jo": None,
+        "joints": j, "round": smap.joint == "round",
     }
 
 
-def joint_outlines(geo):
-    """The joints' outline geometry, per joint (built on first use, kept in ``geo``).
+def cos_half_turns(geo):
+    """``cos h`` of every joint, ``h`` half its turn, shape (J,) (kept in ``geo``).
 
-    Rows of one (7, J) table: ``T_a · T_b``, ``T_a × T_b``, ``cos h`` and ``sin h`` (``h``
-    half the turn: the bisector ``B`` has ``N_a · B = N_b · B = cos h`` and
-    ``T_b · B = −T_a · B = sin h``), round or not, the convex side ``σ`` and the picture's
-    extent ``D`` there.
+    The bisector ``B`` of a joint has ``N_a · B = N_b · B = cos h`` and
+    ``T_b · B = −T_a · B = sin h = tan h cos h``.
     """
-    if geo["jo"] is None:
-        j = geo["joints"]
-        cos_h = geo.get("cos_h")
-        if cos_h is None:
-            cos_h = 1.0 / np.sqrt(1.0 + j.half * j.half)
-        left = geo["left"]
-        jo = np.empty((7, len(cos_h)))
-        jo[0], jo[1], jo[2] = j.dot, j.cross, cos_h
-        np.multiply(j.half, cos_h, out=jo[3])
-        np.equal(j.kind, 2, out=jo[4])
-        np.copyto(jo[5], np.where(left, 1.0, -1.0))
-        np.copyto(jo[6], np.where(left, geo["dl"], geo["dr"]))
-        geo["jo"] = jo
-    return geo["jo"]
+    if geo.get("cos_h") is None:
+        half = geo["joints"].half
+        geo["cos_h"] = 1.0 / np.sqrt(1.0 + half * half)
+    return geo["cos_h"]
+
+
+def joint_sides(geo, jid):
+    """The convex side ``σ`` (+1 left, −1 right) and the picture's extent ``D`` there.
+
+    Parameters
+    ----------
+    jid : ndarray of shape (M,), int
+        Joints (outlined ones).
+
+    Returns
+    -------
+    sg, dd : ndarray of shape (M,)
+    """
+    left = geo["left"].take(jid)
+    return np.where(left, 1.0, -1.0), np.where(left, geo["dl"], geo["dr"])
 
 
 def joint_of(geo, row):
@@ -201,35 +205,38 @@ def outline_lines(geo, row, xi, tau):
         The factor ``q`` (1 outside the joint's wedge).
     """
     jid, end = joint_of(geo, row)
-    o = joint_outlines(geo).take(jid, axis=1)
-    sg, dd = o[5], o[6]
+    j = geo["joints"]
+    sg, dd = joint_sides(geo, jid)
     al = xi + sg * dd * tau
     be = sg * dd
     # past the incoming normal's foot and before the outgoing one's: tip × N_a > 0 and
     # tip × N_b < 0, with T_a × N_b = T_b × N_a = T_a · T_b and N_a × N_b = T_a × T_b
-    u = al * o[0]
-    v = be * o[1]
+    u = al * j.dot.take(jid)
+    v = be * j.cross.take(jid)
     wedge = np.where(end == 1, (u + v < 0) & (al > 0), (al < 0) & (u - v > 0))
     q = np.ones(len(row))
     sel = np.flatnonzero(wedge)
     if len(sel) == 0:
         return q
     if len(sel) < len(row):
-        o, xi, tau, sg, dd, end = o[:, sel], xi[sel], tau[sel], sg[sel], dd[sel], end[sel]
-    rnd = o[4] > 0
+        jid, xi, tau, sg, dd, end = jid[sel], xi[sel], tau[sel], sg[sel], dd[sel], end[sel]
     with np.errstate(divide="ignore", invalid="ignore"):
-        # round: |ξT + λσ(N + τT)| = D, the larger root
-        a = 1.0 + tau * tau
-        b = 2.0 * sg * xi * tau
-        disc = b * b - 4.0 * a * (xi * xi - dd * dd)
-        okr = rnd & (disc >= 0)
-        lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
-        # bevel: the chord between the feet, across the bisector (N · B = cos h,
-        # T · B = ∓ sin h before and after the joint)
-        tb = np.where(end == 1, -o[3], o[3])
-        den = o[2] + tau * tb
-        okb = ~rnd & (den > 0)
-        lam = np.where(okb, (dd * o[2] - sg * xi * tb) / den, lam)
+        if geo["round"]:
+            # round (every outlined joint): |ξT + λσ(N + τT)| = D, the larger root
+            a = 1.0 + tau * tau
+            b = 2.0 * sg * xi * tau
+            disc = b * b - 4.0 * a * (xi * xi - dd * dd)
+            okr = disc >= 0
+            lam = np.where(okr, (-b + np.sqrt(np.where(okr, disc, 0.0))) / (2.0 * a), np.inf)
+        else:
+            # bevel (every outlined joint, mitres past their limit too): the chord between
+            # the feet, across the bisector (N · B = cos h, T · B = ∓ sin h before and
+            # after the joint)
+            cos_h = cos_half_turns(geo).take(jid)
+            sin_h = j.half.take(jid) * cos_h
+            tb = np.where(end == 1, -sin_h, sin_h)
+            den = cos_h + tau * tb
+            lam = np.where(den > 0, (dd * cos_h - sg * xi * tb) / den, np.inf)
         qs = np.where(np.isfinite(lam) & (lam > 0), lam / dd, 1.0)
     q[sel] = np.clip(qs, 1e-300, 1.0)
     return q
@@ -267,7 +274,7 @@ def polyline_end_factors(smap, geo):
         kind == 2, np.sqrt(h2), h2)
     np.divide(1.0, q, out=q)
     if all_round and len(jo) == len(j.half):
-        geo["cos_h"] = q  # cos(θ/2) of every joint, which joint_outlines needs too
+        geo["cos_h"] = q  # cos(θ/2) of every joint, which outline_lines needs too
     geo["q_joint"] = q  # per outlined joint, at its wedges' entries at0 and at1
     # the other joint, where its wedge covers the whole segment
     across = []
