@@ -79,13 +79,6 @@ def _profile(value, name):
     return lambda u: np.interp(u, ku, kv)
 
 
-def _sides(right, left):
-    """Interleave per-segment values of the right and left side as ``2 k + side``."""
-    out = np.empty(2 * len(right), dtype=np.result_type(right, left))
-    out[0::2], out[1::2] = right, left
-    return out
-
-
 class _Joints:
     """The path's joints (piece boundaries, and the closing one of a closed path).
 
