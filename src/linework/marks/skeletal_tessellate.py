@@ -103,6 +103,33 @@ def _chord_error(mid, a, b):
     return hypot(mid[:, 0] - (a[:, 0] + t * abx), mid[:, 1] - (a[:, 1] + t * aby))
 
 
+def _next_in_sub(psub, nsub, closed):
+    """Consecutive pairs of points within each sub-path, a closed one's last back to its first.
+
+    Parameters
+    ----------
+    psub : ndarray of shape (N,), int
+        Each point's sub-path, sorted.
+    nsub : int
+    closed : ndarray of shape (nsub,), bool
+
+    Returns
+    -------
+    first, second : ndarray of shape (E,), int
+        The pairs' point indices.
+    is_last : ndarray of shape (N,), bool
+        The last point of each sub-path.
+    """
+    start = np.searchsorted(psub, np.arange(nsub))
+    stop = np.append(start[1:], len(psub))
+    nxt = np.arange(1, len(psub) + 1)
+    is_last = np.zeros(len(psub), bool)
+    is_last[stop[stop > start] - 1] = True
+    nxt[is_last] = start[psub[is_last]]
+    first = np.flatnonzero(~is_last | np.asarray(closed, bool)[psub])
+    return first, nxt[first], is_last
+
+
 def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     """Picture sub-paths bent by ``smap``, as polylines within ``tolerance``.
 
@@ -154,15 +181,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
         order = np.lexsort((key, psub))
         sv, psub, key = sv.take(order, axis=0), psub[order], key[order]
     # edges: each vertex to the next of its sub-path (a closed one back to its start)
-    start = np.searchsorted(psub, np.arange(nsub))
-    stop = np.append(start[1:], len(psub))
-    nxt = np.arange(1, len(psub) + 1)
-    is_last = np.zeros(len(psub), bool)
-    is_last[stop[stop > start] - 1] = True
-    nxt[is_last] = start[psub[is_last]]
-    has_edge = ~is_last | np.asarray(closed, bool)[psub]
-    ea = np.flatnonzero(has_edge)
-    eb = nxt[ea]
+    ea, eb, is_last = _next_in_sub(psub, nsub, closed)
     a, b = sv.take(ea, axis=0), sv.take(eb, axis=0)
     key_b = np.where(is_last[ea], key[ea] + 1.0, key[eb])
     # forced knots: backbone vertices and v = 0 crossings, exact on the straight chords
@@ -188,15 +207,7 @@ def deform_polygons(smap, ctrl, is_line, sub, closed, across, tolerance):
     order = np.lexsort((pts_key, pts_sub))
     pts_sv, pts_sub, pts_key = pts_sv.take(order, axis=0), pts_sub[order], pts_key[order]
     # intervals between consecutive points of a sub-path (a closed one's last back to first)
-    start = np.searchsorted(pts_sub, np.arange(nsub))
-    stop = np.append(start[1:], len(pts_sub))
-    nxt = np.arange(1, len(pts_sub) + 1)
-    is_last = np.zeros(len(pts_sub), bool)
-    is_last[stop[stop > start] - 1] = True
-    nxt[is_last] = start[pts_sub[is_last]]
-    has = ~is_last | np.asarray(closed, bool)[pts_sub]
-    ia = np.flatnonzero(has)
-    ib = nxt[ia]
+    ia, ib, is_last = _next_in_sub(pts_sub, nsub, closed)
     # the points and every interval's midpoint, mapped together
     a_sv, b_sv = pts_sv.take(ia, axis=0), pts_sv.take(ib, axis=0)
     m_sv = 0.5 * (a_sv + b_sv)
