@@ -154,6 +154,8 @@ def array_cases(vm):
         P.pyZSmallerUP1D(0.9987, IntegrationType.MAX),
         P.pyIsInOccludersListUP1D(Id(front, 0)),
         P.pyIsOccludedByItselfUP1D(),
+        P.pyIsOccludedByUP1D(Id(front, 0)),
+        P.pyIsOccludedByUP1D(Id(vm.scene.objects[1].id, 0)),
         P.pyIsOccludedByIdListUP1D([Id(front, 0)]),
         P.pyShapeIdListUP1D([Id(front, 0)]),
         P.pyShapeIdUP1D(Id(front, 0)),
@@ -176,6 +178,7 @@ def test_array_forms_agree_with_element_wise_calls(balls):
         # a non-trivial mix of answers, so that the comparison means something
         answers = {pred.name: pred._evaluate_viewedges(ctx, ids(vm)).sum() for pred in [
             P.ShapeUP1D(vm.scene.objects[0].id), P.pyIsInOccludersListUP1D(
+                Id(vm.scene.objects[0].id, 0)), P.pyIsOccludedByUP1D(
                 Id(vm.scene.objects[0].id, 0))]}  # fmt: skip
         assert all(0 < v < vm.n_viewedges for v in answers.values())
 

@@ -806,6 +806,29 @@ class pyIsOccludedByUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
                     return True
         return False
 
+    def _evaluate_viewedges(self, ctx, idx):
+        """:meth:`__call__` on ViewEdges ``idx`` at once: their end SVertices' ViewVertices,
+        and per TVertex whether an edge of shape ``id`` passes there."""
+        from linework.style.elements import graph
+
+        vm = ctx.viewmap
+        idx = np.asarray(idx, np.int64)
+        if len(idx) == 0 or vm.n_viewvertices == 0:
+            return np.zeros(len(idx), bool)
+        edge_hit = _id_matches_shape(vm, vm.ve_shape[vm.vv_edges], self._id)
+        hits_before = np.concatenate([[0], np.cumsum(edge_hit)])
+        off = vm.vv_edge_offsets
+        vertex_hit = (hits_before[off[1:]] > hits_before[off[:-1]]) & (
+            (vm.vv_nature & N.T_VERTEX) != 0
+        )
+        vv_of_sv = graph(vm).vv_of_sv
+        line = vm.polyline_offsets
+        ends = vm.polyline_svertices[np.stack([line[idx], line[idx + 1] - 1], axis=1)]
+        vv = vv_of_sv[ends]  # (k, 2) the ViewVertex at each end, -1 for none
+        at_end = np.where(vv >= 0, vertex_hit[np.maximum(vv, 0)], False).any(axis=1)
+        own = _id_matches_shape(vm, vm.ve_shape[idx], self._id)
+        return at_end & ~own
+
 
 class pyIsInOccludersListUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
     """One of the shapes in front of the element (:class:`GetOccludersF1D`) has Id ``id``."""
