@@ -420,3 +420,25 @@ def test_simple_shaders_over_many_strokes_equal_one_at_a_time():
 
     assert Mine(1, 0, 0, 1, 0, 1, 0, 1).shade_many is None
     assert S.IncreasingColorShader(1, 0, 0, 1, 0, 1, 0, 1).shade_many is not None
+
+
+def test_chains_made_at_once_equal_chains_made_one_by_one(torus_vm):
+    from linework.style.curve import Chain
+    from linework.style.fastchain import chain_silhouettes
+
+    vm = torus_vm
+    n = vm.n_viewedges
+    stamps = np.zeros(n, np.int64)
+    lists = chain_silhouettes(vm, list(range(n)), np.ones(n, bool), np.zeros(n, bool), stamps,
+                              1, bidirectional=True)  # fmt: skip
+    assert (stamps == 1).all()
+    # reversed runs, several ViewEdges per chain, an empty list and a chain of one edge
+    lists = lists + [(None, [(0, False)]), (3, [])]
+    assert any(len(edges) > 2 for _, edges in lists)
+    assert any(not o for _, edges in lists for _, o in edges)
+    many = Chain._many_from_edges(vm, lists)
+    for (start, edges), c in zip(lists, many, strict=True):
+        one = Chain._from_edges(vm, edges, start)
+        assert c._svs == one._svs and c._edges == one._edges
+        assert c._nature == one._nature and c.id == one.id
+    assert Chain._many_from_edges(vm, []) == []

@@ -452,6 +452,67 @@ class Chain(Curve):
         out._id = Id(_VE(vm, edges[0][0] if start is None else start).id)
         return out
 
+    @classmethod
+    def _many_from_edges(cls, vm, lists):
+        """Chains from many ``(start edge, [(viewedge index, orientation), ...])`` lists at
+        once: :meth:`_from_edges` of each, with the SVertex runs gathered by numpy.
+
+        The lists are taken over as the chains' ``_edges`` (pairs of Python int and bool).
+        """
+        if not lists:
+            return []
+        counts = np.array([len(edges) for _, edges in lists], np.int64)
+        flat = list(itertools.chain.from_iterable(edges for _, edges in lists))
+        if not flat:
+            return [cls._from_edges(vm, edges, start) for start, edges in lists]
+        pairs = np.array(flat, np.int64).reshape(-1, 2)
+        e, forward = pairs[:, 0], pairs[:, 1].astype(bool)
+        off = vm.polyline_offsets
+        first, last = off[e], off[e + 1] - 1
+        run_start = np.where(forward, first, last)  # each run's first SVertex position
+        run_end = np.where(forward, last, first)
+        sv_all = vm.polyline_svertices
+        chain_of = np.repeat(np.arange(len(lists)), counts)
+        # a run after another in the same chain skips its first SVertex where it is the
+        # junction the previous run ended on (the same SVertex or the same 2D point)
+        head, tail = sv_all[run_start], sv_all[run_end]
+        p = vm.sv_point2d
+        skip = np.zeros(len(e), bool)
+        cont = chain_of[1:] == chain_of[:-1]
+        same = (head[1:] == tail[:-1]) | (
+            (p[head[1:], 0] == p[tail[:-1], 0]) & (p[head[1:], 1] == p[tail[:-1], 1])
+        )
+        skip[1:] = cont & same
+        step = np.where(forward, 1, -1)
+        length = off[e + 1] - off[e] - skip
+        begin = run_start + step * skip
+        # positions into the polylines, run by run: begin + step * (0 .. length - 1)
+        total = int(length.sum())
+        run_of = np.repeat(np.arange(len(e)), length)
+        within = np.arange(total) - np.repeat(np.cumsum(length) - length, length)
+        svs = sv_all[begin[run_of] + step[run_of] * within].tolist()
+        sv_counts = np.bincount(chain_of, weights=length, minlength=len(lists)).astype(np.int64)
+        sv_ends = np.cumsum(sv_counts).tolist()
+        natures = np.zeros(len(lists), np.int64)
+        np.bitwise_or.at(natures, chain_of, vm.ve_nature[e].astype(np.int64))
+        natures = natures.tolist()
+        ids = vm.ve_id_keys
+        out = []
+        lo = 0
+        for k, (start, edges) in enumerate(lists):
+            c = cls()
+            c._vm = vm
+            hi = sv_ends[k]
+            c._svs = svs[lo:hi]
+            lo = hi
+            c._edges = edges
+            c._nature = natures[k]
+            if edges:
+                s = edges[0][0] if start is None else start
+                c._id = Id(*ids[s]) if ids is not None else Id(ViewEdge(vm, s).id)
+            out.append(c)
+        return out
+
     def push_viewedge_back(self, viewedge, orientation=True):
         self._add(viewedge, orientation, back=True)
 

@@ -116,7 +116,8 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
     co = cand_orient.tolist()
     t = is_t.tolist()
     stop_l = stop.tolist()
-    vis = visited  # numpy array, updated in place
+    # time stamps as a Python list while chaining (one element at a time), written back
+    vis = visited.tolist()
     ts = int(time_stamp)
     limit = 10 * max(len(stop_l), 1) + 1000
 
@@ -164,4 +165,5 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
                     break
         backward.reverse()
         chains.append((e, backward + forward))
+    visited[:] = vis
     return chains

@@ -168,7 +168,7 @@ def _fast_chains(ctx, it, pred, forward_only):
         bidirectional=not forward_only,
         restrict_to_unvisited=it._restrict_to_unvisited,
     )
-    return [Chain._from_edges(vm, edges, start) for start, edges in lists]
+    return Chain._many_from_edges(vm, lists)
 
 
 def chain(it, pred=None, modifier=None):
