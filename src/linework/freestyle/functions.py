@@ -318,17 +318,7 @@ class _Geom:
         if self.kind == "sv":
             ids = self.seq.ids
             return look.find_near(ids[j], ids[j + 1])
-        a0, b0, t0 = self.abt(j)
-        a1, b1, t1 = self.abt(j + 1)
-        # the FEdge the first point lies on, unless it sits at that FEdge's far end
-        out = look.find(a0, b0)
-        out[t0 >= 1.0] = -1
-        for u, v in ((a1, b1), (a0, b0), (a0, a1), (b0, a1), (a0, b1), (b0, b1)):
-            miss = out < 0
-            if not miss.any():
-                break
-            out[miss] = look.find_near(u[miss], v[miss])
-        return out
+        return _fedges_between(look, *self.abt(j), *self.abt(j + 1))
 
     def fedges_at(self, k):
         """Freestyle's (fe1, fe2) at points ``k``: at an interior point the FEdges coming in
@@ -358,6 +348,60 @@ class _Geom:
             np.where(fe2 >= 0, fv[np.maximum(fe2, 0)], -1),
         )
 
+
+
+def _fedges_between(look, a0, b0, t0, a1, b1, t1):
+    """FEdge under each segment from point (a0, b0, t0) to point (a1, b1, t1) (CurvePoint
+    triples, arrays of one shape), -1 where none."""
+    # the FEdge the first point lies on, unless it sits at that FEdge's far end
+    out = look.find(a0, b0)
+    out[t0 >= 1.0] = -1
+    for u, v in ((a1, b1), (a0, b0), (a0, a1), (b0, a1), (a0, b1), (b0, b1)):
+        miss = out < 0
+        if not miss.any():
+            break
+        out[miss] = look.find_near(u[miss], v[miss])
+    return out
+
+
+def strokes_fedges_at(strokes):
+    """:meth:`_Geom.fedges_at` of every vertex of many strokes at once.
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+        Strokes of one view map (or of none).
+
+    Returns
+    -------
+    fe1, fe2 : ndarray of shape (sum of the strokes' lengths,), int
+        The strokes' vertices concatenated; -1 for none.
+    """
+    counts = np.array([len(st) for st in strokes], np.int64)
+    total = int(counts.sum())
+    fe1, fe2 = np.full(total, -1, np.int64), np.full(total, -1, np.int64)
+    vm = next((st._vm for st in strokes if st._vm is not None), None)
+    if total == 0 or vm is None or vm.n_fedges == 0:
+        return fe1, fe2
+    a = np.concatenate([st._a for st in strokes])
+    b = np.concatenate([st._b for st in strokes])
+    t = np.concatenate([st._t for st in strokes])
+    base = np.repeat(np.cumsum(counts) - counts, counts)
+    n = np.repeat(counts, counts)
+    k = np.arange(total) - base
+    look = _lookup(vm)
+
+    def under(j):  # the FEdge under each segment j -> j + 1 (global indices)
+        return _fedges_between(look, a[j], b[j], t[j], a[j + 1], b[j + 1], t[j + 1])
+
+    multi = np.flatnonzero(n >= 2)
+    fe1[multi] = under(base[multi] + np.where(k[multi] == 0, 0,
+                                              np.minimum(k[multi] - 1, n[multi] - 2)))  # fmt: skip
+    interior = np.flatnonzero((k > 0) & (k < n - 1))
+    fe2[interior] = under(interior)
+    borrow = (fe1 < 0) & (fe2 >= 0)
+    fe1[borrow], fe2[borrow] = fe2[borrow], -1
+    return fe1, fe2
 
 def _unit(d):
     """Rows of ``d`` scaled to length 1 (zero rows stay zero)."""

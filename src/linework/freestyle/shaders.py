@@ -42,6 +42,7 @@ from math import pi
 import numpy as np
 
 from linework.errors import StyleError
+from linework.freestyle import bezier_fit
 from linework.freestyle import functions as _functions
 from linework.freestyle.functions import (
     Curvature2DAngleF0D,
@@ -65,6 +66,7 @@ from linework.freestyle.types import (
 from linework.freestyle.utils import BoundingBox, bound, pairwise, phase_to_direction
 from linework.style import context as _context
 from linework.style import curve as _curve
+from linework.style.batch import rebuild_many
 from linework.style.vector import Vector, as_array
 
 # --- helpers on arrays ---------------------------------------------------------------------
@@ -407,110 +409,6 @@ def _along(func, stroke):
     return np.array([as_array(v) if isinstance(v, Vector) else float(v) for v in out])
 
 
-# --- cubic Bézier fitting (Schneider, Graphics Gems 1990) ------------------------------------
-
-
-def _bernstein(u):
-    mu = 1.0 - u
-    return mu**3, 3.0 * mu * mu * u, 3.0 * mu * u * u, u**3
-
-
-def _bezier(ctrl, u):
-    return np.stack(_bernstein(u), axis=1) @ ctrl
-
-
-def _bezier_d1(ctrl, u):
-    mu = 1.0 - u
-    return 3.0 * (np.stack([mu * mu, 2.0 * mu * u, u * u], axis=1) @ np.diff(ctrl, axis=0))
-
-
-def _bezier_d2(ctrl, u):
-    dd = ctrl[2] - 2 * ctrl[1] + ctrl[0], ctrl[3] - 2 * ctrl[2] + ctrl[1]
-    return 6.0 * ((1.0 - u)[:, None] * dd[0] + u[:, None] * dd[1])
-
-
-def _chord_params(d):
-    s = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(d, axis=0), axis=1))]
-    return s / s[-1] if s[-1] > 0 else np.linspace(0.0, 1.0, len(d))
-
-
-def _heuristic_piece(p0, p3, t1, t2):
-    third = np.linalg.norm(p3 - p0) / 3.0
-    return np.array([p0, p0 + t1 * third, p3 + t2 * third, p3])
-
-
-def _least_squares_piece(d, u, t1, t2):
-    """The cubic through d[0] and d[-1] with end tangents t1, t2 closest to the points."""
-    p0, p3 = d[0], d[-1]
-    b0, b1, b2, b3 = _bernstein(u)
-    a1, a2 = b1[:, None] * t1, b2[:, None] * t2
-    c00, c01, c11 = (a1 * a1).sum(), (a1 * a2).sum(), (a2 * a2).sum()
-    rest = d - (np.outer(b0 + b1, p0) + np.outer(b2 + b3, p3))
-    x0, x1 = (a1 * rest).sum(), (a2 * rest).sum()
-    det = c00 * c11 - c01 * c01
-    length = np.linalg.norm(p3 - p0)
-    if abs(det) > 1e-12 * max(c00 * c11, 1e-300):
-        alpha1 = (x0 * c11 - x1 * c01) / det
-        alpha2 = (c00 * x1 - c01 * x0) / det
-        if alpha1 >= 1e-6 * length and alpha2 >= 1e-6 * length:
-            return np.array([p0, p0 + t1 * alpha1, p3 + t2 * alpha2, p3])
-    return _heuristic_piece(p0, p3, t1, t2)
-
-
-def _newton(d, ctrl, u):
-    """One Newton-Raphson step moving each parameter towards its point's closest one."""
-    q = _bezier(ctrl, u) - d
-    q1, q2 = _bezier_d1(ctrl, u), _bezier_d2(ctrl, u)
-    num = (q * q1).sum(1)
-    den = (q1 * q1).sum(1) + (q * q2).sum(1)
-    step = np.divide(num, den, out=np.zeros_like(num), where=np.abs(den) > 1e-12)
-    return np.clip(u - step, 0.0, 1.0)
-
-
-def _fit_bezier(d, error):
-    """Cubic pieces fitting the points ``d`` (m, 2), m >= 2, within squared distance ``error``.
-
-    Returns
-    -------
-    pieces : list of ndarray of shape (4, 2)
-        Control points, in order along the points.
-    """
-    t_first = _end_direction(d, 0) * -1.0
-    t_last = _end_direction(d, -1) * -1.0
-    pieces = []
-    stack = [(0, len(d) - 1, t_first, t_last)]
-    while stack:
-        lo, hi, t1, t2 = stack.pop()
-        part = d[lo : hi + 1]
-        if hi - lo == 1:
-            pieces.append(_heuristic_piece(part[0], part[1], t1, t2))
-            continue
-        u = _chord_params(part)
-        ctrl = _least_squares_piece(part, u, t1, t2)
-        err = ((_bezier(ctrl, u) - part) ** 2).sum(1)
-        worst = 1 + int(np.argmax(err[1:-1]))
-        if err[worst] >= error and err[worst] < 4.0 * error:
-            # close: better parameters may be enough
-            for _ in range(4):
-                u = _newton(part, ctrl, u)
-                ctrl = _least_squares_piece(part, u, t1, t2)
-                err = ((_bezier(ctrl, u) - part) ** 2).sum(1)
-                worst = 1 + int(np.argmax(err[1:-1]))
-                if err[worst] < error:
-                    break
-        if err[worst] < error:
-            pieces.append(ctrl)
-            continue
-        split = lo + worst
-        centre = _unit((d[split - 1] - d[split + 1])[None])[0]
-        if not centre.any():
-            centre = _unit((d[split - 1] - d[split])[None])[0]
-        # the left half is fitted first: push it last
-        stack.append((split, hi, -centre, t2))
-        stack.append((lo, split, t1, centre))
-    return pieces
-
-
 def _polygon_corners(p, tolerance):
     """Indices of the corners of Freestyle's polygonal approximation of ``p`` (n, 2).
 
@@ -648,25 +546,61 @@ class BezierCurveShader(StrokeShader):
         self._error = _num("BezierCurveShader", "error", error)
 
     def shade(self, stroke):
-        if len(stroke) < 4:
+        self.shade_many([stroke])
+
+    def shade_many(self, strokes):
+        """Fit every stroke's pieces together (:func:`bezier_fit.fit_many`), then give each
+        stroke its new samples; a stroke shaded alone takes this same path."""
+        batch, runs = [], []
+        for stroke in strokes:
+            if len(stroke) < 4:
+                continue
+            p = stroke.points
+            keep = np.ones(len(p), bool)
+            keep[1:] = np.abs(np.diff(p, axis=0)).max(1) >= 1e-6
+            if keep.sum() >= 2:
+                batch.append(stroke)
+                runs.append(p[keep])
+        if not batch:
             return
-        p = stroke.points
-        keep = np.ones(len(p), bool)
-        keep[1:] = np.abs(np.diff(p, axis=0)).max(1) >= 1e-6
-        d = p[keep]
-        if len(d) < 2:
-            return
-        pieces = _fit_bezier(d, max(self._error, 1e-12))
+        sizes = np.array([len(r) for r in runs], np.int64)
+        ctrl, counts = bezier_fit.fit_many(
+            np.concatenate(runs), np.r_[0, np.cumsum(sizes)], max(self._error, 1e-12)
+        )
         k = self.SAMPLES_PER_PIECE
-        u = np.arange(1, k + 1) / k
-        curve = np.concatenate([pieces[0][:1]] + [_bezier(c, u) for c in pieces])
+        basis = np.stack(bezier_fit.bernstein(np.arange(1, k + 1) / k), axis=1)  # (k, 4)
+        samples = basis @ ctrl  # (pieces, k, 2)
+        # each stroke's curve: its first piece's start, then every piece's samples
+        first_piece = np.cumsum(counts) - counts
+        curve_sizes = 1 + k * counts
+        curve_ends = np.cumsum(curve_sizes)
+        curve_starts = curve_ends - curve_sizes
+        curve = np.empty((int(curve_ends[-1]), 2))
+        heads = np.zeros(len(curve), bool)
+        heads[curve_starts] = True
+        curve[heads] = ctrl[first_piece, 0]
+        curve[~heads] = samples.reshape(-1, 2)
         # each new vertex takes the attributes at its fraction of the length
-        s_new = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(curve, axis=0), axis=1))]
-        frac = s_new / s_new[-1] if s_new[-1] > 0 else _index_param(len(curve))
-        seg, w = _at_abscissa(stroke, frac * stroke.length_2d)
-        _rebuild(stroke, seg, w)
-        stroke.points[:] = curve
-        stroke.update_length()
+        step = np.zeros(len(curve))
+        step[1:] = np.linalg.norm(curve[1:] - curve[:-1], axis=1)
+        step[curve_starts] = 0.0
+        s_new = np.cumsum(step)
+        s_new -= np.repeat(s_new[curve_starts], curve_sizes)
+        total = np.repeat(s_new[curve_ends - 1], curve_sizes)
+        place = np.arange(len(curve)) - np.repeat(curve_starts, curve_sizes)
+        by_index = place / np.repeat(curve_sizes - 1, curve_sizes)
+        frac = np.divide(s_new, total, out=by_index, where=total > 0)
+        segs, weights = [], []
+        for stroke, lo, hi in zip(batch, curve_starts.tolist(), curve_ends.tolist(),
+                                  strict=True):  # fmt: skip
+            seg, w = _at_abscissa(stroke, frac[lo:hi] * stroke.length_2d)
+            segs.append(seg)
+            weights.append(w)
+        rebuild_many(batch, np.concatenate(segs), np.concatenate(weights), curve_sizes)
+        curves = np.split(curve, curve_ends[:-1])
+        for stroke, curve in zip(batch, curves, strict=True):
+            stroke.points[:] = curve
+            stroke.update_length()
 
 
 class PolygonalizationShader(StrokeShader):
@@ -1833,10 +1767,9 @@ class pyMaterialColorShader(StrokeShader):  # noqa: N801
         batch = [st for st in strokes if len(st)]
         if not batch:
             return
-        fedges = [_functions._Geom(st._vertex_sequence()).fedges_at(np.arange(len(st)))[0]
-                  for st in batch]  # fmt: skip
+        fedges, _ = _functions.strokes_fedges_at(batch)
         vm = batch[0]._vm
-        distinct, inverse = np.unique(np.concatenate(fedges), return_inverse=True)
+        distinct, inverse = np.unique(fedges, return_inverse=True)
         diffuse = np.array([as_array(MaterialF0D._material_of(vm, f).diffuse)[:3]
                             for f in distinct.tolist()]).reshape(-1, 3)  # fmt: skip
         rgb = self._adjust(diffuse[inverse.ravel()])

@@ -96,3 +96,79 @@ def resample_every(strokes, spacing):
         s._a, s._b, s._t = new_a[lo:hi], new_b[lo:hi], new_t[lo:hi]
         s._uid = uid[lo:hi]
         s._structure_changed()
+
+
+def rebuild_many(strokes, seg, w, counts):
+    """``shaders._rebuild`` of many strokes at once: new samples between their old ones.
+
+    New sample ``k`` of a stroke lies at ``w[k]`` between its old samples ``seg[k]`` and
+    ``seg[k] + 1``; every per-sample array is interpolated, visibility taken from the nearer
+    sample, and a new sample that is exactly an old one keeps that vertex's identity (the
+    first time it appears).
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+        Each with at least one sample and the same per-sample arrays.
+    seg : ndarray of shape (m,), int
+        Old sample indices within each stroke, the strokes' new samples concatenated.
+    w : ndarray of shape (m,), float in [0, 1]
+    counts : ndarray of shape (len(strokes),), int
+        How many new samples each stroke gets.
+    """
+    if not strokes:
+        return
+    old_counts = np.array([len(s) for s in strokes], np.int64)
+    old_starts = np.cumsum(old_counts) - old_counts
+    counts = np.asarray(counts, np.int64)
+    owner = np.repeat(np.arange(len(strokes)), counts)
+    n, base = old_counts[owner], old_starts[owner]
+    local0 = np.clip(np.asarray(seg, np.int64), 0, n - 1)
+    i0 = base + local0
+    i1 = base + np.minimum(local0 + 1, n - 1)
+    w = np.where(i1 == i0, 0.0, np.clip(np.asarray(w, float), 0.0, 1.0))
+
+    def lerp(arr):
+        if arr.dtype == bool:
+            return np.where(w < 0.5, arr[i0], arr[i1])
+        shape = (-1,) + (1,) * (arr.ndim - 1)
+        return arr[i0] + w.reshape(shape) * (arr[i1] - arr[i0])
+
+    names = list(strokes[0]._arr)
+    new = {name: lerp(np.concatenate([s._arr[name] for s in strokes])) for name in names}
+    a = np.concatenate([s._a for s in strokes])
+    b = np.concatenate([s._b for s in strokes])
+    t = np.concatenate([s._t for s in strokes])
+    near = np.where(w < 0.5, i0, i1)
+    same = (a[i0] == a[i1]) & (b[i0] == b[i1])
+    leads = ~same & (b[i0] >= 0) & (t[i0] < 1.0)
+    new_t = np.where(
+        same, t[i0] + w * (t[i1] - t[i0]), np.where(leads, t[i0] + w * (1.0 - t[i0]), t[near])
+    )
+    near = np.where(same | leads, i0, near)
+    exact = np.where(w == 0.0, i0, np.where(w == 1.0, i1, -1))
+    old_uid = np.concatenate([s._uid for s in strokes])
+    uid = np.full(len(i0), -1, np.int64)
+    hit = np.flatnonzero(exact >= 0)
+    if len(hit):
+        _, first = np.unique(exact[hit], return_index=True)
+        keep = hit[first]  # the first new sample that is each old one keeps its identity
+        uid[keep] = old_uid[exact[keep]]
+    fresh = uid < 0
+    uid[fresh] = _fresh_uids(int(fresh.sum()))
+    new_a, new_b = a[near], b[near]
+    ends = np.cumsum(counts).tolist()
+    lo = 0
+    for k, (s, hi) in enumerate(zip(strokes, ends, strict=True)):
+        s._arr = {name: new[name][lo:hi] for name in names}
+        if s._extra:
+            j0, j1 = i0[lo:hi] - old_starts[k], i1[lo:hi] - old_starts[k]
+            ww = w[lo:hi]
+            s._extra = {name: (np.where(ww < 0.5, arr[j0], arr[j1]) if arr.dtype == bool else
+                               arr[j0] + ww.reshape((-1,) + (1,) * (arr.ndim - 1))
+                               * (arr[j1] - arr[j0]))
+                        for name, arr in s._extra.items()}  # fmt: skip
+        s._a, s._b, s._t = new_a[lo:hi], new_b[lo:hi], new_t[lo:hi]
+        s._uid = uid[lo:hi]
+        s._structure_changed()
+        lo = hi
