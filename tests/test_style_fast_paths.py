@@ -402,7 +402,8 @@ def test_simple_shaders_over_many_strokes_equal_one_at_a_time():
             for n in (0, 1, 2, 3, 4, 7, 30)]  # fmt: skip
     for shader in (S.IncreasingColorShader(1, 0, 0, 1, 0, 1, 0, 0.5),
                    S.IncreasingThicknessShader(1.5, 30), S.ConstantThicknessShader(3),
-                   S.ConstantColorShader(0.2, 0.3, 0.4, 0.5)):  # fmt: skip
+                   S.ConstantColorShader(0.2, 0.3, 0.4, 0.5),
+                   S.py2DCurvatureColorShader()):  # fmt: skip
         one, many = [Stroke(s) for s in made], [Stroke(s) for s in made]
         for s in one:
             shader.shade(s)

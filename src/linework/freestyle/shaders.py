@@ -1828,6 +1828,33 @@ class py2DCurvatureColorShader(StrokeShader):  # noqa: N801
         c = 10.0 * _along(Curvature2DAngleF0D(), stroke) / pi
         stroke.color_array[:] = c[:, None]
 
+    @property
+    def shade_many(self):
+        return _many_form(self, py2DCurvatureColorShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: ``Curvature2DAngleF0D`` over all their vertices at
+        once (each vertex's neighbours within its own stroke)."""
+        batch = [st for st in strokes if len(st)]
+        if not batch:
+            return
+        counts = np.array([len(st) for st in batch], np.int64)
+        base = np.repeat(np.cumsum(counts) - counts, counts)
+        n = np.repeat(counts, counts)
+        k = np.arange(len(n)) - base
+        p = np.concatenate([st.points for st in batch])
+        v = base + np.clip(k, 1, np.maximum(n - 2, 1))
+        short = n < 3
+        v[short] = base[short]  # (no angle: any point will do)
+        d1 = _functions._unit(p[v] - p[np.maximum(v - 1, 0)])
+        d2 = _functions._unit(p[np.minimum(v + 1, len(p) - 1)] - p[v])
+        ok = (np.abs(d1).sum(axis=1) > 0) & (np.abs(d2).sum(axis=1) > 0) & ~short
+        cos = np.clip(np.einsum("ij,ij->i", d1, d2), -1.0, 1.0)
+        c = 10.0 * np.where(ok, np.arccos(cos), 0.0) / pi
+        for st, lo, m in zip(batch, (np.cumsum(counts) - counts).tolist(), counts.tolist(),
+                             strict=True):  # fmt: skip
+            st.color_array[:] = c[lo : lo + m, None]
+
 
 class pyTimeColorShader(StrokeShader):  # noqa: N801
     """Grey level ``i * step`` at vertex i: brightening along the stroke."""
