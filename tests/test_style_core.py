@@ -38,6 +38,18 @@ def test_resample_by_count_distributes_by_length():
     assert (s.points[:, 0] < 90).sum() > 8
 
 
+def test_resample_by_count_gives_equal_segments_their_vertices_in_order():
+    # five segments of one length but for rounding (0.1 steps are not exact in binary):
+    # the two new vertices go to the first two, whatever the last bits of the lengths say
+    x = np.cumsum(np.r_[0.0, [0.1] * 5])
+    s = Stroke._from_points(None, [-1] * 6, [-1] * 6, [0.0] * 6, np.c_[x * 7.3, x * 1.1])
+    assert np.ptp(np.diff(s._abscissa())) > 0  # the lengths do differ in their last bits
+    s.resample(8)
+    mid = (x[:-1] + x[1:]) / 2 * 7.3
+    assert np.allclose(s.points[[1, 3], 0], mid[:2])
+    assert np.allclose(s.points[4:, 0], x[2:] * 7.3)
+
+
 def test_stroke_vertex_views_survive_insertion_and_removal():
     s = straight_stroke(5)
     third = s[2]

@@ -1211,7 +1211,10 @@ class Stroke(Interface1D):
             inserts = np.floor(share).astype(np.int64)
             rest = extra - inserts.sum()
             if rest > 0:
-                inserts[np.argsort(-(share - inserts), kind="stable")[:rest]] += 1
+                # remainders equal but for rounding (segments of one length) go by order,
+                # not by the last bits of how their lengths were summed
+                remainder = np.round(share - inserts, 9)
+                inserts[np.argsort(-remainder, kind="stable")[:rest]] += 1
         self._subdivide(inserts)
 
     def _subdivide(self, inserts):

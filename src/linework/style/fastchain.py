@@ -56,6 +56,19 @@ def silhouette_candidates(vm, selected):
     is_t : ndarray of shape (2 n,), bool
         Whether that end is a TVertex (take the mate, no counting).
     """
+    key, cand_edge, cand_orientation, is_t = _rule_candidates(vm)
+    pick = np.asarray(selected, bool)[cand_edge]
+    offsets = np.r_[0, np.cumsum(np.bincount(key[pick], minlength=len(is_t)))].astype(np.int64)
+    return offsets, cand_edge[pick], cand_orientation[pick], is_t
+
+
+def _rule_candidates(vm):
+    """Every edge end's candidates by the rule alone (before the selection), in key order:
+    (key, edge, orientation) per candidate and each key's TVertex flag; made once per view
+    map, since every chaining operation of every style module asks for it."""
+    cached = vm.__dict__.get("_silhouette_rule_candidates")
+    if cached is not None:
+        return cached
     n = vm.n_viewedges
     counts = np.diff(vm.vv_edge_offsets)
     inc_v = np.repeat(np.arange(len(counts)), counts)
@@ -73,18 +86,17 @@ def silhouette_candidates(vm, selected):
     first = _first_nature(vm.ve_nature)
     mate = sv[i] == sv[j]
     same_nature = (vm.ve_nature[edge[j]] & first[edge[i]]) != 0
-    ok = np.where(t_vertex[i], mate, same_nature & (first[edge[i]] != 0)) & selected[edge[j]]
+    ok = np.where(t_vertex[i], mate, same_nature & (first[edge[i]] != 0))
     i, j = i[ok], j[ok]
     key = 2 * edge[i] + incoming[i].astype(np.int64)
     order = np.argsort(key, kind="stable")
-    key = key[order]
-    offsets = np.r_[0, np.cumsum(np.bincount(key, minlength=2 * n))].astype(np.int64)
-    cand_edge = edge[j][order]
-    cand_orientation = ~incoming[j][order]
     is_t = np.zeros(2 * n, bool)
-    all_keys = 2 * edge + incoming.astype(np.int64)
-    is_t[all_keys] = t_vertex
-    return offsets, cand_edge, cand_orientation, is_t
+    is_t[2 * edge + incoming.astype(np.int64)] = t_vertex
+    out = (key[order], edge[j][order], ~incoming[j][order], is_t)
+    for a in out:
+        a.flags.writeable = False
+    vm.__dict__["_silhouette_rule_candidates"] = out
+    return out
 
 
 def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidirectional,
@@ -122,15 +134,24 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
     limit = 10 * max(len(stop_l), 1) + 1000
 
     def step(cur, orient):
-        k = 2 * cur + (1 if orient else 0)
+        k = 2 * cur + orient
         lo, hi = off[k], off[k + 1]
-        if restrict_to_unvisited:
-            found = [(ce[m], co[m]) for m in range(lo, hi) if vis[ce[m]] < ts]
-        else:
-            found = [(ce[m], co[m]) for m in range(lo, hi)]
-        if t[k]:
-            return found[0] if found else None
-        return found[0] if len(found) == 1 else None
+        if lo == hi:
+            return None
+        if not restrict_to_unvisited:
+            return (ce[lo], co[lo]) if t[k] or hi - lo == 1 else None
+        if t[k]:  # a TVertex: the mate, if it is still free
+            for m in range(lo, hi):
+                if vis[ce[m]] < ts:
+                    return ce[m], co[m]
+            return None
+        found = -1  # elsewhere: the only free candidate
+        for m in range(lo, hi):
+            if vis[ce[m]] < ts:
+                if found >= 0:
+                    return None
+                found = m
+        return None if found < 0 else (ce[found], co[found])
 
     chains = []
     for e in start_edges:
