@@ -443,3 +443,33 @@ def test_chains_made_at_once_equal_chains_made_one_by_one(torus_vm):
         assert c._svs == one._svs and c._edges == one._edges
         assert c._nature == one._nature and c.id == one.id
     assert Chain._many_from_edges(vm, []) == []
+
+
+@pytest.mark.parametrize("integration", ["MEAN", "MIN", "MAX", "FIRST", "LAST"])
+def test_vertex_integrals_over_many_chains_equal_one_at_a_time(torus_vm, integration):
+    from linework.freestyle import functions as F
+    from linework.freestyle.types import IntegrationType
+    from linework.style.context import StyleContext, using_context
+    from linework.style.curve import Chain
+    from linework.style.fastchain import chain_silhouettes
+
+    vm = torus_vm
+    n = vm.n_viewedges
+    lists = chain_silhouettes(vm, list(range(n)), np.ones(n, bool), np.zeros(n, bool),
+                              np.zeros(n, np.int64), 1, bidirectional=True)  # fmt: skip
+    chains = Chain._many_from_edges(vm, lists)
+    kind = getattr(IntegrationType, integration)
+    with using_context(StyleContext(vm)):
+        for func in (F.GetZF1D(kind), F.GetProjectedXF1D(kind), F.GetProjectedYF1D(kind)):
+            many = F.integrate_vertices_many(func, chains)
+            assert many == [func(c) for c in chains]
+            assert len(set(many)) > 1
+        # not a vertex integral, or not chains: no batch form
+        assert F.integrate_vertices_many(F.Curvature2DAngleF1D(kind), chains) is None
+        assert F.integrate_vertices_many(F.GetZF1D(kind), [vm_edge(vm)]) is None
+
+
+def vm_edge(vm):
+    from linework.style.elements import ViewEdge
+
+    return ViewEdge(vm, 0)

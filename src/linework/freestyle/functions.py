@@ -1310,49 +1310,94 @@ class CurveMaterialF0D(UnaryFunction0DMaterial):
 # --- 1D functions ----------------------------------------------------------------------------
 
 
-def _integrating(make0d):
-    """The ``__call__`` of a 1D function integrating ``make0d()`` over an element's vertices."""
+def _integrating(make0d, pointwise=False):
+    """The ``__call__`` of a 1D function integrating ``make0d()`` over an element's vertices
+    (``pointwise``: a 0D function whose value at a point depends on that point alone)."""
 
     def call(self, inter):
         return _over_vertices(make0d(), inter, self.integration_type, self.name)
 
+    if pointwise:
+        call._pointwise_function = make0d  # (for integrate_vertices_many)
     return call
+
+
+def integrate_vertices_many(func1d, inters):
+    """``func1d(inter)`` for many chains at once, or None where that does not apply.
+
+    It applies to a built-in 1D function integrating a pointwise scalar 0D function over an
+    element's vertices (``GetZF1D``, ``GetProjectedXF1D``, ...) and to Chains of one view
+    map: their vertices are gathered together and the 0D function evaluated over all of them
+    in one pass; each chain's values are then combined as :func:`integrate` combines them
+    (the same numbers).
+
+    Parameters
+    ----------
+    func1d : UnaryFunction1D
+    inters : list of Interface1D
+
+    Returns
+    -------
+    list of float, or None
+    """
+    from linework.style.curve import Chain
+    from linework.style.pieces import curve_points
+
+    make0d = getattr(type(func1d).__call__, "_pointwise_function", None)
+    if make0d is None or not inters:
+        return None
+    func0d = make0d()
+    if not (_is_vectorised(func0d) and isinstance(func0d, UnaryFunction0DDouble)):
+        return None
+    if any(type(c) is not Chain or c._vm is None for c in inters):
+        return None
+    vm = inters[0]._vm
+    if any(c._vm is not vm for c in inters):
+        return None
+    kind = int(func1d.integration_type)
+    a, b, t, counts = curve_points(inters)
+    values = np.asarray(func0d._values(_Geom(_PointSequence(vm, a, b, t)), np.arange(len(a))),
+                        float)  # fmt: skip
+    out = []
+    for lo, n in zip((np.cumsum(counts) - counts).tolist(), counts.tolist(), strict=True):
+        out.append(float(_reduce(values[lo : lo + n], kind, False)) if n else 0.0)
+    return out
 
 
 class GetXF1D(UnaryFunction1DDouble):
     """The X 3D coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetXF0D)
+    __call__ = _integrating(GetXF0D, pointwise=True)
 
 
 class GetYF1D(UnaryFunction1DDouble):
     """The Y 3D coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetYF0D)
+    __call__ = _integrating(GetYF0D, pointwise=True)
 
 
 class GetZF1D(UnaryFunction1DDouble):
     """The Z 3D coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetZF0D)
+    __call__ = _integrating(GetZF0D, pointwise=True)
 
 
 class GetProjectedXF1D(UnaryFunction1DDouble):
     """The projected X coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetProjectedXF0D)
+    __call__ = _integrating(GetProjectedXF0D, pointwise=True)
 
 
 class GetProjectedYF1D(UnaryFunction1DDouble):
     """The projected Y coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetProjectedYF0D)
+    __call__ = _integrating(GetProjectedYF0D, pointwise=True)
 
 
 class GetProjectedZF1D(UnaryFunction1DDouble):
     """The projected depth of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetProjectedZF0D)
+    __call__ = _integrating(GetProjectedZF0D, pointwise=True)
 
 
 class Curvature2DAngleF1D(UnaryFunction1DDouble):

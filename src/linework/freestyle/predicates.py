@@ -35,6 +35,7 @@ from linework.freestyle.functions import (
     ZDiscontinuityF1D,
     _Geom,
     _material_of_fedge,
+    integrate_vertices_many,
     pyCurvilinearLengthF0D,
     pyDensityAnisotropyF1D,
     pyViewMapGradientNormF1D,
@@ -991,6 +992,11 @@ class pyClosedCurveUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
 # --- binary 1D predicates --------------------------------------------------------------------
 
 
+def _value_of_func(self, inter):
+    """The ``_value`` of a sorting predicate that compares a 1D function's values."""
+    return self.func(inter)
+
+
 class _GreaterValueBP1D(BinaryPredicate1D):
     """``inter1`` comes first when its value (``_value``) is greater than ``inter2``'s.
 
@@ -1001,6 +1007,14 @@ class _GreaterValueBP1D(BinaryPredicate1D):
 
     def _value(self, inter):
         raise NotImplementedError
+
+    def _values(self, inters):
+        """``_value`` of each element, a list (a built-in integral over chains at once)."""
+        func = getattr(self, "func", None)
+        many = None
+        if func is not None and type(self)._value is _value_of_func:
+            many = integrate_vertices_many(func, inters)
+        return many if many is not None else [self._value(x) for x in inters]
 
     def __call__(self, inter1, inter2):
         return bool(self._value(inter1) > self._value(inter2))
@@ -1114,8 +1128,7 @@ class pyZBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetZF1D(iType)
 
-    def _value(self, inter):
-        return self.func(inter)
+    _value = _value_of_func
 
 
 class pyProjectedXBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
@@ -1124,8 +1137,7 @@ class pyProjectedXBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedXF1D(iType)
 
-    def _value(self, inter):
-        return self.func(inter)
+    _value = _value_of_func
 
 
 class pyProjectedYBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
@@ -1134,8 +1146,7 @@ class pyProjectedYBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedYF1D(iType)
 
-    def _value(self, inter):
-        return self.func(inter)
+    _value = _value_of_func
 
 
 class pyZDiscontinuityBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name

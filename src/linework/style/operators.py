@@ -424,7 +424,7 @@ def sort(pred):
         if _sorts_by_value(pred):
             # one value per element instead of two predicate calls per comparison; a stable
             # descending sort orders ties as the comparison sort below does
-            values = [pred._value(x) for x in ctx.active]
+            values = pred._values(ctx.active)
             order = sorted(range(len(values)), key=values.__getitem__, reverse=True)
             ctx.active = [ctx.active[k] for k in order]
         else:
