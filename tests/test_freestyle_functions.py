@@ -620,8 +620,10 @@ def test_local_density_reads_each_points_own_pixels():
     pad = np.zeros((90 + 2 * m, 120 + 2 * m))
     pad[m:-m, m:-m] = d.coverage
     patch = pad[(gy + m)[:, :, None], (gx + m)[:, None, :]]
-    want = np.clip(np.einsum("qi,qij,qj->q", wy, patch, wx), 0.0, 1.0)
+    want = np.clip(np.einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0]), 0.0, 1.0)
     assert np.array_equal(got, want)
+    # (and the Gaussian sums themselves, to rounding)
+    assert np.allclose(got, np.clip(np.einsum("qi,qij,qj->q", wy, patch, wx), 0, 1), atol=1e-12)
     assert got.max() > 0.2 and got.min() == 0.0
 
 
