@@ -473,3 +473,42 @@ def vm_edge(vm):
     from linework.style.elements import ViewEdge
 
     return ViewEdge(vm, 0)
+
+
+ENDS = """
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.predicates import QuantitativeInvisibilityUP1D, TrueUP1D, NotUP1D
+from freestyle.shaders import (SamplingShader, pyDepthDiscontinuityThicknessShader,
+                               pyTVertexRemoverShader)
+from freestyle.types import Operators
+
+class OneByOneRemover(pyTVertexRemoverShader):
+    def shade(self, stroke):
+        pyTVertexRemoverShader.shade(self, stroke)
+
+class OneByOneDepth(pyDepthDiscontinuityThicknessShader):
+    def shade(self, stroke):
+        pyDepthDiscontinuityThicknessShader.shade(self, stroke)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.create(TrueUP1D(), [SamplingShader(3), @DEPTH@(0.8, 6), @REMOVER@()])
+"""
+
+
+def test_end_and_depth_shaders_over_many_strokes_equal_one_at_a_time(tmp_path):
+    # two tori, one in front of the other: T-vertices where the front one hides the back one
+    a = trimesh.creation.torus(1.0, 0.35, major_sections=48, minor_sections=24)
+    b = a.copy()
+    b.apply_translation((0.9, 0.4, -1.5))
+    vm = build_viewmap(make_scene([inline(a, "front"), inline(b, "back")], eye=(0.5, -1.0, 6.0)))
+    src = ENDS.replace("@DEPTH@", "pyDepthDiscontinuityThicknessShader")
+    fast = run(vm, src.replace("@REMOVER@", "pyTVertexRemoverShader"), tmp_path, "fast")
+    slow = run(vm, ENDS.replace("@DEPTH@", "OneByOneDepth").replace("@REMOVER@",
+               "OneByOneRemover"), tmp_path, "slow")  # fmt: skip
+    kept = run(vm, src.replace(", @REMOVER@()", ""), tmp_path, "kept")
+    same_strokes(fast, slow)
+    for s, t in zip(fast, slow, strict=True):
+        assert np.array_equal(s.thickness_array, t.thickness_array)
+    assert sum(len(s) for s in fast) < sum(len(s) for s in kept)  # T-vertex ends removed
+    assert len({float(x) for s in fast for x in s.thickness_array[:, 0]}) > 2

@@ -1474,6 +1474,30 @@ class pyDepthDiscontinuityThicknessShader(StrokeShader):  # noqa: N801 - Blender
         z = _along(self._func, stroke)
         stroke.thickness_array[:] = (self._a * z + self._b)[:, None]
 
+    @property
+    def shade_many(self):
+        return _many_form(self, pyDepthDiscontinuityThicknessShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: the FEdges under all their vertices found at once
+        (``ZDiscontinuityF0D`` per vertex, the same numbers)."""
+        batch = [st for st in strokes if len(st)]
+        if not batch:
+            return
+        fe1, fe2 = _functions.strokes_fedges_at(batch)
+        vm = next((st._vm for st in batch if st._vm is not None), None)
+        z = np.zeros(len(fe1))
+        if vm is not None and vm.n_fedges:
+            table = _functions._lookup(vm).z_discontinuity
+            v1 = np.where(fe1 >= 0, table[np.maximum(fe1, 0)], 0.0)
+            v2 = table[np.maximum(fe2, 0)]
+            z = np.where(fe2 >= 0, 0.5 * (v1 + v2), v1)
+        total = self._a * z + self._b
+        lo = 0
+        for st in batch:
+            st.thickness_array[:] = total[lo : lo + len(st), None]
+            lo += len(st)
+
 
 class pyConstantThicknessShader(StrokeShader):  # noqa: N801
     """The same thickness everywhere, half on each side."""
@@ -2037,6 +2061,38 @@ class pyTVertexRemoverShader(StrokeShader):  # noqa: N801
         if not keep.all():
             _keep(stroke, np.nonzero(keep)[0])
         stroke.update_length()
+
+    @property
+    def shade_many(self):
+        return _many_form(self, pyTVertexRemoverShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: their end vertices' natures read at once, and the
+        strokes that lose an end rebuilt together."""
+        batch = [st for st in strokes if len(st) >= 4]
+        for st in batch:
+            st.update_length()
+        batch = [st for st in batch if st._vm is not None]
+        if not batch:
+            return
+        ends = np.array([[0, len(st) - 1] for st in batch], np.int64)
+        a = np.array([st._a[[0, -1]] for st in batch], np.int64)
+        b = np.array([st._b[[0, -1]] for st in batch], np.int64)
+        t = np.array([st._t[[0, -1]] for st in batch], float)
+        # the SVertex an end lies on (StrokeVertex.nature), and whether it is a TVertex's
+        sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+        sv = np.where(a >= 0, sv, -1)
+        vm = batch[0]._vm
+        vv = np.where(sv >= 0, _functions.graph(vm).vv_of_sv[np.maximum(sv, 0)], -1)
+        t_end = (vv >= 0) & ((vm.vv_nature[np.maximum(vv, 0)] & int(Nature.T_VERTEX)) != 0)
+        losing = np.flatnonzero(t_end.any(axis=1))
+        if not len(losing):
+            return
+        cut = [batch[k] for k in losing.tolist()]
+        keep = [np.arange(int(t_end[k, 0]), ends[k, 1] + 1 - int(t_end[k, 1]))
+                for k in losing.tolist()]  # fmt: skip
+        rebuild_many(cut, np.concatenate(keep), np.zeros(sum(len(x) for x in keep)),
+                     [len(x) for x in keep])  # fmt: skip
 
 
 class pyHLRShader(StrokeShader):  # noqa: N801
