@@ -1,4 +1,4 @@
-"""Cubic Bézier fitting of many polylines at once against a piece-at-a-time fit."""
+"""Cubic Bézier fitting and polygon corners of many polylines at once against one at a time."""
 
 import numpy as np
 import pytest
@@ -155,3 +155,44 @@ def test_bezier_shader_on_many_strokes_equals_one_at_a_time():
             assert np.array_equal(a.points, p)  # too short, or one point: left alone
         else:
             assert (len(a) - 1) % 12 == 0
+
+
+def reference_corners(p, tolerance):
+    """Freestyle's polygon corners of one polyline, one piece at a time."""
+    corners, stack = {0, len(p) - 1}, [(0, len(p) - 1)]
+    while stack:
+        i, j = stack.pop()
+        if j - i < 2:
+            continue
+        ab = p[j] - p[i]
+        den = float(ab @ ab)
+        q = p[i:j] - p[i]
+        t = np.clip(q @ ab / den, 0.0, 1.0) if den > 0 else np.zeros(len(q))
+        if np.linalg.norm(q - t[:, None] * ab, axis=1).max() > tolerance:
+            m = i + (j - i) // 2
+            corners.add(m)
+            stack += [(i, m), (m, j)]
+    return sorted(corners)
+
+
+@pytest.mark.parametrize("tolerance", [0.5, 3.0, 20.0])
+def test_polygon_corners_of_many_lines_equal_one_line_at_a_time(tolerance):
+    lines = polylines(9, 30) + [np.zeros((4, 2)), np.array([[0.0, 0.0], [5.0, 0.0]])]
+    offsets = np.r_[0, np.cumsum([len(p) for p in lines])]
+    corner = S._polygon_corners_many(np.concatenate(lines), offsets, tolerance)
+    for k, line in enumerate(lines):
+        assert np.flatnonzero(corner[offsets[k] : offsets[k + 1]]).tolist() == \
+            reference_corners(line, tolerance)  # fmt: skip
+    assert corner.sum() > 2 * len(lines)  # lines were cut
+
+
+def test_polygonalization_of_many_strokes_equals_one_at_a_time():
+    lines = polylines(2, 15) + [np.zeros((3, 2))]
+    widths = [np.ones((len(p), 2)) for p in lines]
+    many = [free_stroke(p, w) for p, w in zip(lines, widths, strict=True)]
+    alone = [free_stroke(p, w) for p, w in zip(lines, widths, strict=True)]
+    S.PolygonalizationShader(2.0).shade_many(many)
+    for s in alone:
+        S.PolygonalizationShader(2.0).shade(s)
+    for a, b in zip(many, alone, strict=True):
+        assert np.array_equal(a.points, b.points)

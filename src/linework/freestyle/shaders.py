@@ -409,31 +409,54 @@ def _along(func, stroke):
     return np.array([as_array(v) if isinstance(v, Vector) else float(v) for v in out])
 
 
-def _polygon_corners(p, tolerance):
-    """Indices of the corners of Freestyle's polygonal approximation of ``p`` (n, 2).
+def _polygon_corners_many(p, offsets, tolerance):
+    """The corners of Freestyle's polygonal approximation of many polylines at once.
 
-    From the piece joining the first and last vertices, a piece of more than two vertices
-    whose vertices stray farther than ``tolerance`` from its chord is cut in two at its middle
-    vertex (by count), until every piece fits.
+    From the piece joining a polyline's first and last vertices, a piece of more than two
+    vertices whose vertices stray farther than ``tolerance`` from its chord is cut in two at
+    its middle vertex (by count), until every piece fits. All polylines' pieces that still
+    need the test are tested in the same round.
+
+    Parameters
+    ----------
+    p : ndarray of shape (N, 2)
+        The polylines' vertices, concatenated.
+    offsets : ndarray of shape (S + 1,), int
+        Polyline ``i`` is ``p[offsets[i]:offsets[i + 1]]``, of at least 2 vertices.
+    tolerance : float
+
+    Returns
+    -------
+    ndarray of shape (N,), bool
+        Whether each vertex is a corner.
     """
-    n = len(p)
-    corners = {0, n - 1}
-    stack = [(0, n - 1)]
-    while stack:
-        i, j = stack.pop()
-        if j - i < 2:
-            continue
-        a, b = p[i], p[j]
-        ab = b - a
-        den = float(ab @ ab)
-        q = p[i:j] - a
-        t = np.clip(q @ ab / den, 0.0, 1.0) if den > 0 else np.zeros(len(q))
-        if np.linalg.norm(q - t[:, None] * ab, axis=1).max() > tolerance:
-            m = i + (j - i) // 2
-            corners.add(m)
-            stack.append((i, m))
-            stack.append((m, j))
-    return np.array(sorted(corners))
+    offsets = np.asarray(offsets, np.int64)
+    corner = np.zeros(len(p), bool)
+    corner[offsets[:-1]] = corner[offsets[1:] - 1] = True
+    i, j = offsets[:-1], offsets[1:] - 1
+    while len(i):
+        wide = j - i >= 2
+        i, j = i[wide], j[wide]
+        if not len(i):
+            break
+        # the vertices i .. j - 1 of every piece, against its chord
+        counts = j - i
+        piece = np.repeat(np.arange(len(i)), counts)
+        first = np.cumsum(counts) - counts
+        rows = i[piece] + (np.arange(int(counts.sum())) - first[piece])
+        ab = p[j] - p[i]
+        den = (ab * ab).sum(axis=1)
+        q = p[rows] - p[i][piece]
+        along = (q * ab[piece]).sum(axis=1)
+        t = np.clip(np.divide(along, den[piece], out=np.zeros(len(q)), where=den[piece] > 0),
+                    0.0, 1.0)  # fmt: skip
+        gap = np.linalg.norm(q - t[:, None] * ab[piece], axis=1)
+        cut = np.maximum.reduceat(gap, first) > tolerance
+        i, j = i[cut], j[cut]
+        m = i + (j - i) // 2
+        corner[m] = True
+        i, j = np.r_[i, m], np.r_[m, j]
+    return corner
 
 
 # --- Freestyle's C++ shaders: geometry ---------------------------------------------------------
@@ -619,18 +642,34 @@ class PolygonalizationShader(StrokeShader):
         self._error = _num("PolygonalizationShader", "error", error)
 
     def shade(self, stroke):
-        p = stroke.points
-        n = len(p)
-        if n < 3:
+        self.shade_many([stroke])
+
+    def shade_many(self, strokes):
+        """Every stroke's corners found together (:func:`_polygon_corners_many`), then each
+        vertex moved onto its piece; a stroke shaded alone takes this same path."""
+        batch = [st for st in strokes if len(st) >= 3]
+        if not batch:
             return
-        key = _polygon_corners(p, self._error)
-        s = stroke._abscissa()
-        j = np.clip(np.searchsorted(key, np.arange(n), side="right") - 1, 0, len(key) - 2)
-        k0, k1 = key[j], key[j + 1]
+        counts = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(counts)
+        starts = ends - counts
+        p = np.concatenate([st.points for st in batch])
+        s = np.concatenate([st._abscissa() for st in batch])
+        corner = _polygon_corners_many(p, np.r_[0, ends], self._error)
+        idx = np.arange(len(p))
+        # each vertex's piece: from the last corner at or before it (before it, for a
+        # stroke's last vertex) to the corner after that one
+        at_or_before = np.maximum.accumulate(np.where(corner, idx, -1))
+        k0 = at_or_before.copy()
+        k0[ends - 1] = at_or_before[ends - 2]
+        after = np.minimum.accumulate(np.where(corner, idx, len(p))[::-1])[::-1]
+        k1 = after[k0 + 1]
         span = s[k1] - s[k0]
-        f = np.divide(s - s[k0], span, out=np.zeros(n), where=span > 0)
-        stroke.points[:] = p[k0] + f[:, None] * (p[k1] - p[k0])
-        stroke.update_length()
+        f = np.divide(s - s[k0], span, out=np.zeros(len(p)), where=span > 0)
+        moved = p[k0] + f[:, None] * (p[k1] - p[k0])
+        for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
+            st.points[:] = moved[lo:hi]
+            st.update_length()
 
 
 class GuidingLinesShader(StrokeShader):
