@@ -317,8 +317,16 @@ def recursive_split(func, *args):
     pred0 = preds[0] if len(preds) == 2 else None
     pred1 = preds[-1]
 
+    from linework.style.fastrecursive import recursive_split_arrays
+
     with ctx.running(f"Operators.recursive_split({_name(func)})"):
         chains = _active_chains(ctx)
+        # built-in function and predicates: the split tree over all chains, level by level
+        out = recursive_split_arrays(chains, func, pred0, pred1, sampling, MAX_SPLIT_DEPTH)
+        if out is not None:
+            ctx.active = out
+            ctx.chains = out
+            return
         out = []
 
         def split(ch, depth):
@@ -343,13 +351,27 @@ def recursive_split(func, *args):
             split(first, depth + 1)
             split(second, depth + 1)
 
-        for ch in chains:
-            if _call_predicate(pred1, ch):
+        # a built-in stopping predicate (of the chain alone) over all chains at once; the
+        # function and 0D predicate, maybe the user's, are still called chain by chain in order
+        stop = _stop_all(pred1, chains)
+        for k, ch in enumerate(chains):
+            if stop[k] if stop is not None else _call_predicate(pred1, ch):
                 out.append(ch)
             else:
                 split(ch, 0)
         ctx.active = out
         ctx.chains = out
+
+
+def _stop_all(pred1, chains):
+    """Whether a built-in 1D predicate holds for each of ``chains`` (list of bool), or None
+    (a predicate without an array form, or chains that are not plain Chains of one view
+    map)."""
+    from linework.style.pieces import chain_pieces, predicate_1d_form
+
+    holds = predicate_1d_form(pred1)
+    pieces = chain_pieces(chains) if holds is not None else None
+    return None if pieces is None else np.asarray(holds(pieces), bool).tolist()
 
 
 def _halves_at(chain, whole, seq, k):
