@@ -512,3 +512,37 @@ def test_end_and_depth_shaders_over_many_strokes_equal_one_at_a_time(tmp_path):
         assert np.array_equal(s.thickness_array, t.thickness_array)
     assert sum(len(s) for s in fast) < sum(len(s) for s in kept)  # T-vertex ends removed
     assert len({float(x) for s in fast for x in s.thickness_array[:, 0]}) > 2
+
+
+STRETCH = """
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.predicates import QuantitativeInvisibilityUP1D, TrueUP1D
+from freestyle.shaders import BackboneStretcherShader, SamplingShader, pyHLRShader
+from freestyle.types import Operators
+
+class OneByOneStretcher(BackboneStretcherShader):
+    def shade(self, stroke):
+        BackboneStretcherShader.shade(self, stroke)
+
+class OneByOneHLR(pyHLRShader):
+    def shade(self, stroke):
+        pyHLRShader.shade(self, stroke)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+Operators.create(TrueUP1D(), [SamplingShader(4), @STRETCH@(15), @HLR@()])
+"""
+
+
+def test_stretcher_and_hlr_over_many_strokes_equal_one_at_a_time(tmp_path):
+    a = trimesh.creation.torus(1.0, 0.35, major_sections=48, minor_sections=24)
+    b = a.copy()
+    b.apply_translation((0.9, 0.4, -1.5))
+    vm = build_viewmap(make_scene([inline(a, "front"), inline(b, "back")], eye=(0.5, -1.0, 6.0)))
+    fast = run(vm, STRETCH.replace("@STRETCH@", "BackboneStretcherShader")
+               .replace("@HLR@", "pyHLRShader"), tmp_path, "fast")  # fmt: skip
+    slow = run(vm, STRETCH.replace("@STRETCH@", "OneByOneStretcher")
+               .replace("@HLR@", "OneByOneHLR"), tmp_path, "slow")  # fmt: skip
+    same_strokes(fast, slow)
+    hidden = sum(int((~s.visible_array).sum()) for s in fast)
+    assert 0 < hidden < sum(len(s) for s in fast)  # chained through hidden parts, then hid

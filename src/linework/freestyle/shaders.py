@@ -507,6 +507,37 @@ class BackboneStretcherShader(StrokeShader):
         p[-1] += self._amount * last
         stroke.update_length()
 
+    @property
+    def shade_many(self):
+        return _many_form(self, BackboneStretcherShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: every end's direction found at once."""
+        batch = [st for st in strokes if len(st) >= 2 and st.length_2d > 1e-6]
+        if not batch:
+            return
+        counts = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(counts)
+        starts = ends - counts
+        p = np.concatenate([st.points for st in batch])
+        owner = np.repeat(np.arange(len(batch)), counts)
+        out = []
+        for end, step in ((starts, 1), (ends - 1, -1)):
+            # the nearest vertex not on top of the end gives its direction (as _end_direction)
+            d = p[end][owner] - p
+            away = np.flatnonzero(np.abs(d).sum(axis=1) > 0)
+            order = away if step == 1 else away[::-1]
+            who, first = np.unique(owner[order], return_index=True)
+            v = np.zeros((len(batch), 2))
+            v[who] = d[order[first]]
+            norm = np.linalg.norm(v, axis=1, keepdims=True)
+            out.append(np.divide(v, norm, out=np.zeros_like(v), where=norm > 0))
+        for k, st in enumerate(batch):
+            q = st.points
+            q[0] += self._amount * out[0][k]
+            q[-1] += self._amount * out[1][k]
+            st.update_length()
+
 
 class TipRemoverShader(StrokeShader):
     """Remove the vertices closer than ``tip_length`` to either end (arc length).
@@ -2156,6 +2187,54 @@ class pyHLRShader(StrokeShader):  # noqa: N801
         qi0 = vm.ve_qi[vm.fe_viewedge[np.maximum(fedge, 0)]] == 0
         held = last >= 0
         stroke.visible_array[k[held]] = qi0[last[held]]
+
+    @property
+    def shade_many(self):
+        return _many_form(self, pyHLRShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes of one view map: every segment's FEdge and every
+        vertex's nature found at once."""
+        batch = [st for st in strokes if len(st) >= 4 and st._vm is not None]
+        if not batch:
+            return
+        vm = batch[0]._vm
+        counts = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(counts)
+        starts = ends - counts
+        a = np.concatenate([st._a for st in batch]).astype(np.int64)
+        b = np.concatenate([st._b for st in batch]).astype(np.int64)
+        t = np.concatenate([st._t for st in batch])
+        # segment g joins vertices g and g + 1 (not across strokes: the last vertex of each)
+        fedge = np.full(len(a), -1, np.int64)
+        fedge[ends - 1] = -2
+        look = _functions._lookup(vm)
+        for u, v in ((a[:-1], a[1:]), (a[:-1], b[1:]), (b[:-1], a[1:]), (b[:-1], b[1:])):
+            miss = np.flatnonzero(fedge[:-1] == -1)
+            if not len(miss):
+                break
+            fedge[miss] = look.find(u[miss], v[miss])
+        fedge[ends - 1] = -1
+        sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+        sv = np.where(a >= 0, sv, -1)
+        vv = np.where(sv >= 0, _functions.graph(vm).vv_of_sv[np.maximum(sv, 0)], -1)
+        vv_nature = np.asarray(vm.vv_nature)[np.maximum(vv, 0)]
+        at_vv = (vv >= 0) & ((vv_nature & int(Nature.VIEW_VERTEX)) != 0)
+        owner = np.repeat(np.arange(len(batch)), counts)
+        on = np.flatnonzero(fedge >= 0)
+        has, first_on = np.unique(owner[on], return_index=True)
+        first = np.full(len(batch), np.iinfo(np.int64).max)
+        first[has] = on[first_on]  # each stroke's first segment on an FEdge
+        g = np.arange(len(a))
+        is_seg = g != np.repeat(ends - 1, counts)
+        update = ((at_vv & (fedge >= 0)) | (g == first[owner])) & (g >= first[owner]) & is_seg
+        last = np.maximum.accumulate(np.where(update, g, -1))
+        held = is_seg & (last >= np.repeat(starts, counts))
+        qi0 = vm.ve_qi[vm.fe_viewedge[np.maximum(fedge, 0)]] == 0
+        visible = np.concatenate([st.visible_array for st in batch])
+        visible[held] = qi0[last[held]]
+        for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
+            st.visible_array[:] = visible[lo:hi]
 
 
 class pySinusDisplacementShader(StrokeShader):  # noqa: N801
