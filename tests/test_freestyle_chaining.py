@@ -214,6 +214,20 @@ def test_an_iterator_that_never_stops_is_cut_off(cube_vm):
         run_chaining(cube_vm, Forever())
 
 
+def test_predicate_chaining_free_to_revisit_is_cut_off_on_both_paths(cube_vm):
+    # chaining any QI-0 edge, again and again (nothing marks edges as taken): the array path
+    # of the built-in iterator and a user's copy of it stop with the same error
+    from linework.freestyle.predicates import TrueBP1D, TrueUP1D
+
+    class Mine(ci.ChainPredicateIterator):
+        def traverse(self, it):
+            return ci.ChainPredicateIterator.traverse(self, it)
+
+    for cls in (ci.ChainPredicateIterator, Mine):
+        with pytest.raises(StyleError, match="did not stop after"):
+            run_chaining(cube_vm, cls(TrueUP1D(), TrueBP1D(), True, False))
+
+
 def test_sketchy_style_module_runs_through_the_runner(cube_vm, tmp_path):
     style = tmp_path / "sketchy.py"
     style.write_text(

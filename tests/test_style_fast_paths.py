@@ -423,26 +423,62 @@ def test_simple_shaders_over_many_strokes_equal_one_at_a_time():
     assert S.IncreasingColorShader(1, 0, 0, 1, 0, 1, 0, 1).shade_many is not None
 
 
-def test_chains_made_at_once_equal_chains_made_one_by_one(torus_vm):
+def walked(vm, start, edges, pushed_front):
+    """A chain built as a chaining walk builds it: the start edge, the edges after it pushed
+    back, then the ones before it pushed to the front."""
     from linework.style.curve import Chain
-    from linework.style.fastchain import chain_silhouettes
+    from linework.style.elements import Id, ViewEdge
 
-    vm = torus_vm
-    n = vm.n_viewedges
-    stamps = np.zeros(n, np.int64)
-    lists = chain_silhouettes(vm, list(range(n)), np.ones(n, bool), np.zeros(n, bool), stamps,
-                              1, bidirectional=True)  # fmt: skip
-    assert (stamps == 1).all()
-    # reversed runs, several ViewEdges per chain, an empty list and a chain of one edge
-    lists = lists + [(None, [(0, False)]), (3, [])]
-    assert any(len(edges) > 2 for _, edges in lists)
-    assert any(not o for _, edges in lists for _, o in edges)
-    many = Chain._many_from_edges(vm, lists)
-    for (start, edges), c in zip(lists, many, strict=True):
-        one = Chain._from_edges(vm, edges, start)
-        assert c._svs == one._svs and c._edges == one._edges
-        assert c._nature == one._nature and c.id == one.id
-    assert Chain._many_from_edges(vm, []) == []
+    c = Chain(Id(ViewEdge(vm, start).id))
+    for e, o in edges[pushed_front:]:
+        c.push_viewedge_back(ViewEdge(vm, e), o)
+    for e, o in reversed(edges[:pushed_front]):
+        c.push_viewedge_front(ViewEdge(vm, e), o)
+    return c
+
+
+def two_tori():
+    a = trimesh.creation.torus(1.0, 0.35, major_sections=48, minor_sections=24)
+    b = a.copy()
+    b.apply_translation((0.9, 0.4, -1.5))
+    return build_viewmap(make_scene([inline(a, "front"), inline(b, "back")], eye=(0.5, -1.0, 6.0)))
+
+
+def test_chains_made_at_once_equal_chains_made_by_walking(torus_vm):
+    from linework.style.curve import Chain
+    from linework.style.fastchain import chain_by_predicate, chain_silhouettes
+
+    rng = np.random.default_rng(3)
+    shapes = {"front": 0, "reversed": 0, "met": 0, "front and back SVertices met": 0}
+    tori = two_tori()
+    for vm in (tori, tori, tori, torus_vm):
+        n = vm.n_viewedges
+        p = vm.sv_point2d[:, :2]
+        starts = rng.permutation(n).tolist()  # starting mid-line: walks both ways
+        stop = rng.random(n) < 0.1
+        lists = chain_silhouettes(vm, starts, np.ones(n, bool), stop, np.zeros(n, np.int64),
+                                  1, bidirectional=True)  # fmt: skip
+        # the predicate rule crosses TVertices onto other lines: front and back SVertices
+        lists += chain_by_predicate(vm, starts, np.ones(n, bool), stop, np.zeros(n, np.int64),
+                                    1, True, True, 10 * n)  # fmt: skip
+        many = Chain._many_from_edges(vm, lists)
+        for (start, edges, front), c in zip(lists, many, strict=True):
+            one = walked(vm, start, edges, front)
+            assert c._svs == one._svs and c._edges == one._edges
+            assert c._nature == one._nature and c.id == one.id
+            shapes["front"] += 0 < front < len(edges) - 1
+            shapes["reversed"] += any(not o for _, o in edges)
+            shapes["met"] += len(c._svs) < sum(len(vm.viewedge_svertices(e)) for e, _ in edges)
+            # before the start edge, where a TVertex's two SVertices meet, the later keeps
+            for k in range(1, front + 1):
+                (e0, o0), (e1, o1) = edges[k - 1], edges[k]
+                tail = vm.viewedge_svertices(e0)[-1 if o0 else 0]
+                head = vm.viewedge_svertices(e1)[0 if o1 else -1]
+                shapes["front and back SVertices met"] += bool(
+                    tail != head and (p[tail] == p[head]).all())
+        assert Chain._many_from_edges(vm, []) == []
+    # walks both ways, edges against their direction, and runs meeting at a junction
+    assert min(shapes.values()) > 0, shapes
 
 
 @pytest.mark.parametrize("integration", ["MEAN", "MIN", "MAX", "FIRST", "LAST"])

@@ -388,6 +388,10 @@ class ChainPredicateIterator(ChainingIterator):
         self.__dict__["_table"] = (vm, table)
         return table
 
+    # with a binary predicate that always holds, Operators chain with this rule over arrays
+    # (linework.style.fastchain) while neither traverse nor init is overridden
+    _fast_rule = ("predicate", traverse, ChainingIterator.init)
+
 
 # --- natural chaining ------------------------------------------------------------------------
 

@@ -454,17 +454,22 @@ class Chain(Curve):
 
     @classmethod
     def _many_from_edges(cls, vm, lists):
-        """Chains from many ``(start edge, [(viewedge index, orientation), ...])`` lists at
-        once: :meth:`_from_edges` of each, with the SVertex runs gathered by numpy.
+        """Chains from many ``(start edge, [(viewedge index, orientation), ...], pushed
+        front)`` triples at once, as a chaining walk builds them: the start edge pushed, then
+        the edges after it pushed back one by one, then the ``pushed front`` first edges
+        (the backward walk) pushed to the front; the SVertex runs gathered by numpy.
 
-        The lists are taken over as the chains' ``_edges`` (pairs of Python int and bool).
+        Where two runs meet at one 2D point (at a TVertex, the front and back SVertices) the
+        run already in the chain keeps its SVertex, as ``push_viewedge_back`` and
+        ``push_viewedge_front`` do. The edge lists are taken over as the chains' ``_edges``
+        (pairs of Python int and bool).
         """
         if not lists:
             return []
-        counts = np.array([len(edges) for _, edges in lists], np.int64)
-        flat = list(itertools.chain.from_iterable(edges for _, edges in lists))
+        counts = np.array([len(edges) for _, edges, _ in lists], np.int64)
+        flat = list(itertools.chain.from_iterable(edges for _, edges, _ in lists))
         if not flat:
-            return [cls._from_edges(vm, edges, start) for start, edges in lists]
+            return [cls._from_edges(vm, edges, start) for start, edges, _ in lists]
         pairs = np.array(flat, np.int64).reshape(-1, 2)
         e, forward = pairs[:, 0], pairs[:, 1].astype(bool)
         off = vm.polyline_offsets
@@ -473,18 +478,26 @@ class Chain(Curve):
         run_end = np.where(forward, last, first)
         sv_all = vm.polyline_svertices
         chain_of = np.repeat(np.arange(len(lists)), counts)
-        # a run after another in the same chain skips its first SVertex where it is the
-        # junction the previous run ended on (the same SVertex or the same 2D point)
+        pos = np.arange(len(e)) - np.repeat(np.cumsum(counts) - counts, counts)
+        pushed_front = np.array([front for _, _, front in lists], np.int64)[chain_of]
+        # where a run meets the one before it in the same chain at one junction (the same
+        # SVertex or the same 2D point), one of the two SVertices goes: the later run's
+        # first after the start edge, the earlier run's last up to it
         head, tail = sv_all[run_start], sv_all[run_end]
         p = vm.sv_point2d
-        skip = np.zeros(len(e), bool)
         cont = chain_of[1:] == chain_of[:-1]
         same = (head[1:] == tail[:-1]) | (
             (p[head[1:], 0] == p[tail[:-1], 0]) & (p[head[1:], 1] == p[tail[:-1], 1])
         )
-        skip[1:] = cont & same
+        meet = cont & same
+        before_start = pos[1:] <= pushed_front[1:]
+        skip_first = np.zeros(len(e), bool)
+        skip_last = np.zeros(len(e), bool)
+        skip_first[1:] = meet & ~before_start
+        skip_last[:-1] = meet & before_start
+        skip = skip_first
         step = np.where(forward, 1, -1)
-        length = off[e + 1] - off[e] - skip
+        length = off[e + 1] - off[e] - skip - skip_last
         begin = run_start + step * skip
         # positions into the polylines, run by run: begin + step * (0 .. length - 1)
         total = int(length.sum())
@@ -499,7 +512,7 @@ class Chain(Curve):
         ids = vm.ve_id_keys
         out = []
         lo = 0
-        for k, (start, edges) in enumerate(lists):
+        for k, (start, edges, _) in enumerate(lists):
             c = cls()
             c._vm = vm
             hi = sv_ends[k]

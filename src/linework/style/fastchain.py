@@ -119,8 +119,9 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
 
     Returns
     -------
-    list of (int, list of (int, bool))
-        Each chain's start edge, and its ViewEdges with their orientations, in order.
+    list of (int, list of (int, bool), int)
+        Each chain's start edge, its ViewEdges with their orientations, in order, and how
+        many of them come before the start edge (the backward walk's).
     """
     offsets, cand_edge, cand_orient, is_t = silhouette_candidates(vm, selected)
     off = offsets.tolist()
@@ -185,6 +186,99 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
                 if steps > limit:
                     break
         backward.reverse()
-        chains.append((e, backward + forward))
+        chains.append((e, backward + forward, len(backward)))
+    visited[:] = vis
+    return chains
+
+
+class ChainTooLong(Exception):
+    """A walk took more steps than its limit (the caller names the iterator)."""
+
+
+def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bidirectional,
+                       restrict_to_unvisited, limit):  # fmt: skip
+    """Chain ViewEdges by ChainPredicateIterator's rule with a binary predicate that always
+    holds: at each ViewVertex, the first edge around it (counter-clockwise, as an
+    AdjacencyIterator offers them) that may be chained and satisfies the unary predicate.
+
+    Parameters
+    ----------
+    vm : ViewMap
+    start_edges : sequence of int
+        The active ViewEdges, in order: each unvisited one starts a chain.
+    candidate : ndarray of shape (n,), bool
+        Edges that may come next: in the selection (where chaining is restricted to it) and
+        satisfying the unary predicate.
+    stop : ndarray of shape (n,), bool
+        The stopping predicate, per edge.
+    visited : ndarray of shape (n,), int
+        Chaining time stamps, updated in place.
+    time_stamp : int
+    bidirectional, restrict_to_unvisited : bool
+    limit : int
+        Steps allowed for one chain (both walks together).
+
+    Returns
+    -------
+    list of (int, list of (int, bool), int)
+        Each chain's start edge, its ViewEdges with their orientations, in order, and how
+        many of them come before the start edge (the backward walk's).
+
+    Raises
+    ------
+    ChainTooLong
+        A chain took more than ``limit`` steps.
+    """
+    off = vm.vv_edge_offsets.tolist()
+    around = vm.vv_edges.tolist()
+    first_v = vm.ve_vertices[:, 0].tolist()
+    last_v = vm.ve_vertices[:, 1].tolist()
+    ok = candidate.tolist()
+    stop_l = stop.tolist()
+    vis = visited.tolist()
+    ts = int(time_stamp)
+
+    def step(vertex):
+        for m in range(off[vertex], off[vertex + 1]):
+            e = around[m]
+            if ok[e] and not (restrict_to_unvisited and vis[e] >= ts):
+                return e
+        return -1
+
+    chains = []
+    for e in start_edges:
+        if vis[e] >= ts:
+            continue
+        vis[e] = ts
+        forward = [(e, True)]
+        cur, orient, steps = e, True, 0
+        while True:  # incrementing: leave by the last vertex along the orientation
+            vertex = last_v[cur] if orient else first_v[cur]
+            nxt = step(vertex)
+            if nxt < 0 or stop_l[nxt]:
+                break
+            orient = first_v[nxt] == vertex
+            forward.append((nxt, orient))
+            vis[nxt] = ts
+            cur = nxt
+            steps += 1
+            if steps > limit:
+                raise ChainTooLong
+        backward = []
+        cur, orient = e, True
+        while bidirectional:  # decrementing: leave by the first vertex along it
+            vertex = first_v[cur] if orient else last_v[cur]
+            nxt = step(vertex)
+            if nxt < 0 or stop_l[nxt]:
+                break
+            orient = last_v[nxt] == vertex
+            backward.append((nxt, orient))
+            vis[nxt] = ts
+            cur = nxt
+            steps += 1
+            if steps > limit:
+                raise ChainTooLong
+        backward.reverse()
+        chains.append((e, backward + forward, len(backward)))
     visited[:] = vis
     return chains

@@ -93,10 +93,7 @@ def _chain_one(ctx, it, start, pred, forward_only):
             ctx.visit(edge._i)
             steps += 1
             if steps > limit:
-                raise StyleError(
-                    f"chaining iterator {_name(it)} did not stop after {limit} steps "
-                    "(does it revisit edges forever?)"
-                )
+                raise _chain_too_long(it, limit)
 
     walk(True, chain.push_viewedge_back)
     if not forward_only:
@@ -138,37 +135,53 @@ class _NeverTrue:
 
 
 def _fast_chains(ctx, it, pred, forward_only):
-    """Chains by the built-in silhouette rule over arrays, or None when it does not apply.
+    """Chains by a built-in rule over arrays, or None when none applies.
 
-    It applies to an unmodified built-in ChainSilhouetteIterator (a subclass that overrides
-    ``traverse`` or ``init`` gets the general path) with a stopping predicate that has a
-    vectorised form.
+    It applies to an unmodified built-in ChainSilhouetteIterator, or ChainPredicateIterator
+    with a unary predicate that has a vectorised form and ``TrueBP1D`` (a subclass that
+    overrides ``traverse`` or ``init`` gets the general path), with a stopping predicate that
+    has a vectorised form.
     """
-    from linework.style.fastchain import chain_silhouettes
+    from linework.freestyle.predicates import TrueBP1D
+    from linework.style import fastchain
 
     rule = getattr(type(it), "_fast_rule", None)
-    if rule is None or rule[0] != "silhouette":
-        return None
-    if type(it).traverse is not rule[1] or type(it).init is not rule[2]:
+    if rule is None or type(it).traverse is not rule[1] or type(it).init is not rule[2]:
         return None
     fast_pred = getattr(pred, "_evaluate_viewedges", None)
     if fast_pred is None:
         return None
     vm = ctx.viewmap
     n = vm.n_viewedges
-    stop = np.asarray(fast_pred(ctx, np.arange(n)), bool)
     selected = ctx.selected if it._restrict_to_selection else np.ones(n, bool)
-    lists = chain_silhouettes(
-        vm,
-        ctx.active_edge_indices().tolist(),
-        selected,
-        stop,
-        vm.ve_time_stamp,
-        ctx.time_stamp,
-        bidirectional=not forward_only,
-        restrict_to_unvisited=it._restrict_to_unvisited,
-    )
+    if rule[0] == "predicate":
+        unary = getattr(it._upred, "_evaluate_viewedges", None)
+        if unary is None or type(it._bpred) is not TrueBP1D:
+            return None
+        candidate = selected & np.asarray(unary(ctx, np.arange(n)), bool).reshape(n)
+    stop = np.asarray(fast_pred(ctx, np.arange(n)), bool)
+    starts = ctx.active_edge_indices().tolist()
+    if rule[0] == "silhouette":
+        lists = fastchain.chain_silhouettes(
+            vm, starts, selected, stop, vm.ve_time_stamp, ctx.time_stamp,
+            bidirectional=not forward_only, restrict_to_unvisited=it._restrict_to_unvisited,
+        )  # fmt: skip
+    else:
+        try:
+            lists = fastchain.chain_by_predicate(
+                vm, starts, candidate, stop, vm.ve_time_stamp, ctx.time_stamp,
+                not forward_only, it._restrict_to_unvisited, ctx.max_chain_steps,
+            )  # fmt: skip
+        except fastchain.ChainTooLong:
+            raise _chain_too_long(it, ctx.max_chain_steps) from None
     return Chain._many_from_edges(vm, lists)
+
+
+def _chain_too_long(it, limit):
+    return StyleError(
+        f"chaining iterator {_name(it)} did not stop after {limit} steps "
+        "(does it revisit edges forever?)"
+    )
 
 
 def chain(it, pred=None, modifier=None):
