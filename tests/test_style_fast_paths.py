@@ -582,3 +582,28 @@ def test_stretcher_and_hlr_over_many_strokes_equal_one_at_a_time(tmp_path):
     same_strokes(fast, slow)
     hidden = sum(int((~s.visible_array).sum()) for s in fast)
     assert 0 < hidden < sum(len(s) for s in fast)  # chained through hidden parts, then hid
+
+
+def test_chaining_within_one_shape_over_arrays_equals_calling_the_predicate(tmp_path):
+    module = """
+from freestyle.chainingiterators import ChainPredicateIterator
+from freestyle.predicates import (NotUP1D, QuantitativeInvisibilityUP1D, SameShapeIdBP1D,
+                                  TrueUP1D)
+from freestyle.types import BinaryPredicate1D, Operators
+
+class MySameShape(BinaryPredicate1D):
+    def __call__(self, a, b):
+        return SameShapeIdBP1D()(a, b)
+
+Operators.select(TrueUP1D())
+Operators.bidirectional_chain(ChainPredicateIterator(TrueUP1D(), @B@()),
+                              NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.create(TrueUP1D(), [])
+"""
+    vm = two_tori()
+    fast = run(vm, module.replace("@B@", "SameShapeIdBP1D"), tmp_path, "fast")
+    slow = run(vm, module.replace("@B@", "MySameShape"), tmp_path, "slow")
+    same_strokes(fast, slow)
+    free = run(vm, module.replace("@B@()", "TrueBP1D()").replace(
+        "SameShapeIdBP1D,", "SameShapeIdBP1D, TrueBP1D,"), tmp_path, "free")  # fmt: skip
+    assert len(free) != len(fast)  # the shape rule changed where chains end

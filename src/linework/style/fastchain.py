@@ -196,10 +196,11 @@ class ChainTooLong(Exception):
 
 
 def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bidirectional,
-                       restrict_to_unvisited, limit):  # fmt: skip
+                       restrict_to_unvisited, limit, group=None):  # fmt: skip
     """Chain ViewEdges by ChainPredicateIterator's rule with a binary predicate that always
-    holds: at each ViewVertex, the first edge around it (counter-clockwise, as an
-    AdjacencyIterator offers them) that may be chained and satisfies the unary predicate.
+    holds, or that holds between edges of one group (``SameShapeIdBP1D``: of one shape): at
+    each ViewVertex, the first edge around it (counter-clockwise, as an AdjacencyIterator
+    offers them) that may be chained and satisfies the predicates.
 
     Parameters
     ----------
@@ -217,6 +218,8 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
     bidirectional, restrict_to_unvisited : bool
     limit : int
         Steps allowed for one chain (both walks together).
+    group : ndarray of shape (n,), int, optional
+        The next edge must be of the current edge's group.
 
     Returns
     -------
@@ -238,11 +241,14 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
     vis = visited.tolist()
     ts = int(time_stamp)
 
-    def step(vertex):
+    groups = group.tolist() if group is not None else None
+
+    def step(vertex, cur):
         for m in range(off[vertex], off[vertex + 1]):
             e = around[m]
             if ok[e] and not (restrict_to_unvisited and vis[e] >= ts):
-                return e
+                if groups is None or groups[e] == groups[cur]:
+                    return e
         return -1
 
     chains = []
@@ -254,7 +260,7 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
         cur, orient, steps = e, True, 0
         while True:  # incrementing: leave by the last vertex along the orientation
             vertex = last_v[cur] if orient else first_v[cur]
-            nxt = step(vertex)
+            nxt = step(vertex, cur)
             if nxt < 0 or stop_l[nxt]:
                 break
             orient = first_v[nxt] == vertex
@@ -268,7 +274,7 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
         cur, orient = e, True
         while bidirectional:  # decrementing: leave by the first vertex along it
             vertex = first_v[cur] if orient else last_v[cur]
-            nxt = step(vertex)
+            nxt = step(vertex, cur)
             if nxt < 0 or stop_l[nxt]:
                 break
             orient = last_v[nxt] == vertex

@@ -138,12 +138,13 @@ def _fast_chains(ctx, it, pred, forward_only):
     """Chains by a built-in rule over arrays, or None when none applies.
 
     It applies to an unmodified built-in ChainSilhouetteIterator, or ChainPredicateIterator
-    with a unary predicate that has a vectorised form and ``TrueBP1D`` (a subclass that
-    overrides ``traverse`` or ``init`` gets the general path), with a stopping predicate that
-    has a vectorised form.
+    with a unary predicate that has a vectorised form and ``TrueBP1D`` or ``SameShapeIdBP1D``
+    (a subclass that overrides ``traverse`` or ``init`` gets the general path), with a
+    stopping predicate that has a vectorised form.
     """
-    from linework.freestyle.predicates import TrueBP1D
+    from linework.freestyle.predicates import SameShapeIdBP1D, TrueBP1D
     from linework.style import fastchain
+    from linework.style.elements import _shape_id
 
     rule = getattr(type(it), "_fast_rule", None)
     if rule is None or type(it).traverse is not rule[1] or type(it).init is not rule[2]:
@@ -156,8 +157,13 @@ def _fast_chains(ctx, it, pred, forward_only):
     selected = ctx.selected if it._restrict_to_selection else np.ones(n, bool)
     if rule[0] == "predicate":
         unary = getattr(it._upred, "_evaluate_viewedges", None)
-        if unary is None or type(it._bpred) is not TrueBP1D:
+        if unary is None or type(it._bpred) not in (TrueBP1D, SameShapeIdBP1D):
             return None
+        group = None
+        if type(it._bpred) is SameShapeIdBP1D:  # a ViewEdge's shapes: its own
+            ids = [_shape_id(vm, s) for s in range(len(vm.scene.objects))]
+            group = np.array([ids[s] if 0 <= s < len(ids) else s
+                              for s in vm.ve_shape.tolist()], np.int64)  # fmt: skip
         candidate = selected & np.asarray(unary(ctx, np.arange(n)), bool).reshape(n)
     stop = np.asarray(fast_pred(ctx, np.arange(n)), bool)
     starts = ctx.active_edge_indices().tolist()
@@ -170,7 +176,7 @@ def _fast_chains(ctx, it, pred, forward_only):
         try:
             lists = fastchain.chain_by_predicate(
                 vm, starts, candidate, stop, vm.ve_time_stamp, ctx.time_stamp,
-                not forward_only, it._restrict_to_unvisited, ctx.max_chain_steps,
+                not forward_only, it._restrict_to_unvisited, ctx.max_chain_steps, group,
             )  # fmt: skip
         except fastchain.ChainTooLong:
             raise _chain_too_long(it, ctx.max_chain_steps) from None
