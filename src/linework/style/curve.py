@@ -453,6 +453,20 @@ class Chain(Curve):
         return out
 
     @classmethod
+    def _bare(cls, vm, ident=None):
+        """An empty chain of ``vm`` with Id ``ident`` (default Id(0, 0)), made without
+        ``__init__``'s argument forms (chaining makes thousands)."""
+        c = cls.__new__(cls)
+        c._vm = vm
+        c._a, c._b, c._t = [], [], []
+        c._id = ident if ident is not None else Id(0, 0)
+        c._nature = 0
+        c._time_stamp = 0
+        c._edges = []
+        c._svs = []
+        return c
+
+    @classmethod
     def _many_from_edges(cls, vm, lists):
         """Chains from many ``(start edge, [(viewedge index, orientation), ...], pushed
         front)`` triples at once, as a chaining walk builds them: the start edge pushed, then
@@ -470,7 +484,8 @@ class Chain(Curve):
         flat = list(itertools.chain.from_iterable(edges for _, edges, _ in lists))
         if not flat:
             return [cls._from_edges(vm, edges, start) for start, edges, _ in lists]
-        pairs = np.array(flat, np.int64).reshape(-1, 2)
+        pairs = np.fromiter(itertools.chain.from_iterable(flat), np.int64, 2 * len(flat))
+        pairs = pairs.reshape(-1, 2)
         e, forward = pairs[:, 0], pairs[:, 1].astype(bool)
         off = vm.polyline_offsets
         first, last = off[e], off[e + 1] - 1
@@ -513,16 +528,16 @@ class Chain(Curve):
         out = []
         lo = 0
         for k, (start, edges, _) in enumerate(lists):
-            c = cls()
-            c._vm = vm
+            ident = None
+            if edges:
+                s = edges[0][0] if start is None else start
+                ident = Id(*ids[s]) if ids is not None else Id(ViewEdge(vm, s).id)
+            c = cls._bare(vm, ident)
             hi = sv_ends[k]
             c._svs = svs[lo:hi]
             lo = hi
             c._edges = edges
             c._nature = natures[k]
-            if edges:
-                s = edges[0][0] if start is None else start
-                c._id = Id(*ids[s]) if ids is not None else Id(ViewEdge(vm, s).id)
             out.append(c)
         return out
 

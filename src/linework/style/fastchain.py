@@ -123,15 +123,12 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
         Each chain's start edge, its ViewEdges with their orientations, in order, and how
         many of them come before the start edge (the backward walk's).
     """
-    offsets, cand_edge, cand_orient, is_t = silhouette_candidates(vm, selected)
-    off = offsets.tolist()
-    ce = cand_edge.tolist()
-    co = cand_orient.tolist()
-    t = is_t.tolist()
+    off, ce, co, t = _candidate_lists(vm, selected)
     stop_l = stop.tolist()
-    # time stamps as a Python list while chaining (one element at a time), written back
-    vis = visited.tolist()
     ts = int(time_stamp)
+    # the edges taken (at this time stamp): a set while chaining, written back at the end
+    before = set(np.flatnonzero(visited >= ts).tolist())
+    taken = set(before)
     limit = 10 * max(len(stop_l), 1) + 1000
 
     def step(cur, orient):
@@ -143,12 +140,14 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
             return (ce[lo], co[lo]) if t[k] or hi - lo == 1 else None
         if t[k]:  # a TVertex: the mate, if it is still free
             for m in range(lo, hi):
-                if vis[ce[m]] < ts:
+                if ce[m] not in taken:
                     return ce[m], co[m]
             return None
-        found = -1  # elsewhere: the only free candidate
+        if hi - lo == 1:  # elsewhere: the only free candidate
+            return None if ce[lo] in taken else (ce[lo], co[lo])
+        found = -1
         for m in range(lo, hi):
-            if vis[ce[m]] < ts:
+            if ce[m] not in taken:
                 if found >= 0:
                     return None
                 found = m
@@ -156,9 +155,9 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
 
     chains = []
     for e in start_edges:
-        if vis[e] >= ts:
+        if e in taken:
             continue
-        vis[e] = ts
+        taken.add(e)
         forward = [(e, True)]
         cur, orient = e, True
         steps = 0
@@ -167,8 +166,8 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
             if nxt is None or stop_l[nxt[0]]:
                 break
             forward.append(nxt)
-            vis[nxt[0]] = ts
             cur, orient = nxt
+            taken.add(cur)
             steps += 1
             if steps > limit:
                 break
@@ -179,16 +178,32 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
                 nxt = step(cur, orient)
                 if nxt is None or stop_l[nxt[0]]:
                     break
-                backward.append((nxt[0], not nxt[1]))
-                vis[nxt[0]] = ts
                 cur, orient = nxt
+                backward.append((cur, not orient))
+                taken.add(cur)
                 steps += 1
                 if steps > limit:
                     break
         backward.reverse()
         chains.append((e, backward + forward, len(backward)))
-    visited[:] = vis
+    chained = taken - before
+    if chained:
+        visited[np.fromiter(chained, np.int64, len(chained))] = ts
     return chains
+
+
+def _candidate_lists(vm, selected):
+    """:func:`silhouette_candidates` as Python lists (offsets, edges, orientations, TVertex
+    flags), for walking one step at a time; the last selection's are kept, since style
+    modules select the same edges (QI 0, say) again and again."""
+    key = np.packbits(np.asarray(selected, bool)).tobytes()
+    cached = vm.__dict__.get("_silhouette_lists")
+    if cached is not None and cached[0] == key:
+        return cached[1]
+    offsets, cand_edge, cand_orient, is_t = silhouette_candidates(vm, selected)
+    lists = (offsets.tolist(), cand_edge.tolist(), cand_orient.tolist(), is_t.tolist())
+    vm.__dict__["_silhouette_lists"] = (key, lists)
+    return lists
 
 
 class ChainTooLong(Exception):
@@ -238,24 +253,25 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
     last_v = vm.ve_vertices[:, 1].tolist()
     ok = candidate.tolist()
     stop_l = stop.tolist()
-    vis = visited.tolist()
     ts = int(time_stamp)
+    before = set(np.flatnonzero(visited >= ts).tolist())
+    taken = set(before)  # the edges taken at this time stamp
 
     groups = group.tolist() if group is not None else None
 
     def step(vertex, cur):
         for m in range(off[vertex], off[vertex + 1]):
             e = around[m]
-            if ok[e] and not (restrict_to_unvisited and vis[e] >= ts):
+            if ok[e] and not (restrict_to_unvisited and e in taken):
                 if groups is None or groups[e] == groups[cur]:
                     return e
         return -1
 
     chains = []
     for e in start_edges:
-        if vis[e] >= ts:
+        if e in taken:
             continue
-        vis[e] = ts
+        taken.add(e)
         forward = [(e, True)]
         cur, orient, steps = e, True, 0
         while True:  # incrementing: leave by the last vertex along the orientation
@@ -265,7 +281,7 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
                 break
             orient = first_v[nxt] == vertex
             forward.append((nxt, orient))
-            vis[nxt] = ts
+            taken.add(nxt)
             cur = nxt
             steps += 1
             if steps > limit:
@@ -279,12 +295,14 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
                 break
             orient = last_v[nxt] == vertex
             backward.append((nxt, orient))
-            vis[nxt] = ts
+            taken.add(nxt)
             cur = nxt
             steps += 1
             if steps > limit:
                 raise ChainTooLong
         backward.reverse()
         chains.append((e, backward + forward, len(backward)))
-    visited[:] = vis
+    chained = taken - before
+    if chained:
+        visited[np.fromiter(chained, np.int64, len(chained))] = ts
     return chains
