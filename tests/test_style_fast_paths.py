@@ -607,3 +607,26 @@ Operators.create(TrueUP1D(), [])
     free = run(vm, module.replace("@B@()", "TrueBP1D()").replace(
         "SameShapeIdBP1D,", "SameShapeIdBP1D, TrueBP1D,"), tmp_path, "free")  # fmt: skip
     assert len(free) != len(fast)  # the shape rule changed where chains end
+
+
+def test_material_colours_of_many_fedges_equal_one_at_a_time(tmp_path):
+    from linework.freestyle.functions import MaterialF0D
+    from linework.freestyle.shaders import _left_diffuse
+    from linework.scene.load import load_scene
+
+    box = trimesh.creation.box()
+    (tmp_path / "two.mtl").write_text("newmtl red\nKd 1 0 0\nnewmtl blue\nKd 0 0 1\n")
+    lines = ["mtllib two.mtl"] + [f"v {x} {y} {z}" for x, y, z in box.vertices]
+    for k, (a, b, c) in enumerate(box.faces):
+        lines += [f"usemtl {'red' if k < 6 else 'blue'}", f"f {a + 1} {b + 1} {c + 1}"]
+    (tmp_path / "box.obj").write_text("\n".join(lines) + "\n")
+    scene = {"objects": [{"mesh": "box.obj"}],
+             "camera": {"eye": [3, -4, 2.5], "target": [0, 0, 0], "up": [0, 0, 1]},
+             "width": 200, "height": 150}  # fmt: skip
+    (tmp_path / "scene.json").write_text(__import__("json").dumps(scene))
+    vm = build_viewmap(load_scene(str(tmp_path / "scene.json")))
+    fedges = np.r_[np.arange(vm.n_fedges), -1]
+    want = np.array([np.asarray(MaterialF0D._material_of(vm, int(f)).diffuse)[:3]
+                     for f in fedges])  # fmt: skip
+    assert np.array_equal(_left_diffuse(vm, fedges), want)
+    assert len({tuple(c) for c in want.tolist()}) == 3  # red, blue and the default

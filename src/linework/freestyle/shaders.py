@@ -48,7 +48,6 @@ from linework.freestyle.functions import (
     Curvature2DAngleF0D,
     DensityF0D,
     GetProjectedZF0D,
-    MaterialF0D,
     Normal2DF0D,
     Orientation2DF1D,
     ZDiscontinuityF0D,
@@ -1844,6 +1843,23 @@ _XYZ_TO_RGB = np.array(
 )  # fmt: skip
 
 
+def _left_diffuse(vm, fedges):
+    """``MaterialF0D``'s diffuse RGB for FEdges ``fedges`` (shape (m,); -1: none, the default
+    material's): the material of the face on an FEdge's left, else its right, shape (m, 3)."""
+    from linework.scene.scene import Material as SceneMaterial
+
+    fedges = np.asarray(fedges, np.int64)
+    default = np.asarray(SceneMaterial().diffuse, float)[:3]
+    if vm is None or len(fedges) == 0:
+        return np.tile(default, (len(fedges), 1))
+    materials = vm.scene.materials
+    table = np.array([np.asarray(m.diffuse, float)[:3] for m in materials] + [default])
+    faces = vm.fe_faces[np.maximum(fedges, 0)]
+    face = np.where(faces[:, 0] >= 0, faces[:, 0], faces[:, 1])
+    index = np.where(face >= 0, vm.scene.mesh.face_material[np.maximum(face, 0)], 0)
+    return table[np.where(fedges >= 0, index, len(materials))]
+
+
 class pyMaterialColorShader(StrokeShader):  # noqa: N801
     """The colour of the material under each vertex, adjusted in CIE L*u*v*: materials
     lighter than ``threshold`` (L*) are darkened and reddened, darker ones lightened and
@@ -1862,11 +1878,7 @@ class pyMaterialColorShader(StrokeShader):  # noqa: N801
         if not batch:
             return
         fedges, _ = _functions.strokes_fedges_at(batch)
-        vm = batch[0]._vm
-        distinct, inverse = np.unique(fedges, return_inverse=True)
-        diffuse = np.array([as_array(MaterialF0D._material_of(vm, f).diffuse)[:3]
-                            for f in distinct.tolist()]).reshape(-1, 3)  # fmt: skip
-        rgb = self._adjust(diffuse[inverse.ravel()])
+        rgb = self._adjust(_left_diffuse(batch[0]._vm, fedges))
         start = 0
         for st in batch:
             stroke_rgb, start = rgb[start : start + len(st)], start + len(st)
