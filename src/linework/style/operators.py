@@ -141,22 +141,28 @@ def _fast_chains(ctx, it, pred, forward_only):
     """Chains by the built-in silhouette rule over arrays, or None when it does not apply.
 
     It applies to an unmodified built-in ChainSilhouetteIterator (a subclass that overrides
-    ``traverse`` or ``init`` gets the general path) with a stopping predicate that has a
-    vectorised form.
+    ``traverse`` or ``init`` gets the general path) or sketchy iterator
+    (:mod:`linework.style.fastsketchy`) with a stopping predicate that has a vectorised form.
     """
     from linework.style.fastchain import chain_silhouettes
+    from linework.style.fastsketchy import chain_sketchy, sketchy_rule
 
+    sketchy = sketchy_rule(it)
     rule = getattr(type(it), "_fast_rule", None)
-    if rule is None or rule[0] != "silhouette":
-        return None
-    if type(it).traverse is not rule[1] or type(it).init is not rule[2]:
-        return None
+    if sketchy is None:
+        if rule is None or rule[0] != "silhouette":
+            return None
+        if type(it).traverse is not rule[1] or type(it).init is not rule[2]:
+            return None
     fast_pred = getattr(pred, "_evaluate_viewedges", None)
     if fast_pred is None:
         return None
     vm = ctx.viewmap
     n = vm.n_viewedges
     stop = np.asarray(fast_pred(ctx, np.arange(n)), bool)
+    if sketchy is not None:
+        return chain_sketchy(ctx, it, sketchy, stop, not forward_only, ctx.max_chain_steps,
+                             _name(it))  # fmt: skip
     selected = ctx.selected if it._restrict_to_selection else np.ones(n, bool)
     lists = chain_silhouettes(
         vm,
