@@ -318,17 +318,7 @@ class _Geom:
         if self.kind == "sv":
             ids = self.seq.ids
             return look.find_near(ids[j], ids[j + 1])
-        a0, b0, t0 = self.abt(j)
-        a1, b1, t1 = self.abt(j + 1)
-        # the FEdge the first point lies on, unless it sits at that FEdge's far end
-        out = look.find(a0, b0)
-        out[t0 >= 1.0] = -1
-        for u, v in ((a1, b1), (a0, b0), (a0, a1), (b0, a1), (a0, b1), (b0, b1)):
-            miss = out < 0
-            if not miss.any():
-                break
-            out[miss] = look.find_near(u[miss], v[miss])
-        return out
+        return _fedges_between(look, *self.abt(j), *self.abt(j + 1))
 
     def fedges_at(self, k):
         """Freestyle's (fe1, fe2) at points ``k``: at an interior point the FEdges coming in
@@ -358,6 +348,60 @@ class _Geom:
             np.where(fe2 >= 0, fv[np.maximum(fe2, 0)], -1),
         )
 
+
+
+def _fedges_between(look, a0, b0, t0, a1, b1, t1):
+    """FEdge under each segment from point (a0, b0, t0) to point (a1, b1, t1) (CurvePoint
+    triples, arrays of one shape), -1 where none."""
+    # the FEdge the first point lies on, unless it sits at that FEdge's far end
+    out = look.find(a0, b0)
+    out[t0 >= 1.0] = -1
+    for u, v in ((a1, b1), (a0, b0), (a0, a1), (b0, a1), (a0, b1), (b0, b1)):
+        miss = out < 0
+        if not miss.any():
+            break
+        out[miss] = look.find_near(u[miss], v[miss])
+    return out
+
+
+def strokes_fedges_at(strokes):
+    """:meth:`_Geom.fedges_at` of every vertex of many strokes at once.
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+        Strokes of one view map (or of none).
+
+    Returns
+    -------
+    fe1, fe2 : ndarray of shape (sum of the strokes' lengths,), int
+        The strokes' vertices concatenated; -1 for none.
+    """
+    counts = np.array([len(st) for st in strokes], np.int64)
+    total = int(counts.sum())
+    fe1, fe2 = np.full(total, -1, np.int64), np.full(total, -1, np.int64)
+    vm = next((st._vm for st in strokes if st._vm is not None), None)
+    if total == 0 or vm is None or vm.n_fedges == 0:
+        return fe1, fe2
+    a = np.concatenate([st._a for st in strokes])
+    b = np.concatenate([st._b for st in strokes])
+    t = np.concatenate([st._t for st in strokes])
+    base = np.repeat(np.cumsum(counts) - counts, counts)
+    n = np.repeat(counts, counts)
+    k = np.arange(total) - base
+    look = _lookup(vm)
+
+    def under(j):  # the FEdge under each segment j -> j + 1 (global indices)
+        return _fedges_between(look, a[j], b[j], t[j], a[j + 1], b[j + 1], t[j + 1])
+
+    multi = np.flatnonzero(n >= 2)
+    fe1[multi] = under(base[multi] + np.where(k[multi] == 0, 0,
+                                              np.minimum(k[multi] - 1, n[multi] - 2)))  # fmt: skip
+    interior = np.flatnonzero((k > 0) & (k < n - 1))
+    fe2[interior] = under(interior)
+    borrow = (fe1 < 0) & (fe2 >= 0)
+    fe1[borrow], fe2[borrow] = fe2[borrow], -1
+    return fe1, fe2
 
 def _unit(d):
     """Rows of ``d`` scaled to length 1 (zero rows stay zero)."""
@@ -1266,49 +1310,94 @@ class CurveMaterialF0D(UnaryFunction0DMaterial):
 # --- 1D functions ----------------------------------------------------------------------------
 
 
-def _integrating(make0d):
-    """The ``__call__`` of a 1D function integrating ``make0d()`` over an element's vertices."""
+def _integrating(make0d, pointwise=False):
+    """The ``__call__`` of a 1D function integrating ``make0d()`` over an element's vertices
+    (``pointwise``: a 0D function whose value at a point depends on that point alone)."""
 
     def call(self, inter):
         return _over_vertices(make0d(), inter, self.integration_type, self.name)
 
+    if pointwise:
+        call._pointwise_function = make0d  # (for integrate_vertices_many)
     return call
+
+
+def integrate_vertices_many(func1d, inters):
+    """``func1d(inter)`` for many chains at once, or None where that does not apply.
+
+    It applies to a built-in 1D function integrating a pointwise scalar 0D function over an
+    element's vertices (``GetZF1D``, ``GetProjectedXF1D``, ...) and to Chains of one view
+    map: their vertices are gathered together and the 0D function evaluated over all of them
+    in one pass; each chain's values are then combined as :func:`integrate` combines them
+    (the same numbers).
+
+    Parameters
+    ----------
+    func1d : UnaryFunction1D
+    inters : list of Interface1D
+
+    Returns
+    -------
+    list of float, or None
+    """
+    from linework.style.curve import Chain
+    from linework.style.pieces import curve_points
+
+    make0d = getattr(type(func1d).__call__, "_pointwise_function", None)
+    if make0d is None or not inters:
+        return None
+    func0d = make0d()
+    if not (_is_vectorised(func0d) and isinstance(func0d, UnaryFunction0DDouble)):
+        return None
+    if any(type(c) is not Chain or c._vm is None for c in inters):
+        return None
+    vm = inters[0]._vm
+    if any(c._vm is not vm for c in inters):
+        return None
+    kind = int(func1d.integration_type)
+    a, b, t, counts = curve_points(inters)
+    values = np.asarray(func0d._values(_Geom(_PointSequence(vm, a, b, t)), np.arange(len(a))),
+                        float)  # fmt: skip
+    out = []
+    for lo, n in zip((np.cumsum(counts) - counts).tolist(), counts.tolist(), strict=True):
+        out.append(float(_reduce(values[lo : lo + n], kind, False)) if n else 0.0)
+    return out
 
 
 class GetXF1D(UnaryFunction1DDouble):
     """The X 3D coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetXF0D)
+    __call__ = _integrating(GetXF0D, pointwise=True)
 
 
 class GetYF1D(UnaryFunction1DDouble):
     """The Y 3D coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetYF0D)
+    __call__ = _integrating(GetYF0D, pointwise=True)
 
 
 class GetZF1D(UnaryFunction1DDouble):
     """The Z 3D coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetZF0D)
+    __call__ = _integrating(GetZF0D, pointwise=True)
 
 
 class GetProjectedXF1D(UnaryFunction1DDouble):
     """The projected X coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetProjectedXF0D)
+    __call__ = _integrating(GetProjectedXF0D, pointwise=True)
 
 
 class GetProjectedYF1D(UnaryFunction1DDouble):
     """The projected Y coordinate of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetProjectedYF0D)
+    __call__ = _integrating(GetProjectedYF0D, pointwise=True)
 
 
 class GetProjectedZF1D(UnaryFunction1DDouble):
     """The projected depth of a 1D element, integrated over its vertices."""
 
-    __call__ = _integrating(GetProjectedZF0D)
+    __call__ = _integrating(GetProjectedZF0D, pointwise=True)
 
 
 class Curvature2DAngleF1D(UnaryFunction1DDouble):

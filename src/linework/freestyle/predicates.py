@@ -35,6 +35,7 @@ from linework.freestyle.functions import (
     ZDiscontinuityF1D,
     _Geom,
     _material_of_fedge,
+    integrate_vertices_many,
     pyCurvilinearLengthF0D,
     pyDensityAnisotropyF1D,
     pyViewMapGradientNormF1D,
@@ -806,6 +807,29 @@ class pyIsOccludedByUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
                     return True
         return False
 
+    def _evaluate_viewedges(self, ctx, idx):
+        """:meth:`__call__` on ViewEdges ``idx`` at once: their end SVertices' ViewVertices,
+        and per TVertex whether an edge of shape ``id`` passes there."""
+        from linework.style.elements import graph
+
+        vm = ctx.viewmap
+        idx = np.asarray(idx, np.int64)
+        if len(idx) == 0 or vm.n_viewvertices == 0:
+            return np.zeros(len(idx), bool)
+        edge_hit = _id_matches_shape(vm, vm.ve_shape[vm.vv_edges], self._id)
+        hits_before = np.concatenate([[0], np.cumsum(edge_hit)])
+        off = vm.vv_edge_offsets
+        vertex_hit = (hits_before[off[1:]] > hits_before[off[:-1]]) & (
+            (vm.vv_nature & N.T_VERTEX) != 0
+        )
+        vv_of_sv = graph(vm).vv_of_sv
+        line = vm.polyline_offsets
+        ends = vm.polyline_svertices[np.stack([line[idx], line[idx + 1] - 1], axis=1)]
+        vv = vv_of_sv[ends]  # (k, 2) the ViewVertex at each end, -1 for none
+        at_end = np.where(vv >= 0, vertex_hit[np.maximum(vv, 0)], False).any(axis=1)
+        own = _id_matches_shape(vm, vm.ve_shape[idx], self._id)
+        return at_end & ~own
+
 
 class pyIsInOccludersListUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
     """One of the shapes in front of the element (:class:`GetOccludersF1D`) has Id ``id``."""
@@ -968,6 +992,11 @@ class pyClosedCurveUP1D(UnaryPredicate1D):  # noqa: N801 - Blender's name
 # --- binary 1D predicates --------------------------------------------------------------------
 
 
+def _value_of_func(self, inter):
+    """The ``_value`` of a sorting predicate that compares a 1D function's values."""
+    return self.func(inter)
+
+
 class _GreaterValueBP1D(BinaryPredicate1D):
     """``inter1`` comes first when its value (``_value``) is greater than ``inter2``'s.
 
@@ -978,6 +1007,14 @@ class _GreaterValueBP1D(BinaryPredicate1D):
 
     def _value(self, inter):
         raise NotImplementedError
+
+    def _values(self, inters):
+        """``_value`` of each element, a list (a built-in integral over chains at once)."""
+        func = getattr(self, "func", None)
+        many = None
+        if func is not None and type(self)._value is _value_of_func:
+            many = integrate_vertices_many(func, inters)
+        return many if many is not None else [self._value(x) for x in inters]
 
     def __call__(self, inter1, inter2):
         return bool(self._value(inter1) > self._value(inter2))
@@ -1091,8 +1128,7 @@ class pyZBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetZF1D(iType)
 
-    def _value(self, inter):
-        return self.func(inter)
+    _value = _value_of_func
 
 
 class pyProjectedXBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
@@ -1101,8 +1137,7 @@ class pyProjectedXBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedXF1D(iType)
 
-    def _value(self, inter):
-        return self.func(inter)
+    _value = _value_of_func
 
 
 class pyProjectedYBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
@@ -1111,8 +1146,7 @@ class pyProjectedYBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name
     def __init__(self, iType=IntegrationType.MEAN):  # noqa: N803 - Blender's argument name
         self.func = GetProjectedYF1D(iType)
 
-    def _value(self, inter):
-        return self.func(inter)
+    _value = _value_of_func
 
 
 class pyZDiscontinuityBP1D(_GreaterValueBP1D):  # noqa: N801 - Blender's name

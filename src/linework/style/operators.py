@@ -174,7 +174,7 @@ def _fast_chains(ctx, it, pred, forward_only):
         bidirectional=not forward_only,
         restrict_to_unvisited=it._restrict_to_unvisited,
     )
-    return [Chain._from_edges(vm, edges, start) for start, edges in lists]
+    return Chain._many_from_edges(vm, lists)
 
 
 def chain(it, pred=None, modifier=None):
@@ -430,7 +430,7 @@ def sort(pred):
         if _sorts_by_value(pred):
             # one value per element instead of two predicate calls per comparison; a stable
             # descending sort orders ties as the comparison sort below does
-            values = [pred._value(x) for x in ctx.active]
+            values = pred._values(ctx.active)
             order = sorted(range(len(values)), key=values.__getitem__, reverse=True)
             ctx.active = [ctx.active[k] for k in order]
         else:
