@@ -347,7 +347,8 @@ def _smooth_by_gathers(shader, strokes):
 
 @pytest.mark.parametrize("args", [(300, 0.05, 0, 0.2, 0, 0, 0, 0.5), (100, 0.1, 0, 0.2, 0, 0, 0, 1),
                                   (40, 0.2, 0.3, 0.1, 0.0, 2.0, 1.5, 1.5)])  # fmt: skip
-def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args):
+@pytest.mark.parametrize("degenerate", [False, True])
+def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args, degenerate):
     from linework.freestyle.shaders import SmoothingShader
     from linework.style.curve import Stroke
 
@@ -356,10 +357,13 @@ def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args):
     for n in (3, 4, 5, 9, 40, 120, 7):
         pts = np.cumsum(rng.uniform(-6, 6, (n, 2)), axis=0) + 200
         strokes.append(pts)
-    # level and upright runs (exact zeros in the edge vectors), a repeated point
+    # level and upright runs (exact zeros in the edge vectors)
     strokes.append(np.c_[np.linspace(10, 90, 30), np.full(30, 50.0)])
     strokes.append(np.c_[np.full(12, 20.0), np.linspace(5, 60, 12)])
-    strokes.append(np.array([[1.0, 1.0], [5.0, 2.0], [5.0, 2.0], [9.0, 7.0], [12.0, 3.0]]))
+    if degenerate:  # a repeated point (an edge of length 0), a line that turns right back
+        strokes.append(np.array([[1.0, 1.0], [5.0, 2.0], [5.0, 2.0], [9.0, 7.0], [12.0, 3.0]]))
+        strokes.append(np.array([[10.0, 10.0], [20.0, 10.0], [10.0, 10.0], [15.0, 30.0],
+                                 [40.0, 5.0], [41.0, 6.0]]))  # fmt: skip
     shader = SmoothingShader(*args)
     made = [Stroke._from_points(None, [-1] * len(p), [-1] * len(p), [0.0] * len(p), p.copy())
             for p in strokes]  # fmt: skip

@@ -319,6 +319,28 @@ def _end_direction(p, end):
     return v / np.linalg.norm(v)
 
 
+def _reciprocal(x, out, plain):
+    """1 / x into ``out``; where x is 0, 1 (``plain``: x has no zero)."""
+    if plain:
+        np.divide(1.0, x, out=out)
+    else:
+        np.divide(1.0, np.where(x > 0, x, 1.0), out=out)
+
+
+def _linear_filter():
+    """scipy's linear filter ``f(b, a, x)`` along the last axis: its compiled core where scipy
+    has it (lfilter's checks cost more than the filter on short strokes), else lfilter."""
+    from scipy.signal import lfilter  # imported on first use: it costs half a second
+
+    try:
+        from scipy.signal import _sigtools
+
+        core = _sigtools._linear_filter
+    except (ImportError, AttributeError):  # pragma: no cover - another scipy
+        return lfilter
+    return lambda b, a, x: core(b, a, x, -1)
+
+
 def _stop(x, sigma):
     """Edge-stopping weight exp(-x^2 / sigma^2); 1 everywhere when sigma is 0."""
     if sigma == 0.0:
@@ -772,61 +794,118 @@ class SmoothingShader(StrokeShader):
         # per vertex 1 .. n_all - 2 (every vertex but the very first and last: arrays over
         # them are slices, not gathers; the values at strokes' ends are computed, unused)
         moves_normal = np.repeat(lengths > 4, lengths)[1:-1]
-        all_move_normal = bool(moves_normal.all())
         inner = idx - 1  # the moving vertices among 1 .. n_all - 2
         horizon = int(np.ceil(np.log(1e-17) / np.log(fp))) if fp > 0 else 0
         # the strokes' moving vertices laid out with ``horizon`` empty slots between strokes:
         # one linear filter over the whole layout then sums each stroke's recurrence, what
         # leaks from the stroke before having faded below double precision
         pos = idx + run * horizon
-        from scipy.signal import lfilter  # imported on first use: it costs half a second
-
         # 2D points as complex numbers: a difference, a length and a turn by 90° are one
         # operation each, which matters over hundreds of iterations
-        padded = np.zeros(int(pos[-1]) + 1 if len(pos) else 0, complex)
-        # the filter y_i = c_i + fp y_(i-1) runs on the real and imaginary parts at once: as
-        # interleaved reals, y_j = c_j + fp y_(j-2) (the same additions and products)
-        padded_re = padded.view(np.float64)
-        feedback = [1.0, 0.0, -fp]
         z = q[:, 0] + 1j * q[:, 1]
-        k = np.zeros(n_all)
-        fc, fcd, an, ac = self._fc, self._fcd, self._an, self._ac
-        for _ in range(self._iterations):
-            edge = z[1:] - z[:-1]  # every edge, those between strokes unused
-            length = np.abs(edge)
-            unit = edge / np.where(length > 0, length, 1.0)
-            lba, lbc = length[:-1], length[1:]
-            uba, ubc = -unit[:-1], unit[1:]
-            perp = 1j * (ubc - uba)
-            lp = np.abs(perp)
-            normal = perp / np.where(lp > 0, lp, 1.0)
-            bend = ((uba + ubc) * normal.conjugate()).real
-            den = 0.5 * lba + lbc
-            k_in = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0), bend)
-            k[1:-1] = k_in
-            # the ends take their neighbours' curvature
-            k[starts] = k[starts + 1]
-            k[ends - 1] = k[ends - 2]
-            dc1, dc2 = k_in - k[:-2], k_in - k[2:]
-            # (a weight of 1, sigma 0, multiplies nothing: left out, the same numbers)
-            move = fc * k_in if an == 0.0 else fc * k_in * _stop(k_in, an)
-            if ac == 0.0:
-                move = move + fcd * (dc1 + dc2)
-            else:
-                move = move + fcd * (_stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2)
-            m = z[1:-1] + (move if all_move_normal else np.where(moves_normal, move, 0.0)) * normal
-            c = (1.0 - 2.0 * fp) * m + fp * z[2:]
-            c[starts] += fp * z[starts]  # the first moving vertex follows its fixed end
-            if fp > 0:
-                padded[pos] = c[inner]
-                z[idx] = lfilter([1.0], feedback, padded_re).view(complex)[pos]
-            else:
-                z[idx] = c[inner]
+        self._iterate(z, starts, ends, idx, inner, pos, moves_normal)
         q = np.stack([z.real, z.imag], axis=-1)
         out = p0 + self._carricature * (q - p0)
         for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
             st.points[:] = out[lo:hi]
             st.update_length()
+
+    def _iterate(self, z, starts, ends, idx, inner, pos, moves_normal):
+        """The iterations of :meth:`shade_many` on the strokes' points ``z`` (n,), complex,
+        in place.
+
+        Each step is the arithmetic of the vertex-by-vertex sweep, rounded the same way:
+        divisions by a length are multiplications by its reciprocal (which is what dividing
+        a complex number by a real one does), the complex products and moduli are numpy's
+        own, on contiguous arrays; outputs go to buffers made once.
+
+        Parameters
+        ----------
+        z : ndarray of shape (n,), complex
+            The strokes' vertices, one stroke after the other.
+        starts, ends : ndarray of shape (s,)
+            Where each stroke's vertices start and end in ``z``.
+        idx : ndarray of shape (m,)
+            The vertices that move (all but each stroke's ends).
+        inner : ndarray of shape (m,)
+            The same among vertices 1 .. n - 2.
+        pos : ndarray of shape (m,)
+            Their places in the filter's layout (``horizon`` empty slots between strokes).
+        moves_normal : ndarray of shape (n - 2,), bool
+            Whether vertices 1 .. n - 2 move along their normals.
+        """
+        fp, fc, fcd, an, ac = self._fp, self._fc, self._fcd, self._an, self._ac
+        n = len(z)
+        # the filter y_i = c_i + fp y_(i-1) runs on the real and imaginary parts at once: as
+        # interleaved reals, y_j = c_j + fp y_(j-2) (the same additions and products)
+        padded = np.zeros(int(pos[-1]) + 1 if len(pos) else 0, complex)
+        padded_re = padded.view(np.float64)
+        linear_filter = _linear_filter()
+        feedback = np.array([1.0, 0.0, -fp])
+        forward = np.array([1.0])
+        still = None if moves_normal.all() else np.flatnonzero(~moves_normal)
+        k = np.zeros(n)
+        k_in = k[1:-1]  # the inner vertices' curvature, written in place
+        edge, unit = np.empty(n - 1, complex), np.empty(n - 1, complex)
+        length, inv_length = np.empty(n - 1), np.empty(n - 1)
+        lba, lbc = length[:-1], length[1:]
+        turn, normal = np.empty(n - 2, complex), np.empty(n - 2, complex)
+        bend_c, work = np.empty(n - 2, complex), np.empty(n - 2, complex)
+        bend = bend_c.real
+        turn_length, inv_turn = np.empty(n - 2), np.empty(n - 2)
+        den, dc1, dc2, move = (np.empty(n - 2) for _ in range(4))
+        for _ in range(self._iterations):
+            np.subtract(z[1:], z[:-1], out=edge)  # every edge, those between strokes unused
+            np.absolute(edge, out=length)
+            # no edge shorter than 1e-12: no guard below changes anything
+            plain = length.min() > 1e-12
+            _reciprocal(length, inv_length, plain)
+            np.multiply(edge, inv_length, out=unit)
+            # ubc - uba with uba = -unit[:-1], ubc = unit[1:]: the normal is i (ubc - uba)
+            # over its modulus (the modulus of i w is that of w)
+            np.add(unit[1:], unit[:-1], out=turn)
+            np.absolute(turn, out=turn_length)
+            _reciprocal(turn_length, inv_turn, turn_length.min() > 0)
+            np.multiply(turn, 1j, out=normal)
+            np.multiply(normal, inv_turn, out=normal)
+            # the bend: the real part of (uba + ubc) times the conjugate normal
+            np.subtract(unit[1:], unit[:-1], out=bend_c)
+            np.conjugate(normal, out=work)
+            np.multiply(bend_c, work, out=bend_c)
+            np.multiply(lba, 0.5, out=den)
+            np.add(den, lbc, out=den)
+            if plain:
+                np.divide(bend, den, out=k_in)
+            else:
+                k_in[:] = np.where(lba + lbc > 1e-12, bend / np.where(den != 0, den, 1.0),
+                                   bend)  # fmt: skip
+            # the ends take their neighbours' curvature (k_in there is unused)
+            k[starts] = k[starts + 1]
+            k[ends - 1] = k[ends - 2]
+            np.subtract(k_in, k[:-2], out=dc1)
+            np.subtract(k_in, k[2:], out=dc2)
+            # (a weight of 1, sigma 0, multiplies nothing: left out, the same numbers)
+            if ac == 0.0:
+                np.add(dc1, dc2, out=move)
+                np.multiply(move, fcd, out=move)
+            else:
+                move[:] = fcd * (_stop(dc1, ac) * dc1 + _stop(dc2, ac) * dc2)
+            if fc != 0.0:
+                move += fc * k_in if an == 0.0 else fc * k_in * _stop(k_in, an)
+            if still is not None:
+                move[still] = 0.0
+            # c = (1 - 2 fp) (z + move normal) + fp z_next, and fp z_prev at a stroke's start
+            np.multiply(normal, move, out=work)
+            np.add(z[1:-1], work, out=work)
+            np.multiply(work, 1.0 - 2.0 * fp, out=work)
+            np.multiply(z[2:], fp, out=bend_c)
+            np.add(work, bend_c, out=work)
+            work[starts] += fp * z[starts]  # the first moving vertex follows its fixed end
+            if fp > 0:
+                padded[pos] = work[inner]
+                z[idx] = linear_filter(forward, feedback, padded_re).view(complex)[pos]
+            else:
+                z[idx] = work[inner]
 
     @staticmethod
     def _curvature(q, closed):
