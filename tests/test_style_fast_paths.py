@@ -206,6 +206,29 @@ Operators.create(TrueUP1D(), [])
 
 
 @pytest.mark.parametrize("form", ["one", "two"])
+def test_sequential_split_at_back_t_vertices_over_all_chains_equals_calling_it(torus_vm,
+                                                                              tmp_path, form):
+    """pyBackTVertexUP0D (a point's QI comes from the FEdge before it on its own chain): all
+    chains' points at once against the predicate asked point by point."""
+    module = HEAD + """
+from freestyle.predicates import pyBackTVertexUP0D, pyVertexNatureUP0D
+from freestyle.types import Nature
+
+Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+Operators.sequential_split(@SPLIT@)
+Operators.create(TrueUP1D(), [])
+"""
+    start, stop = "pyVertexNatureUP0D(Nature.T_VERTEX)", "pyBackTVertexUP0D()"
+    fast_args = stop if form == "one" else f"{start}, {stop}, 3.0"
+    slow_args = f"Slow0D({stop})" if form == "one" else f"Slow0D({start}), Slow0D({stop}), 3.0"
+    fast = run(torus_vm, module.replace("@SPLIT@", fast_args), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@SPLIT@", slow_args), tmp_path, "slow")
+    whole = run(torus_vm, module.replace("Operators.sequential_split(@SPLIT@)", ""), tmp_path, "w")
+    assert len(fast) > len(whole)  # the hidden lines' T-vertices cut them
+    same_strokes(fast, slow)
+
+
+@pytest.mark.parametrize("form", ["one", "two"])
 def test_sequential_split_with_nature_predicates_equals_calling_them(torus_vm, tmp_path, form):
     module = HEAD + """
 from freestyle.predicates import pyVertexNatureUP0D
@@ -477,3 +500,30 @@ def vm_edge(vm):
     from linework.style.elements import ViewEdge
 
     return ViewEdge(vm, 0)
+
+
+def test_quantitative_invisibility_over_all_chains_equals_each_chain_alone(torus_vm):
+    """The QI that pyBackTVertexUP0D reads, at every point of many sampled chains at once,
+    against QuantitativeInvisibilityF0D on each chain's own points (ends included)."""
+    from linework.freestyle.chainingiterators import ChainSilhouetteIterator
+    from linework.freestyle.functions import QuantitativeInvisibilityF0D, _Geom
+    from linework.style.context import StyleContext, using_context
+    from linework.style.curve import _PointSequence
+    from linework.style.fastsplit import _qi_on_pieces
+    from linework.style.operators import Operators
+    from linework.style.pieces import chain_pieces, sample_pieces
+
+    ctx = StyleContext(torus_vm)
+    with using_context(ctx):
+        Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+    chains = [c for c in ctx.chains if len(c) >= 2]
+    pieces = sample_pieces(chain_pieces(chains), 3.0)
+    geom = _Geom(_PointSequence(torus_vm, pieces.a, pieces.b, pieces.t))
+    got = _qi_on_pieces(geom, pieces, np.arange(len(pieces.a)))
+    want = []
+    for lo, hi in zip(pieces.starts.tolist(), pieces.ends.tolist(), strict=True):
+        own = _Geom(_PointSequence(torus_vm, pieces.a[lo:hi], pieces.b[lo:hi], pieces.t[lo:hi]))
+        want.append(QuantitativeInvisibilityF0D()._values(own, np.arange(hi - lo)))
+    want = np.concatenate(want)
+    assert np.array_equal(got, want)
+    assert (want > 0).any() and (want == 0).any()

@@ -854,6 +854,7 @@ class SmoothingShader(StrokeShader):
         bend = bend_c.real
         turn_length, inv_turn = np.empty(n - 2), np.empty(n - 2)
         den, dc1, dc2, move = (np.empty(n - 2) for _ in range(4))
+        first_pull = fp * z[starts]  # the strokes' first vertices stay where they are
         for _ in range(self._iterations):
             np.subtract(z[1:], z[:-1], out=edge)  # every edge, those between strokes unused
             np.absolute(edge, out=length)
@@ -900,7 +901,7 @@ class SmoothingShader(StrokeShader):
             np.multiply(work, 1.0 - 2.0 * fp, out=work)
             np.multiply(z[2:], fp, out=bend_c)
             np.add(work, bend_c, out=work)
-            work[starts] += fp * z[starts]  # the first moving vertex follows its fixed end
+            work[starts] += first_pull  # the first moving vertex follows its fixed end
             if fp > 0:
                 padded[pos] = work[inner]
                 z[idx] = linear_filter(forward, feedback, padded_re).view(complex)[pos]

@@ -428,7 +428,7 @@ def chains_from_walks(vm, walks):
         c = Chain(Id(ViewEdge(vm, start).id))
         c._vm = vm
         m = int(n_runs[k])
-        c._edges = [(int(e), bool(o)) for e, o in runs[pos : pos + m]]
+        c._edges = runs[pos : pos + m]  # (int, bool) pairs, as pushing makes them
         pos += m
         hi_sv = int(chain_end[k])
         c._svs = kept[lo_sv:hi_sv]

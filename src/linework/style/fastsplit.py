@@ -2,7 +2,8 @@
 
 Chain by chain the operator is a dozen small numpy calls (resampling, arc lengths, the
 predicates); here all chains go through the same few calls over their concatenated points, for
-the built-in 0D predicates whose value at a point depends on that point alone.
+the built-in 0D predicates whose value at a point depends on that point alone (or on it and
+its neighbours on its own curve: pyBackTVertexUP0D's quantitative invisibility).
 
 Nothing is approximated: each chain is still resampled from its own start, with the same
 floating-point operations in the same order as the general path, so the pieces come out the
@@ -36,17 +37,54 @@ def _piece_chain(top, vm, a, b, t, x=None):
 
 
 def _pointwise_holds(pred):
-    """``holds(geom, k)`` of a built-in 0D predicate whose value at a point depends on that
-    point alone (so that it can be asked about many curves' points at once), else None."""
-    from linework.freestyle.functions import pyCurvilinearLengthF0D
-    from linework.freestyle.predicates import pyUEqualsUP0D, pyVertexNatureUP0D
+    """``holds(geom, k, pieces)`` of a built-in 0D predicate whose value at a point depends on
+    that point alone, or on it and its neighbours on its own curve (so that it can be asked
+    about many curves' points at once), else None."""
+    from linework.freestyle.functions import QuantitativeInvisibilityF0D, pyCurvilinearLengthF0D
+    from linework.freestyle.predicates import (
+        pyBackTVertexUP0D,
+        pyUEqualsUP0D,
+        pyVertexNatureUP0D,
+    )
 
     kind = type(pred)
-    if kind in (TrueUP0D, FalseUP0D, pyVertexNatureUP0D):
-        return pred._holds
-    if kind is pyUEqualsUP0D and type(pred._func) is pyCurvilinearLengthF0D:
-        return pred._holds
+    if kind in (TrueUP0D, FalseUP0D, pyVertexNatureUP0D) or (
+        kind is pyUEqualsUP0D and type(pred._func) is pyCurvilinearLengthF0D
+    ):
+        return lambda geom, k, pieces: pred._holds(geom, k)
+    if kind is pyBackTVertexUP0D and type(pred._getQI) is QuantitativeInvisibilityF0D:
+        return _back_tvertex_holds
     return None
+
+
+def _back_tvertex_holds(geom, k, pieces):
+    """pyBackTVertexUP0D at points ``k`` of many curves: a TVertex where the quantitative
+    invisibility (the ViewEdge of the FEdge before the point, after it at a curve's start)
+    is not 0 -- what ``_holds`` finds on each curve alone."""
+    from linework.viewmap import nature as N
+
+    out = (geom.natures(k) & N.T_VERTEX) != 0
+    if out.any():
+        out[out] = _qi_on_pieces(geom, pieces, k[out]) != 0
+    return out
+
+
+def _qi_on_pieces(geom, pieces, k):
+    """QuantitativeInvisibilityF0D at points ``k`` of ``pieces`` (each of two points or more),
+    the FEdges taken on each point's own curve as :meth:`_Geom.fedges_at` takes them."""
+    run, place = runs(pieces.counts)
+    r, i = run[k], place[k]
+    n = pieces.counts[r]
+    fe1 = geom.segment_fedges(np.where(i == 0, k, k - 1))
+    interior = (i > 0) & (i < n - 1)
+    fe2 = np.full(len(k), -1, np.int64)
+    if interior.any():
+        fe2[interior] = geom.segment_fedges(k[interior])
+    borrow = (fe1 < 0) & (fe2 >= 0)
+    fe1[borrow] = fe2[borrow]
+    vm = geom.vm
+    ve1 = np.where(fe1 >= 0, vm.fe_viewedge[np.maximum(fe1, 0)], -1)
+    return np.where(ve1 >= 0, vm.ve_qi[np.maximum(ve1, 0)], 0).astype(np.int64)
 
 
 def sequential_split_arrays(chains, preds, sampling):
@@ -89,18 +127,19 @@ def sequential_split_arrays(chains, preds, sampling):
     inner = ~first & ~last
     if len(holds) == 1:
         # cut at the inner points where it holds: pieces between consecutive cuts
-        cuts = np.flatnonzero(first | last | (inner & np.asarray(holds[0](geom, every), bool)))
+        cut = inner & np.asarray(holds[0](geom, every, pieces), bool)
+        cuts = np.flatnonzero(first | last | cut)
         same = run[cuts[:-1]] == run[cuts[1:]]
         lo, hi = cuts[:-1][same], cuts[1:][same]
     else:
         # a piece starts at the first point and where the start holds inside, and ends at
         # the first point after its start where the stop holds (else at the last point)
-        lo = np.flatnonzero(first | (inner & np.asarray(holds[0](geom, every), bool)))
+        lo = np.flatnonzero(first | (inner & np.asarray(holds[0](geom, every, pieces), bool)))
         # as Freestyle walks, a piece holds at least the point after its start: the stop is
         # asked from the second point after it (and never at a chain's first two points)
         early = first.copy()
         early[pieces.starts + 1] = True
-        stops = np.flatnonzero(~early & np.asarray(holds[1](geom, every), bool))
+        stops = np.flatnonzero(~early & np.asarray(holds[1](geom, every, pieces), bool))
         j = np.searchsorted(stops, lo + 1, side="right")
         at = stops[np.minimum(j, len(stops) - 1)] if len(stops) else lo
         found = (j < len(stops)) & (run[at] == run[lo])
