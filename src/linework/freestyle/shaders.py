@@ -431,31 +431,54 @@ def _along(func, stroke):
     return np.array([as_array(v) if isinstance(v, Vector) else float(v) for v in out])
 
 
-def _polygon_corners(p, tolerance):
-    """Indices of the corners of Freestyle's polygonal approximation of ``p`` (n, 2).
+def _polygon_corners_many(p, offsets, tolerance):
+    """The corners of Freestyle's polygonal approximation of many polylines at once.
 
-    From the piece joining the first and last vertices, a piece of more than two vertices
-    whose vertices stray farther than ``tolerance`` from its chord is cut in two at its middle
-    vertex (by count), until every piece fits.
+    From the piece joining a polyline's first and last vertices, a piece of more than two
+    vertices whose vertices stray farther than ``tolerance`` from its chord is cut in two at
+    its middle vertex (by count), until every piece fits. All polylines' pieces that still
+    need the test are tested in the same round.
+
+    Parameters
+    ----------
+    p : ndarray of shape (N, 2)
+        The polylines' vertices, concatenated.
+    offsets : ndarray of shape (S + 1,), int
+        Polyline ``i`` is ``p[offsets[i]:offsets[i + 1]]``, of at least 2 vertices.
+    tolerance : float
+
+    Returns
+    -------
+    ndarray of shape (N,), bool
+        Whether each vertex is a corner.
     """
-    n = len(p)
-    corners = {0, n - 1}
-    stack = [(0, n - 1)]
-    while stack:
-        i, j = stack.pop()
-        if j - i < 2:
-            continue
-        a, b = p[i], p[j]
-        ab = b - a
-        den = float(ab @ ab)
-        q = p[i:j] - a
-        t = np.clip(q @ ab / den, 0.0, 1.0) if den > 0 else np.zeros(len(q))
-        if np.linalg.norm(q - t[:, None] * ab, axis=1).max() > tolerance:
-            m = i + (j - i) // 2
-            corners.add(m)
-            stack.append((i, m))
-            stack.append((m, j))
-    return np.array(sorted(corners))
+    offsets = np.asarray(offsets, np.int64)
+    corner = np.zeros(len(p), bool)
+    corner[offsets[:-1]] = corner[offsets[1:] - 1] = True
+    i, j = offsets[:-1], offsets[1:] - 1
+    while len(i):
+        wide = j - i >= 2
+        i, j = i[wide], j[wide]
+        if not len(i):
+            break
+        # the vertices i .. j - 1 of every piece, against its chord
+        counts = j - i
+        piece = np.repeat(np.arange(len(i)), counts)
+        first = np.cumsum(counts) - counts
+        rows = i[piece] + (np.arange(int(counts.sum())) - first[piece])
+        ab = p[j] - p[i]
+        den = (ab * ab).sum(axis=1)
+        q = p[rows] - p[i][piece]
+        along = (q * ab[piece]).sum(axis=1)
+        t = np.clip(np.divide(along, den[piece], out=np.zeros(len(q)), where=den[piece] > 0),
+                    0.0, 1.0)  # fmt: skip
+        gap = np.linalg.norm(q - t[:, None] * ab[piece], axis=1)
+        cut = np.maximum.reduceat(gap, first) > tolerance
+        i, j = i[cut], j[cut]
+        m = i + (j - i) // 2
+        corner[m] = True
+        i, j = np.r_[i, m], np.r_[m, j]
+    return corner
 
 
 # --- Freestyle's C++ shaders: geometry ---------------------------------------------------------
@@ -505,6 +528,37 @@ class BackboneStretcherShader(StrokeShader):
         p[0] += self._amount * first
         p[-1] += self._amount * last
         stroke.update_length()
+
+    @property
+    def shade_many(self):
+        return _many_form(self, BackboneStretcherShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: every end's direction found at once."""
+        batch = [st for st in strokes if len(st) >= 2 and st.length_2d > 1e-6]
+        if not batch:
+            return
+        counts = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(counts)
+        starts = ends - counts
+        p = np.concatenate([st.points for st in batch])
+        owner = np.repeat(np.arange(len(batch)), counts)
+        out = []
+        for end, step in ((starts, 1), (ends - 1, -1)):
+            # the nearest vertex not on top of the end gives its direction (as _end_direction)
+            d = p[end][owner] - p
+            away = np.flatnonzero(np.abs(d).sum(axis=1) > 0)
+            order = away if step == 1 else away[::-1]
+            who, first = np.unique(owner[order], return_index=True)
+            v = np.zeros((len(batch), 2))
+            v[who] = d[order[first]]
+            norm = np.linalg.norm(v, axis=1, keepdims=True)
+            out.append(np.divide(v, norm, out=np.zeros_like(v), where=norm > 0))
+        for k, st in enumerate(batch):
+            q = st.points
+            q[0] += self._amount * out[0][k]
+            q[-1] += self._amount * out[1][k]
+            st.update_length()
 
 
 class TipRemoverShader(StrokeShader):
@@ -641,18 +695,34 @@ class PolygonalizationShader(StrokeShader):
         self._error = _num("PolygonalizationShader", "error", error)
 
     def shade(self, stroke):
-        p = stroke.points
-        n = len(p)
-        if n < 3:
+        self.shade_many([stroke])
+
+    def shade_many(self, strokes):
+        """Every stroke's corners found together (:func:`_polygon_corners_many`), then each
+        vertex moved onto its piece; a stroke shaded alone takes this same path."""
+        batch = [st for st in strokes if len(st) >= 3]
+        if not batch:
             return
-        key = _polygon_corners(p, self._error)
-        s = stroke._abscissa()
-        j = np.clip(np.searchsorted(key, np.arange(n), side="right") - 1, 0, len(key) - 2)
-        k0, k1 = key[j], key[j + 1]
+        counts = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(counts)
+        starts = ends - counts
+        p = np.concatenate([st.points for st in batch])
+        s = np.concatenate([st._abscissa() for st in batch])
+        corner = _polygon_corners_many(p, np.r_[0, ends], self._error)
+        idx = np.arange(len(p))
+        # each vertex's piece: from the last corner at or before it (before it, for a
+        # stroke's last vertex) to the corner after that one
+        at_or_before = np.maximum.accumulate(np.where(corner, idx, -1))
+        k0 = at_or_before.copy()
+        k0[ends - 1] = at_or_before[ends - 2]
+        after = np.minimum.accumulate(np.where(corner, idx, len(p))[::-1])[::-1]
+        k1 = after[k0 + 1]
         span = s[k1] - s[k0]
-        f = np.divide(s - s[k0], span, out=np.zeros(n), where=span > 0)
-        stroke.points[:] = p[k0] + f[:, None] * (p[k1] - p[k0])
-        stroke.update_length()
+        f = np.divide(s - s[k0], span, out=np.zeros(len(p)), where=span > 0)
+        moved = p[k0] + f[:, None] * (p[k1] - p[k0])
+        for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
+            st.points[:] = moved[lo:hi]
+            st.update_length()
 
 
 class GuidingLinesShader(StrokeShader):
@@ -1554,6 +1624,30 @@ class pyDepthDiscontinuityThicknessShader(StrokeShader):  # noqa: N801 - Blender
         z = _along(self._func, stroke)
         stroke.thickness_array[:] = (self._a * z + self._b)[:, None]
 
+    @property
+    def shade_many(self):
+        return _many_form(self, pyDepthDiscontinuityThicknessShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: the FEdges under all their vertices found at once
+        (``ZDiscontinuityF0D`` per vertex, the same numbers)."""
+        batch = [st for st in strokes if len(st)]
+        if not batch:
+            return
+        fe1, fe2 = _functions.strokes_fedges_at(batch)
+        vm = next((st._vm for st in batch if st._vm is not None), None)
+        z = np.zeros(len(fe1))
+        if vm is not None and vm.n_fedges:
+            table = _functions._lookup(vm).z_discontinuity
+            v1 = np.where(fe1 >= 0, table[np.maximum(fe1, 0)], 0.0)
+            v2 = table[np.maximum(fe2, 0)]
+            z = np.where(fe2 >= 0, 0.5 * (v1 + v2), v1)
+        total = self._a * z + self._b
+        lo = 0
+        for st in batch:
+            st.thickness_array[:] = total[lo : lo + len(st), None]
+            lo += len(st)
+
 
 class pyConstantThicknessShader(StrokeShader):  # noqa: N801
     """The same thickness everywhere, half on each side."""
@@ -2118,6 +2212,38 @@ class pyTVertexRemoverShader(StrokeShader):  # noqa: N801
             _keep(stroke, np.nonzero(keep)[0])
         stroke.update_length()
 
+    @property
+    def shade_many(self):
+        return _many_form(self, pyTVertexRemoverShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes: their end vertices' natures read at once, and the
+        strokes that lose an end rebuilt together."""
+        batch = [st for st in strokes if len(st) >= 4]
+        for st in batch:
+            st.update_length()
+        batch = [st for st in batch if st._vm is not None]
+        if not batch:
+            return
+        ends = np.array([[0, len(st) - 1] for st in batch], np.int64)
+        a = np.array([st._a[[0, -1]] for st in batch], np.int64)
+        b = np.array([st._b[[0, -1]] for st in batch], np.int64)
+        t = np.array([st._t[[0, -1]] for st in batch], float)
+        # the SVertex an end lies on (StrokeVertex.nature), and whether it is a TVertex's
+        sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+        sv = np.where(a >= 0, sv, -1)
+        vm = batch[0]._vm
+        vv = np.where(sv >= 0, _functions.graph(vm).vv_of_sv[np.maximum(sv, 0)], -1)
+        t_end = (vv >= 0) & ((vm.vv_nature[np.maximum(vv, 0)] & int(Nature.T_VERTEX)) != 0)
+        losing = np.flatnonzero(t_end.any(axis=1))
+        if not len(losing):
+            return
+        cut = [batch[k] for k in losing.tolist()]
+        keep = [np.arange(int(t_end[k, 0]), ends[k, 1] + 1 - int(t_end[k, 1]))
+                for k in losing.tolist()]  # fmt: skip
+        rebuild_many(cut, np.concatenate(keep), np.zeros(sum(len(x) for x in keep)),
+                     [len(x) for x in keep])  # fmt: skip
+
 
 class pyHLRShader(StrokeShader):  # noqa: N801
     """Show only the visible parts: at each view vertex, visibility becomes that of the
@@ -2141,6 +2267,54 @@ class pyHLRShader(StrokeShader):  # noqa: N801
         qi0 = vm.ve_qi[vm.fe_viewedge[np.maximum(fedge, 0)]] == 0
         held = last >= 0
         stroke.visible_array[k[held]] = qi0[last[held]]
+
+    @property
+    def shade_many(self):
+        return _many_form(self, pyHLRShader, self._shade_many)
+
+    def _shade_many(self, strokes):
+        """:meth:`shade` on many strokes of one view map: every segment's FEdge and every
+        vertex's nature found at once."""
+        batch = [st for st in strokes if len(st) >= 4 and st._vm is not None]
+        if not batch:
+            return
+        vm = batch[0]._vm
+        counts = np.array([len(st) for st in batch], np.int64)
+        ends = np.cumsum(counts)
+        starts = ends - counts
+        a = np.concatenate([st._a for st in batch]).astype(np.int64)
+        b = np.concatenate([st._b for st in batch]).astype(np.int64)
+        t = np.concatenate([st._t for st in batch])
+        # segment g joins vertices g and g + 1 (not across strokes: the last vertex of each)
+        fedge = np.full(len(a), -1, np.int64)
+        fedge[ends - 1] = -2
+        look = _functions._lookup(vm)
+        for u, v in ((a[:-1], a[1:]), (a[:-1], b[1:]), (b[:-1], a[1:]), (b[:-1], b[1:])):
+            miss = np.flatnonzero(fedge[:-1] == -1)
+            if not len(miss):
+                break
+            fedge[miss] = look.find(u[miss], v[miss])
+        fedge[ends - 1] = -1
+        sv = np.where((t == 0.0) | (b < 0), a, np.where(t == 1.0, b, -1))
+        sv = np.where(a >= 0, sv, -1)
+        vv = np.where(sv >= 0, _functions.graph(vm).vv_of_sv[np.maximum(sv, 0)], -1)
+        vv_nature = np.asarray(vm.vv_nature)[np.maximum(vv, 0)]
+        at_vv = (vv >= 0) & ((vv_nature & int(Nature.VIEW_VERTEX)) != 0)
+        owner = np.repeat(np.arange(len(batch)), counts)
+        on = np.flatnonzero(fedge >= 0)
+        has, first_on = np.unique(owner[on], return_index=True)
+        first = np.full(len(batch), np.iinfo(np.int64).max)
+        first[has] = on[first_on]  # each stroke's first segment on an FEdge
+        g = np.arange(len(a))
+        is_seg = g != np.repeat(ends - 1, counts)
+        update = ((at_vv & (fedge >= 0)) | (g == first[owner])) & (g >= first[owner]) & is_seg
+        last = np.maximum.accumulate(np.where(update, g, -1))
+        held = is_seg & (last >= np.repeat(starts, counts))
+        qi0 = vm.ve_qi[vm.fe_viewedge[np.maximum(fedge, 0)]] == 0
+        visible = np.concatenate([st.visible_array for st in batch])
+        visible[held] = qi0[last[held]]
+        for st, lo, hi in zip(batch, starts.tolist(), ends.tolist(), strict=True):
+            st.visible_array[:] = visible[lo:hi]
 
 
 class pySinusDisplacementShader(StrokeShader):  # noqa: N801
