@@ -206,6 +206,29 @@ Operators.create(TrueUP1D(), [])
 
 
 @pytest.mark.parametrize("form", ["one", "two"])
+def test_sequential_split_at_back_t_vertices_over_all_chains_equals_calling_it(torus_vm,
+                                                                              tmp_path, form):
+    """pyBackTVertexUP0D (a point's QI comes from the FEdge before it on its own chain): all
+    chains' points at once against the predicate asked point by point."""
+    module = HEAD + """
+from freestyle.predicates import pyBackTVertexUP0D, pyVertexNatureUP0D
+from freestyle.types import Nature
+
+Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+Operators.sequential_split(@SPLIT@)
+Operators.create(TrueUP1D(), [])
+"""
+    start, stop = "pyVertexNatureUP0D(Nature.T_VERTEX)", "pyBackTVertexUP0D()"
+    fast_args = stop if form == "one" else f"{start}, {stop}, 3.0"
+    slow_args = f"Slow0D({stop})" if form == "one" else f"Slow0D({start}), Slow0D({stop}), 3.0"
+    fast = run(torus_vm, module.replace("@SPLIT@", fast_args), tmp_path, "fast")
+    slow = run(torus_vm, module.replace("@SPLIT@", slow_args), tmp_path, "slow")
+    whole = run(torus_vm, module.replace("Operators.sequential_split(@SPLIT@)", ""), tmp_path, "w")
+    assert len(fast) > len(whole)  # the hidden lines' T-vertices cut them
+    same_strokes(fast, slow)
+
+
+@pytest.mark.parametrize("form", ["one", "two"])
 def test_sequential_split_with_nature_predicates_equals_calling_them(torus_vm, tmp_path, form):
     module = HEAD + """
 from freestyle.predicates import pyVertexNatureUP0D
@@ -347,7 +370,8 @@ def _smooth_by_gathers(shader, strokes):
 
 @pytest.mark.parametrize("args", [(300, 0.05, 0, 0.2, 0, 0, 0, 0.5), (100, 0.1, 0, 0.2, 0, 0, 0, 1),
                                   (40, 0.2, 0.3, 0.1, 0.0, 2.0, 1.5, 1.5)])  # fmt: skip
-def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args):
+@pytest.mark.parametrize("degenerate", [False, True])
+def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args, degenerate):
     from linework.freestyle.shaders import SmoothingShader
     from linework.style.curve import Stroke
 
@@ -356,10 +380,13 @@ def test_smoothing_over_slices_equals_the_gathers_bit_for_bit(args):
     for n in (3, 4, 5, 9, 40, 120, 7):
         pts = np.cumsum(rng.uniform(-6, 6, (n, 2)), axis=0) + 200
         strokes.append(pts)
-    # level and upright runs (exact zeros in the edge vectors), a repeated point
+    # level and upright runs (exact zeros in the edge vectors)
     strokes.append(np.c_[np.linspace(10, 90, 30), np.full(30, 50.0)])
     strokes.append(np.c_[np.full(12, 20.0), np.linspace(5, 60, 12)])
-    strokes.append(np.array([[1.0, 1.0], [5.0, 2.0], [5.0, 2.0], [9.0, 7.0], [12.0, 3.0]]))
+    if degenerate:  # a repeated point (an edge of length 0), a line that turns right back
+        strokes.append(np.array([[1.0, 1.0], [5.0, 2.0], [5.0, 2.0], [9.0, 7.0], [12.0, 3.0]]))
+        strokes.append(np.array([[10.0, 10.0], [20.0, 10.0], [10.0, 10.0], [15.0, 30.0],
+                                 [40.0, 5.0], [41.0, 6.0]]))  # fmt: skip
     shader = SmoothingShader(*args)
     made = [Stroke._from_points(None, [-1] * len(p), [-1] * len(p), [0.0] * len(p), p.copy())
             for p in strokes]  # fmt: skip
@@ -509,6 +536,33 @@ def vm_edge(vm):
     from linework.style.elements import ViewEdge
 
     return ViewEdge(vm, 0)
+
+
+def test_quantitative_invisibility_over_all_chains_equals_each_chain_alone(torus_vm):
+    """The QI that pyBackTVertexUP0D reads, at every point of many sampled chains at once,
+    against QuantitativeInvisibilityF0D on each chain's own points (ends included)."""
+    from linework.freestyle.chainingiterators import ChainSilhouetteIterator
+    from linework.freestyle.functions import QuantitativeInvisibilityF0D, _Geom
+    from linework.style.context import StyleContext, using_context
+    from linework.style.curve import _PointSequence
+    from linework.style.fastsplit import _qi_on_pieces
+    from linework.style.operators import Operators
+    from linework.style.pieces import chain_pieces, sample_pieces
+
+    ctx = StyleContext(torus_vm)
+    with using_context(ctx):
+        Operators.bidirectional_chain(ChainSilhouetteIterator(False))
+    chains = [c for c in ctx.chains if len(c) >= 2]
+    pieces = sample_pieces(chain_pieces(chains), 3.0)
+    geom = _Geom(_PointSequence(torus_vm, pieces.a, pieces.b, pieces.t))
+    got = _qi_on_pieces(geom, pieces, np.arange(len(pieces.a)))
+    want = []
+    for lo, hi in zip(pieces.starts.tolist(), pieces.ends.tolist(), strict=True):
+        own = _Geom(_PointSequence(torus_vm, pieces.a[lo:hi], pieces.b[lo:hi], pieces.t[lo:hi]))
+        want.append(QuantitativeInvisibilityF0D()._values(own, np.arange(hi - lo)))
+    want = np.concatenate(want)
+    assert np.array_equal(got, want)
+    assert (want > 0).any() and (want == 0).any()
 
 
 ENDS = """

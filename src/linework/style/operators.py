@@ -137,23 +137,32 @@ class _NeverTrue:
 def _fast_chains(ctx, it, pred, forward_only):
     """Chains by a built-in rule over arrays, or None when none applies.
 
-    It applies to an unmodified built-in ChainSilhouetteIterator, or ChainPredicateIterator
+    It applies to an unmodified built-in ChainSilhouetteIterator, ChainPredicateIterator
     with a unary predicate that has a vectorised form and ``TrueBP1D`` or ``SameShapeIdBP1D``
-    (a subclass that overrides ``traverse`` or ``init`` gets the general path), with a
-    stopping predicate that has a vectorised form.
+    (a subclass that overrides ``traverse`` or ``init`` gets the general path), or sketchy
+    iterator (:mod:`linework.style.fastsketchy`), with a stopping predicate that has a
+    vectorised form.
     """
     from linework.freestyle.predicates import SameShapeIdBP1D, TrueBP1D
     from linework.style import fastchain
     from linework.style.elements import _shape_id
+    from linework.style.fastsketchy import chain_sketchy, sketchy_rule
 
+    sketchy = sketchy_rule(it)
     rule = getattr(type(it), "_fast_rule", None)
-    if rule is None or type(it).traverse is not rule[1] or type(it).init is not rule[2]:
+    if sketchy is None and (
+        rule is None or type(it).traverse is not rule[1] or type(it).init is not rule[2]
+    ):
         return None
     fast_pred = getattr(pred, "_evaluate_viewedges", None)
     if fast_pred is None:
         return None
     vm = ctx.viewmap
     n = vm.n_viewedges
+    if sketchy is not None:
+        stop = np.asarray(fast_pred(ctx, np.arange(n)), bool)
+        return chain_sketchy(ctx, it, sketchy, stop, not forward_only, ctx.max_chain_steps,
+                             _name(it))  # fmt: skip
     selected = ctx.selected if it._restrict_to_selection else np.ones(n, bool)
     if rule[0] == "predicate":
         unary = getattr(it._upred, "_evaluate_viewedges", None)
