@@ -48,6 +48,7 @@ from linework.freestyle.functions import (
     Curvature2DAngleF0D,
     DensityF0D,
     GetProjectedZF0D,
+    MaterialF0D,  # noqa: F401 - freestyle.shaders has it in Blender's API
     Normal2DF0D,
     Orientation2DF1D,
     ZDiscontinuityF0D,
