@@ -4,10 +4,12 @@
                                   [--modules qi0 cartoon ...] [--blender BPY_PYTHON] [--json OUT]
 
 For each module, linework's time is the median of ``--runs`` runs of all of it (select,
-chain, split, sort, create with the shaders) on a view map built once; Blender's is the
-"Strokes generation" stage its Freestyle prints, from one run through the reference
-recorder. Prints both, their ratio (Blender / linework: above 1 means linework is faster) and
-the geometric mean of the ratios (target ≥ 1).
+chain, split, sort, create with the shaders) on a view map built once; its first run is
+printed too (the view map's lookup tables that style modules share are made on first use,
+and the modules before it in the list may have made them). Blender's is the "Strokes
+generation" stage its Freestyle prints, from one run through the reference recorder. Prints
+both, their ratio (Blender / linework: above 1 means linework is faster) and the geometric
+mean of the ratios (target ≥ 1).
 """
 
 from __future__ import annotations
@@ -47,7 +49,7 @@ def main():
     scene_path = args.scenes / f"{args.scene}.json"
     vm = build_viewmap(load_scene(str(scene_path)))
     rows = {}
-    print(f"{'module':38} {'linework s':>10} {'Blender s':>10} {'ratio':>7}")
+    print(f"{'module':38} {'linework s':>10} {'first s':>10} {'Blender s':>10} {'ratio':>7}")
     for name in names:
         style = styles_dir / f"{name}.py"
         times, error = [], None
@@ -67,9 +69,12 @@ def main():
         ours = median(times) if times else None
         theirs = bl.get("strokes_generation")
         ratio = theirs / ours if ours and theirs else None
-        rows[name] = {"linework": ours, "blender": theirs, "ratio": ratio, "error": error}
+        first = times[0] if times else None
+        rows[name] = {"linework": ours, "first": first, "blender": theirs, "ratio": ratio,
+                      "error": error}  # fmt: skip
         fmt = lambda v, w: f"{v:{w}.4f}" if v is not None else f"{'-':>{w}}"  # noqa: E731
-        print(f"{name:38} {fmt(ours, 10)} {fmt(theirs, 10)} {fmt(ratio, 7)} {error or ''}")
+        print(f"{name:38} {fmt(ours, 10)} {fmt(first, 10)} {fmt(theirs, 10)} {fmt(ratio, 7)} "
+              f"{error or ''}")
     ratios = [r["ratio"] for r in rows.values() if r["ratio"]]
     if ratios:
         gm = math.exp(sum(math.log(r) for r in ratios) / len(ratios))
