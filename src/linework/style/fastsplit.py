@@ -23,8 +23,7 @@ from linework.style.pieces import chain_pieces, runs, sample_pieces
 def _piece_chain(top, vm, a, b, t, x=None):
     """The chain of one piece of ``top``, its point sequence (and arc lengths, when given)
     made already."""
-    out = Chain(Id(top.id))
-    out._vm = vm
+    out = Chain._bare(vm, Id(top.id))
     out._nature = top._nature
     out._edges = list(top._edges)
     out._a, out._b, out._t = a.tolist(), b.tolist(), t.tolist()

@@ -222,8 +222,7 @@ def _points_of(chain, sampling):
 
 def _sub_chain(chain, seq, lo, hi):
     """The chain made of points lo..hi (inclusive) of ``seq``."""
-    out = Chain(Id(chain.id))
-    out._vm = chain._vm
+    out = Chain._bare(chain._vm, Id(chain.id))
     out._nature = chain._nature
     out._edges = list(chain._edges)
     out._a = seq.a[lo : hi + 1].tolist()
