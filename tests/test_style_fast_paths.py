@@ -250,7 +250,9 @@ Operators.create(TrueUP1D(), [])
     same_strokes(fast, slow)
 
 
-def test_batched_diffusion_equals_the_vertex_by_vertex_shader(torus_vm, tmp_path):
+def test_diffusion_equals_moving_the_vertices_one_after_the_other(torus_vm, tmp_path):
+    # Blender's pyDiffusion2Shader: each pass moves the vertices in turn, each one's angle
+    # measured with those before it moved already
     module = HEAD + """
 import numpy as np
 from freestyle.functions import Normal2DF0D
@@ -262,9 +264,8 @@ class Slow(StrokeShader):
         normal, angle = Normal2DF0D(), Curvature2DAngleF0D()
         for _ in range(1, 6):
             it = Interface0DIterator(stroke)
-            moves = [np.asarray(normal(it)) * 0.25 * angle(it) for _ in it]
-            for v, m in zip(stroke, moves):
-                v.point = np.asarray(v.point) + m
+            for v in it:
+                v.point = np.asarray(v.point) + np.asarray(normal(it)) * 0.25 * angle(it)
             stroke.update_length()
 
 Operators.select(QuantitativeInvisibilityUP1D(0))

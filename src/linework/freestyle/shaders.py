@@ -2135,65 +2135,61 @@ class pyGuidingLineShader(StrokeShader):  # noqa: N801
 
 class pyDiffusion2Shader(StrokeShader):  # noqa: N801
     """Move each vertex along its 2D normal by ``lambda1`` times its 2D turning angle,
-    ``nbIter - 1`` times."""
+    ``nbIter - 1`` times.
+
+    As Blender's shader, each pass moves the vertices one after the other, from the first:
+    a vertex's angle (``Curvature2DAngleF0D``: an end takes its neighbour's) is measured with
+    the vertices before it already moved in this pass. The normal (``Normal2DF0D``) of a
+    vertex on an FEdge is that FEdge's, which moving the vertex does not change; a free
+    vertex's follows its neighbours as they move.
+    """
 
     def __init__(self, lambda1, nbIter):  # noqa: N803
         self._lambda = _num(self.name, "lambda1", lambda1)
         self._iterations = _int(self.name, "nbIter", nbIter)
 
     def shade(self, stroke):
-        self.shade_many([stroke])
-
-    def shade_many(self, strokes):
-        """Diffuse many strokes at once (all vertices of all strokes move together).
-
-        The normal of a vertex that lies on an FEdge is that FEdge's (see
-        :class:`Normal2DF0D`), which moving the vertex does not change: it is computed once.
-        Strokes with vertices off the view map, whose normals follow the moved points, go
-        one by one.
-        """
-        normal = Normal2DF0D()
-        batch, normals = [], []
-        for st in strokes:
-            n = len(st)
-            if n < 3 or self._iterations <= 1:
-                continue
-            g = _functions._Geom(st._vertex_sequence())  # reads the moving points live
-            k = np.arange(n)
-            fedges = g.fedges_at(k)
-            if (fedges[0] >= 0).all():
-                batch.append(st)
-                normals.append(normal._values(g, k, fedges))
-            else:
-                self._one_by_one(st, g, k, fedges)
-        if not batch:
+        n = len(stroke)
+        if n < 3 or self._iterations <= 1:
             return
-        lengths = np.array([len(st) for st in batch], np.int64)
-        starts = np.r_[0, np.cumsum(lengths)[:-1]]
-        local = np.arange(int(lengths.sum())) - np.repeat(starts, lengths)
-        # Curvature2DAngleF0D's neighbours: an end takes its neighbour's angle
-        centre = np.repeat(starts, lengths) + np.clip(local, 1, np.repeat(lengths - 2, lengths))
-        z = np.concatenate([st.points[:, 0] + 1j * st.points[:, 1] for st in batch])
-        n_all = np.concatenate(normals)
-        step = self._lambda * (n_all[:, 0] + 1j * n_all[:, 1])
+        g = _functions._Geom(stroke._vertex_sequence())
+        k = np.arange(n)
+        fedges = g.fedges_at(k)
+        lam = self._lambda
+        normals = Normal2DF0D()._values(g, k, fedges)
+        # the moves of vertices on FEdges, fixed; None for a free vertex
+        fixed = [lam * complex(x, y) if on else None
+                 for (x, y), on in zip(normals.tolist(), (fedges[0] >= 0).tolist(),
+                                       strict=True)]  # fmt: skip
+        z = [complex(x, y) for x, y in stroke.points.tolist()]
+        last = n - 1
         for _ in range(1, self._iterations):
-            d1, d2 = z[centre] - z[centre - 1], z[centre + 1] - z[centre]
-            l1, l2 = np.abs(d1), np.abs(d2)
-            ok = (l1 > 0) & (l2 > 0)
-            cos = (d1 * d2.conjugate()).real / np.where(ok, l1 * l2, 1.0)
-            z = z + step * np.where(ok, np.arccos(np.clip(cos, -1.0, 1.0)), 0.0)
-        for st, lo, n in zip(batch, starts.tolist(), lengths.tolist(), strict=True):
-            st.points[:] = np.stack([z[lo : lo + n].real, z[lo : lo + n].imag], axis=1)
-            st.update_length()
+            for i in range(n):
+                c = 1 if i == 0 else (last - 1 if i == last else i)
+                d1, d2 = z[c] - z[c - 1], z[c + 1] - z[c]
+                l1, l2 = abs(d1), abs(d2)
+                if l1 == 0.0 or l2 == 0.0:
+                    continue  # no angle: the vertex stays
+                cos = (d1.real * d2.real + d1.imag * d2.imag) / (l1 * l2)
+                angle = math.acos(1.0 if cos > 1.0 else (-1.0 if cos < -1.0 else cos))
+                move = fixed[i]
+                if move is None:
+                    move = lam * _free_normal(z, i)
+                z[i] += move * angle
+        stroke.points[:] = np.array([[w.real, w.imag] for w in z])
+        stroke.update_length()
 
-    def _one_by_one(self, stroke, g, k, fedges):
-        normal, curvature = Normal2DF0D(), Curvature2DAngleF0D()
-        for _ in range(1, self._iterations):
-            # all vertices at once (Blender moves them one after the other)
-            move = normal._values(g, k, fedges) * (self._lambda * curvature._values(g, k))[:, None]
-            stroke.points[:] = stroke.points + move
-            stroke.update_length()
 
+def _free_normal(z, i):
+    """``Normal2DF0D`` at vertex ``i`` of points ``z`` (complex) that lie on no FEdge: the
+    right-hand normals of the segments before and after it, summed and normalised."""
+    last = len(z) - 1
+    d = z[1] - z[0] if i == 0 else z[i] - z[i - 1]
+    if 0 < i < last:
+        d = d + (z[i + 1] - z[i])
+    length = abs(d)
+    # the right-hand normal (dy, -dx) of d is -i d
+    return -1j * d / length if length > 0 else 0j
 
 class pyTipRemoverShader(StrokeShader):  # noqa: N801
     """Remove the vertices closer than ``l`` to either end (as TipRemoverShader)."""
