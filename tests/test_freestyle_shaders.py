@@ -354,3 +354,26 @@ class _FakeViewMap:
 
     n_viewedges = 0
     ve_time_stamp = np.zeros(0)
+
+
+@pytest.mark.parametrize("shader", [s for s in TABLE if getattr(s, "shade_many", None)],
+                         ids=lambda s: s.name)  # fmt: skip
+def test_every_batch_shader_on_all_kinds_of_strokes_at_once_equals_one_at_a_time(scene, shader):
+    vm, strokes = scene
+    cases = list(_cases(vm, strokes))
+    alone = [Stroke(base) for _, base in cases]
+    with using_context(StyleContext(vm, seed=1)):
+        for s in alone:
+            shader.shade(s)
+    together = [Stroke(base) for _, base in cases]
+    with using_context(StyleContext(vm, seed=1)):
+        shader.shade_many(together)
+    for (case, _), a, b in zip(cases, alone, together, strict=True):
+        assert len(a) == len(b), case
+        for name in a._arr:
+            x, y = a._arr[name], b._arr[name]
+            if x.dtype == bool:
+                assert np.array_equal(x, y), (case, name)
+            else:
+                assert np.all(np.isfinite(y)), (case, name)
+                assert np.allclose(x, y, atol=1e-9, rtol=0), (case, name)
