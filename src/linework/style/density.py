@@ -53,6 +53,7 @@ class CausalDensity:
         # points, the mean and the maximum of one density)
         self._version = 0
         self._last_query = None
+        self._windows = {}  # window size -> strided (W, W) windows of the coverage
 
     # --- drawing ------------------------------------------------------------------------
 
@@ -201,6 +202,38 @@ class CausalDensity:
         self._last_query = (self._version, query, out if np.ndim(out) == 0 else out.copy())
         return out
 
+    def prepared_density(self, queries, k):
+        """The density at point set ``k`` of ``queries`` (a :class:`PreparedQueries`): what
+        ``density(x_k, y_k, sigma)`` answers, bit for bit, from the pixels and weights
+        prepared for all sets at once.
+
+        Returns
+        -------
+        ndarray of shape (n_k,), in [0, 1]
+        """
+        lo, hi = queries.starts[k], queries.ends[k]
+        iy0, iy1, ix0, ix1 = queries.spans[k]
+        w = queries.window
+        key = queries.key
+        if (key <= 0.0 or key in self._blurred or hi - lo > LOCAL_QUERIES or iy0 < 0
+                or ix0 < 0 or iy1 > self.height - w or ix1 > self.width - w):  # fmt: skip
+            # not a local query inside the picture (or non-finite points): the general path
+            # (which also says what is wrong with the points)
+            return np.asarray(self.density(queries.x[lo:hi], queries.y[lo:hi], queries.sigma))
+        self._flush(queries.boxes[k])
+        windows = self._windows.get(w)
+        if windows is None:
+            cov = self._coverage  # (updated in place: its windows stay true)
+            windows = self._windows[w] = as_strided(
+                cov, (self.height - w + 1, self.width - w + 1, w, w), cov.strides * 2,
+                writeable=False)  # fmt: skip
+        # as _local_density: the (W, W) pixels around each point, the rows weighed by the
+        # column weights, then summed by the row weights
+        patch = windows[queries.iy[lo:hi], queries.ix[lo:hi]]
+        out = np.einsum("qi,qi->q", queries.wy[lo:hi],
+                        (patch @ queries.wx[lo:hi, :, None])[:, :, 0])  # fmt: skip
+        return np.clip(out, 0.0, 1.0)
+
     def _smoothed(self, sigma):
         key = round(float(sigma), 6)
         self._flush()
@@ -244,6 +277,73 @@ class CausalDensity:
         out = map_coordinates(img, coords, order=1, mode="constant", cval=0.0)
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
         return float(out) if out.ndim == 0 else out
+
+
+class PreparedQueries:
+    """Local density queries of many point sets, the per-point part made once for all.
+
+    :meth:`CausalDensity.prepared_density` answers set ``k`` as ``density(x_k, y_k, sigma)``
+    would, with the pixel of each point, the rows and columns of its window and their
+    Gaussian weights computed here, elementwise over all the points (the same operations as
+    :meth:`CausalDensity._local_density`, so the same values).
+
+    Parameters
+    ----------
+    x, y : ndarray of shape (n,)
+        The points of all sets, one set after the other (Freestyle coordinates).
+    counts : ndarray of shape (m,), int
+        Points per set; every set has at least one.
+    sigma : float
+        Standard deviation of the Gaussian window, pixels (non-negative, finite).
+
+    Attributes
+    ----------
+    starts, ends : list of int
+        Set ``k`` is points ``starts[k]:ends[k]``.
+    ix, iy : ndarray of shape (n,), int
+        First column and row of each point's window.
+    wx, wy : ndarray of shape (n, window)
+        The window's column and row weights.
+    boxes : list of tuple
+        Per set, the pixels (x0, y0, x1, y1) its windows read (what must be drawn first).
+    spans : list of tuple
+        Per set, (min iy, max iy, min ix, max ix): whether the windows lie in the picture.
+    """
+
+    def __init__(self, x, y, counts, sigma):
+        self.x = np.asarray(x, float)
+        self.y = np.asarray(y, float)
+        self.sigma = sigma
+        self.key = key = round(float(sigma), 6)
+        counts = np.asarray(counts, np.int64)
+        ends = np.cumsum(counts)
+        self.starts, self.ends = (ends - counts).tolist(), ends.tolist()
+        r = int(np.ceil(4.0 * key))
+        self.window = 2 * r + 2
+        finite = np.isfinite(self.x) & np.isfinite(self.y)
+        cx = np.where(finite, self.x, 0.0) - 0.5  # (sets with non-finite points: see below)
+        cy = np.where(finite, self.y, 0.0) - 0.5
+        jx = np.floor(cx).astype(np.int64)
+        jy = np.floor(cy).astype(np.int64)
+        offsets = np.arange(-r, r + 2)
+        norm = key * np.sqrt(2.0 * np.pi)
+        with np.errstate(divide="ignore", invalid="ignore"):  # (sigma 0: never read)
+            self.wx = _gaussian(jx[:, None] + offsets - cx[:, None], key) / norm
+            self.wy = _gaussian(jy[:, None] + offsets - cy[:, None], key) / norm
+        self.ix, self.iy = jx - r, jy - r
+        if len(counts) == 0:
+            self.boxes, self.spans = [], []
+            return
+        at = ends - counts
+        lo_x, hi_x = np.minimum.reduceat(jx, at), np.maximum.reduceat(jx, at)
+        lo_y, hi_y = np.minimum.reduceat(jy, at), np.maximum.reduceat(jy, at)
+        self.boxes = list(zip((lo_x - r).tolist(), (lo_y - r).tolist(),
+                              (hi_x + r + 2).tolist(), (hi_y + r + 2).tolist()))  # fmt: skip
+        # a set with a non-finite point is sent to the general path (which rejects it)
+        bad = np.add.reduceat((~finite).astype(np.int64), at) > 0
+        lo_y = np.where(bad, -1, lo_y - r)
+        self.spans = list(zip(lo_y.tolist(), (hi_y - r).tolist(), (lo_x - r).tolist(),
+                              (hi_x - r).tolist()))  # fmt: skip
 
 
 def _bounds(mark, width, height):

@@ -560,14 +560,19 @@ def create(pred, shaders):
                 ctx.stroke_made(stroke)
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
+            from linework.style.fastdensity import density_plan
+
             elements = list(ctx.active)
             made = None
-            if _sample_for(pred, elements):
+            # the built-in density predicate: what does not depend on the drawing (points,
+            # pixels, weights) made for all chains at once, the coverage read chain by chain
+            plan = density_plan(pred, elements, ctx)
+            if plan is not None or _sample_for(pred, elements):
                 # a built-in predicate, which leaves the chains as they are: their strokes
                 # can be made all together (when the first is chosen)
                 made = []
             for k, inter in enumerate(elements):
-                if _call_predicate(pred, inter):
+                if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
                     if made == []:
                         made = _strokes_from(elements)
                     shade(made[k] if made else _strokes_from([inter])[0])

@@ -1,0 +1,137 @@
+"""``Operators.create`` with the built-in causal-density predicate, chain after chain.
+
+A density predicate reads the drawing so far (:mod:`linework.style.density`), so ``create``
+asks it of one chain at a time, each after the strokes of the chains chosen before it are
+made. What does not depend on the drawing is the same for every chain, and is made here once
+for all of them: the points each chain is sampled at, their positions, the pixels and
+Gaussian weights of their windows (:class:`~linework.style.density.PreparedQueries`). For each
+chain there remain the reading of the coverage and the integration, with the operations of
+the general path (``pyDensityUP1D`` -> ``DensityF1D`` -> ``integrate`` -> ``DensityF0D`` ->
+``CausalDensity.density``) in the same order, so the choice is the same.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+class DensityPlan:
+    """Whether the built-in ``pyDensityUP1D`` holds for each chain, asked in order.
+
+    Made by :func:`density_plan`; :meth:`holds` for chain ``k`` answers what calling the
+    predicate on it would, at the time it is called.
+    """
+
+    def __init__(self, ctx, pred, chains, queries, counts, kind):
+        self._ctx = ctx
+        self._pred = pred
+        self._chains = chains
+        self._queries = queries
+        self._which = np.flatnonzero(counts > 0).tolist()  # chain -> its set in ``queries``
+        self._set_of = dict(zip(self._which, range(len(self._which)), strict=True))
+        self._kind = kind
+
+    def holds(self, k):
+        """Whether the predicate holds for chain ``k`` now (the drawing as it is)."""
+        from linework.freestyle.functions import _reduce
+        from linework.style.density import CausalDensity
+        from linework.style.operators import _call_predicate
+
+        pred = self._pred
+        q = self._set_of.get(k)
+        if q is None:  # no point: integrate gives 0 without asking the density
+            return bool(0.0 < pred._threshold)
+        ctx = self._ctx
+        provider = ctx.causal_density() if hasattr(ctx, "causal_density") else ctx.density
+        if type(provider) is not CausalDensity:  # another provider: ask as the general path
+            return _call_predicate(pred, self._chains[k])
+        values = np.asarray(provider.prepared_density(self._queries, q), float)
+        value = float(_reduce(values, self._kind, False))
+        return bool(value < pred._threshold)
+
+
+def density_plan(pred, elements, ctx):
+    """A :class:`DensityPlan` for ``create(pred, ...)`` over ``elements``, or None.
+
+    It applies to Blender's ``pyDensityUP1D`` left as it is (its ``DensityF1D`` of a
+    ``DensityF0D``) over plain Chains of one view map; anything else takes the general path.
+    """
+    from linework.freestyle.functions import DensityF0D, DensityF1D, _Geom
+    from linework.freestyle.predicates import pyDensityUP1D
+    from linework.style.curve import Chain, _PointSequence
+    from linework.style.density import PreparedQueries
+    from linework.style.pieces import curve_points
+
+    if type(pred) is not pyDensityUP1D or type(pred._func) is not DensityF1D:
+        return None
+    func = pred._func
+    if type(func._func) is not DensityF0D:
+        return None
+    if not elements or any(type(e) is not Chain or e._vm is None for e in elements):
+        return None
+    vm = elements[0]._vm
+    if any(e._vm is not vm for e in elements):
+        return None
+    try:
+        kind = int(func.integration_type)
+    except (TypeError, ValueError):
+        return None
+    sigma = func._func._sigma
+    if kind not in range(6) or not (math.isfinite(sigma) and sigma >= 0):
+        return None  # (the general path says what is wrong)
+    a, b, t, counts = curve_points(elements)
+    sampling = func._sampling
+    if sampling > 0:  # as each chain's points_begin(sampling): chains of 2 points or more
+        a, b, t, counts = _sampled(vm, a, b, t, counts, sampling)
+    # the points integrate() asks about: all of them, or the first or the last
+    ends = np.cumsum(counts)
+    starts = ends - counts
+    some = counts > 0
+    if kind == 3:  # IntegrationType.FIRST
+        rows = starts[some]
+    elif kind == 4:  # IntegrationType.LAST
+        rows = ends[some] - 1
+    else:
+        rows = np.arange(int(ends[-1]) if len(ends) else 0)
+    q_counts = counts[some] if kind not in (3, 4) else np.ones(int(some.sum()), np.int64)
+    xy = _Geom(_PointSequence(vm, a, b, t)).xy(rows)
+    queries = PreparedQueries(xy[:, 0], xy[:, 1], q_counts, sigma)
+    return DensityPlan(ctx, pred, elements, queries, counts, kind)
+
+
+def _sampled(vm, a, b, t, counts, step):
+    """The points of curves sampled every ``step`` (each as ``Curve._point_sequence(step)``:
+    a curve of fewer than two points keeps its own).
+
+    Parameters
+    ----------
+    vm : ViewMap
+    a, b, t : ndarray of shape (n,)
+        The curves' points, one curve after the other.
+    counts : ndarray of shape (m,), int
+    step : float
+
+    Returns
+    -------
+    a, b, t : ndarray of shape (n2,)
+    counts : ndarray of shape (m,)
+    """
+    from linework.style.pieces import Pieces, sample_pieces
+
+    many = counts >= 2
+    if not many.any():
+        return a, b, t, counts
+    sampled = sample_pieces(Pieces(vm, a, b, t, counts).take(np.flatnonzero(many)), step)
+    new_counts = counts.copy()
+    new_counts[many] = sampled.counts
+    into = np.repeat(many, new_counts)  # the new rows that are samples
+    own = np.repeat(~many, counts)  # the old rows kept as they are
+    out = []
+    for old, new in ((a, sampled.a), (b, sampled.b), (t, sampled.t)):
+        arr = np.empty(int(new_counts.sum()), old.dtype)
+        arr[into] = new
+        arr[~into] = old[own]
+        out.append(arr)
+    return (*out, new_counts)
