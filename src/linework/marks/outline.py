@@ -41,6 +41,7 @@ import numpy as np
 CAPS = ("butt", "round", "square")
 _CHUNK = 32_768  # vertices of the strokes outlined together
 _EPS = 1e-9
+_FLIP = np.array([1.0, -1.0])
 
 
 def visible_runs(visible):
@@ -233,34 +234,44 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
     """:func:`outlines` of checked arrays; ``caps`` and ``end_caps`` one per stroke."""
     th = np.maximum(th, 0.0)
     n_strokes = len(offsets) - 1
-    for c in set(caps.tolist()) | set(end_caps.tolist()):
+    kinds = set(caps.tolist()) | set(end_caps.tolist())
+    for c in kinds:
         if c not in CAPS:
             raise ValueError(f"unknown cap {c!r}")
-    counts = np.diff(offsets)
+    counts = offsets[1:] - offsets[:-1]
     sid = np.repeat(np.arange(n_strokes), counts)
     # drop repeated vertices (zero-length segments): their direction is undefined
+    seg = pts[1:] - pts[:-1]
+    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    new_stroke = sid[1:] != sid[:-1]
     first = np.ones(len(pts), bool)
-    if len(pts) > 1:
-        step = np.hypot(*np.diff(pts, axis=0).T)
-        first[1:] = (sid[1:] != sid[:-1]) | (step > _EPS)
-    if not first.all():  # (the copies cost as much as a third of the work: only if needed)
+    first[1:] = new_stroke | (seg_len > _EPS)
+    changed = not first.all()
+    if changed:  # (the copies cost as much as a third of the work: only if needed)
         pts, th, sid = pts[first], th[first], sid[first]
         counts = np.bincount(sid, minlength=n_strokes)
-    single = counts == 1
     dots = {}
-    for s in np.flatnonzero(single):
-        j = np.searchsorted(sid, s)
-        dots[s] = dot_outline(pts[j], th[j], caps[s], tolerance)
-    keep = (counts >= 2)[sid]
-    if not keep.all():
-        pts, th, sid = pts[keep], th[keep], sid[keep]
+    if (counts < 2).any():
+        for s in np.flatnonzero(counts == 1):
+            j = np.searchsorted(sid, s)
+            dots[s] = dot_outline(pts[j], th[j], caps[s], tolerance)
+        keep = (counts >= 2)[sid]
+        if not keep.all():
+            pts, th, sid = pts[keep], th[keep], sid[keep]
+            changed = True
     nv = len(pts)
     r, lt = th[:, 0], th[:, 1]
 
-    is_first = np.r_[True, sid[1:] != sid[:-1]] if nv else np.zeros(0, bool)
-    is_last = np.r_[sid[1:] != sid[:-1], True] if nv else np.zeros(0, bool)
-    seg = np.diff(pts, axis=0) if nv else np.zeros((0, 2))
-    seg_len = np.hypot(seg[:, 0], seg[:, 1])
+    # (np.r_, np.diff and friends cost microseconds a call: this runs for small drawings too,
+    # so the segments above serve again when no vertex was dropped)
+    if changed:
+        seg = pts[1:] - pts[:-1]
+        seg_len = np.hypot(seg[:, 0], seg[:, 1])
+        new_stroke = sid[1:] != sid[:-1]
+    is_first = np.ones(nv, bool)
+    is_last = np.ones(nv, bool)
+    if nv:
+        is_last[:-1] = is_first[1:] = new_stroke
     with np.errstate(invalid="ignore", divide="ignore"):
         dseg = seg / seg_len[:, None]
     # outgoing (b) and incoming (a) directions at each vertex; ends borrow their one segment
@@ -274,8 +285,8 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
     len_b[:-1] = seg_len
     len_a = np.zeros(nv)
     len_a[1:] = seg_len
-    na = da[:, ::-1] * (1.0, -1.0)  # right normals in y-up coordinates
-    nb = db[:, ::-1] * (1.0, -1.0)
+    na = da[:, ::-1] * _FLIP  # right normals in y-up coordinates
+    nb = db[:, ::-1] * _FLIP
     cross = da[:, 0] * db[:, 1] - da[:, 1] * db[:, 0]
     dotp = da[:, 0] * db[:, 0] + da[:, 1] * db[:, 1]
     right_out = cross >= 0  # a left turn (or none): the right side is outside
@@ -287,8 +298,10 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
     # tan(turn / 2) = |cross| / (1 + dot), 1 / cos(turn / 2) = sqrt(2 / (1 + dot)).)
     one_plus = np.maximum(1.0 + dotp, 1e-12)
     ext = np.maximum(r, lt) * (np.abs(cross) / one_plus)
-    ext_next = np.r_[ext[1:], 0.0]
-    ext_prev = np.r_[0.0, ext[:-1]]
+    ext_next = np.zeros(nv)
+    ext_next[:-1] = ext[1:]
+    ext_prev = np.zeros(nv)
+    ext_prev[1:] = ext[:-1]
     simple = (
         (dotp > 0)
         & (t_out * (np.sqrt(2.0 / one_plus) - 1.0) <= tolerance)
@@ -299,10 +312,12 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
     hard = ~simple
     h = np.flatnonzero(hard)
     theta = np.zeros(nv)
-    theta[h] = np.arctan2(cross[h], dotp[h])
-    reverse = h[(cross[h] == 0) & (dotp[h] < 0)]
-    theta[reverse] = np.pi  # a U-turn: taken as a left turn, like right_out above
-    steps = _arc_steps(theta[h], t_out[h], tolerance)
+    steps = np.zeros(0, np.int64)
+    if len(h):  # (a smooth stroke has no hard joint: none of this then)
+        theta[h] = np.arctan2(cross[h], dotp[h])
+        reverse = h[(cross[h] == 0) & (dotp[h] < 0)]
+        theta[reverse] = np.pi  # a U-turn: taken as a left turn, like right_out above
+        steps = _arc_steps(theta[h], t_out[h], tolerance)
     # inside, the mitre point (where the two offset edges cross); outside, the point of the
     # round join on the bisector, so that nothing lies farther than the thickness
     mitre = (na + nb) / one_plus[:, None]
@@ -313,7 +328,8 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
     # backwards and the start cap, so each side's points go straight to their place in it.
     def side_counts(outer):
         cnt = np.ones(nv, np.int64)
-        cnt[h] = 2 + np.where(outer[h], steps - 1, 1)
+        if len(h):
+            cnt[h] = 2 + np.where(outer[h], steps - 1, 1)
         return cnt
 
     cnt_r, cnt_l = side_counts(right_out), side_counts(~right_out)
@@ -325,17 +341,21 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
     stroke_first = np.repeat(fi, la - fi + 1)  # per vertex, its stroke's first vertex
     cap_kind = caps[cs] if len(cs) else np.zeros(0, object)
     end_kind = end_caps[cs] if len(cs) else np.zeros(0, object)
-    end_pts, end_mask = _caps(pts[la], db[la], nb[la], r[la], lt[la], end_kind, tolerance)
-    start_pts, start_mask = _caps(pts[fi], -da[fi], -na[fi], lt[fi], r[fi], cap_kind, tolerance)
     n_e = np.zeros(n_strokes, np.int64)
-    n_e[cs] = end_mask.sum(axis=1)
     n_s = np.zeros(n_strokes, np.int64)
-    n_s[cs] = start_mask.sum(axis=1)
+    capped = kinds != {"butt"}  # (butt caps add no point)
+    if capped:
+        end_pts, end_mask = _caps(pts[la], db[la], nb[la], r[la], lt[la], end_kind, tolerance)
+        start_pts, start_mask = _caps(pts[fi], -da[fi], -na[fi], lt[fi], r[fi], cap_kind,
+                                      tolerance)  # fmt: skip
+        n_e[cs] = end_mask.sum(axis=1)
+        n_s[cs] = start_mask.sum(axis=1)
     n_dot = np.zeros(n_strokes, np.int64)
     for s, d in dots.items():
         n_dot[s] = len(d)
     total = n_r + n_e + n_l + n_s + n_dot
-    poly_offsets = np.r_[0, np.cumsum(total)]
+    poly_offsets = np.zeros(n_strokes + 1, np.int64)
+    np.cumsum(total, out=poly_offsets[1:])
     out = np.zeros((poly_offsets[-1], 2))
     o = poly_offsets[:-1]
 
@@ -346,6 +366,9 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
         order = 1 if sign > 0 else -1
         at = place[sid] + order * off
         first_pt = pts + sign * t[:, None] * np.where(outer[:, None], bisector, mitre)
+        if not len(h):
+            out[at] = first_pt
+            return
         first_pt[h] = pts[h] + sign * t[h, None] * na[h]
         out[at] = first_pt
         out[at[h] + order * (cnt[h] - 1)] = pts[h] + sign * t[h, None] * nb[h]
@@ -359,17 +382,21 @@ def _outlines(pts, th, offsets, caps, end_caps, tolerance):
             out[dest[amask]] = arc[amask]
 
     a_right = np.zeros(nv)
-    a_right[h] = np.arctan2(na[h, 1], na[h, 0])
+    if len(h):
+        a_right[h] = np.arctan2(na[h, 1], na[h, 0])
     side(r, 1.0, right_out, a_right, cnt_r, o)
     side(lt, -1.0, ~right_out, a_right + np.pi, cnt_l, o + n_r + n_e + n_l - 1)
 
     def place_caps(kind_pts, mask, shift):
+        if not mask.any():  # butt caps
+            return
         ids = np.broadcast_to(cs[:, None], mask.shape)[mask]
         rank = np.cumsum(mask, axis=1)[mask] - 1
         out[(o + shift)[ids] + rank] = kind_pts[mask]
 
-    place_caps(end_pts, end_mask, n_r)
-    place_caps(start_pts, start_mask, n_r + n_e + n_l)
+    if capped:
+        place_caps(end_pts, end_mask, n_r)
+        place_caps(start_pts, start_mask, n_r + n_e + n_l)
     for s, d in dots.items():
         out[o[s] : o[s] + len(d)] = d
     return out, poly_offsets
@@ -393,20 +420,26 @@ def _caps(p, forward, normal, r_from, r_to, kind, tolerance):
     mask : ndarray of shape (C, K), bool
     """
     c = len(p)
-    rnd = kind == "round"
-    sq = kind == "square"
-    steps = np.where(rnd, _arc_steps(np.full(c, np.pi), np.maximum(r_from, r_to), tolerance), 1)
-    arc, amask = _arc(p, np.arctan2(normal[:, 1], normal[:, 0]), np.full(c, np.pi),
-                      r_from, r_to, steps)  # fmt: skip
-    width = max(arc.shape[1], 2)
+    rnd = np.flatnonzero(kind == "round")
+    sq = np.flatnonzero(kind == "square")
+    width = 2
+    if len(rnd):  # (only the round caps' arcs: a drawing of a few butt strokes is common)
+        angle = np.arctan2(normal[:, 1], normal[:, 0])[rnd]
+        steps = _arc_steps(np.full(len(rnd), np.pi), np.maximum(r_from[rnd], r_to[rnd]),
+                           tolerance)  # fmt: skip
+        arc, amask = _arc(p[rnd], angle, np.full(len(rnd), np.pi), r_from[rnd], r_to[rnd],
+                          steps)  # fmt: skip
+        width = max(arc.shape[1], 2)
     pts = np.zeros((c, width, 2))
     mask = np.zeros((c, width), bool)
-    pts[rnd, : arc.shape[1]] = arc[rnd]
-    mask[rnd, : arc.shape[1]] = amask[rnd]
-    h = ((r_from + r_to) / 2.0)[:, None]
-    pts[sq, 0] = (p + r_from[:, None] * normal + h * forward)[sq]
-    pts[sq, 1] = (p - r_to[:, None] * normal + h * forward)[sq]
-    mask[sq, :2] = True
+    if len(rnd):
+        pts[rnd, : arc.shape[1]] = arc
+        mask[rnd, : arc.shape[1]] = amask
+    if len(sq):
+        h = ((r_from + r_to) / 2.0)[:, None]
+        pts[sq, 0] = (p + r_from[:, None] * normal + h * forward)[sq]
+        pts[sq, 1] = (p - r_to[:, None] * normal + h * forward)[sq]
+        mask[sq, :2] = True
     return pts, mask
 
 

@@ -178,8 +178,16 @@ class _Pieces:
                 for si, s in enumerate(layer.strokes):
                     _check_shapes(s, f"layer {layer.name!r}, stroke {si}")
         self.owner = np.asarray(owner, np.int64)
-        self.offsets = np.r_[0, np.cumsum(sizes)].astype(np.int64)
-        if not sizes:
+        # (np.r_, np.diff, ufunc.at cost microseconds a call: the causal density draws a
+        # drawing in progress a stroke or two at a time)
+        sizes = np.asarray(sizes, np.int64)
+        self.offsets = np.zeros(len(sizes) + 1, np.int64)
+        np.cumsum(sizes, out=self.offsets[1:])
+        # the pieces of each stroke follow each other: where each stroke's run of them starts
+        change = np.ones(len(owner) + 1, bool)
+        change[1:-1] = self.owner[1:] != self.owner[:-1]
+        self.bounds = np.flatnonzero(change)
+        if not len(sizes):
             self.points = np.zeros((0, 2))
             self.thickness = np.zeros((0, 2))
             self.color = np.zeros((0, 3))
@@ -198,8 +206,8 @@ class _Pieces:
                     for si, st in enumerate(layer.strokes):
                         _check_shapes(st, f"layer {layer.name!r}, stroke {si}")
                 raise RenderError(f"{name}: arrays of different shapes")  # pragma: no cover
-            bad = ~np.isfinite(a)
-            if bad.any():
+            if not np.isfinite(a).all():
+                bad = ~np.isfinite(a)
                 row = int(np.flatnonzero(bad.reshape(len(a), -1).any(axis=1))[0])
                 piece = int(np.searchsorted(self.offsets, row, side="right") - 1)
                 where = _where(drawing, int(self.owner[piece]))
@@ -213,21 +221,25 @@ class _Pieces:
         starts = self.offsets[:-1]
         wmax = np.maximum.reduceat(width, starts)
         thin = wmax < 1.0
-        grow = np.where(thin & (wmax > 0), 1.0 / np.maximum(wmax, 1e-12), 1.0)
-        self.thickness *= np.repeat(grow, np.diff(self.offsets))[:, None]
+        if thin.any():
+            grow = np.where(thin & (wmax > 0), 1.0 / np.maximum(wmax, 1e-12), 1.0)
+            self.thickness *= np.repeat(grow, sizes)[:, None]
         self.alpha_factor = np.where(thin, wmax, 1.0)
         # constant colour and alpha per stroke (over all its pieces)
-        ca = np.column_stack([self.color, self.alpha])
+        ca = np.concatenate([self.color, self.alpha[:, None]], axis=1)
         spread = (np.maximum.reduceat(ca, starts) - np.minimum.reduceat(ca, starts)).max(axis=1)
         first = ca[starts]
         n = len(self.strokes)
+        runs = self.bounds[:-1]  # each stroke's first piece
+        ok = spread < 0.5 / 255
+        if len(runs) < len(sizes):  # a stroke of several pieces: all of one colour too
+            run_of = np.repeat(np.arange(len(runs)), np.diff(self.bounds))
+            ok &= np.abs(first - first[runs][run_of]).max(axis=1) < 0.5 / 255
+            ok = np.logical_and.reduceat(ok, runs)
         self.uniform = np.ones(n, bool)
-        np.logical_and.at(self.uniform, self.owner, spread < 0.5 / 255)
-        ref = np.full((n, 4), np.nan)
-        ref[self.owner[::-1]] = first[::-1]  # each stroke's first piece
-        same = np.abs(first - ref[self.owner]).max(axis=1) < 0.5 / 255
-        np.logical_and.at(self.uniform, self.owner, same)
-        self.first_rgba = ref
+        self.uniform[self.owner[runs]] = ok
+        self.first_rgba = np.full((n, 4), np.nan)
+        self.first_rgba[self.owner[runs]] = first[runs]
 
 
 _TEXTURE_IMAGES = {}
@@ -289,7 +301,11 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
     sizes_in = np.diff(pieces.offsets)
     poly = np.zeros((0, 2))
     sizes = np.zeros(len(plain), np.int64)
-    if plain.any():
+    if plain.all():  # (the usual case: no copies)
+        poly, poff_in = outlines(pieces.points, pieces.thickness, pieces.offsets,
+                                 pieces.caps[owner], tolerance)  # fmt: skip
+        sizes = np.diff(poff_in)
+    elif plain.any():
         rows = np.repeat(plain, sizes_in)
         offs_in = np.r_[0, np.cumsum(sizes_in[plain])]
         poly, poff_in = outlines(pieces.points[rows], pieces.thickness[rows], offs_in,
@@ -297,9 +313,9 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
         sizes[plain] = np.diff(poff_in)
     poly[:, 1] = height - poly[:, 1]
     # one path per stroke: the polygons of its pieces follow each other
-    starts = np.r_[0, np.flatnonzero(np.diff(owner)) + 1]
-    ends = np.r_[starts[1:], len(owner)]
-    paths = paths_from_polygons(poly, sizes, np.r_[starts, len(owner)])
+    bounds = pieces.bounds  # (where each stroke's pieces start)
+    starts, ends = bounds[:-1], bounds[1:]
+    paths = paths_from_polygons(poly, sizes, bounds)
 
     # a stroke of one colour and alpha, untextured, with one hairline factor, is one drawPath
     factor = pieces.alpha_factor

@@ -105,10 +105,35 @@ def _serialise(pts, sizes, groups):
     return buffer, starts
 
 
+# up to this many paths are written one by one (a few numpy calls each), more all together
+_FEW = 4
+
+
+def _serialise_few(pts, sizes, groups):
+    """:func:`_serialise` for a few paths: the same bytes, each path's written on its own.
+
+    (The one-buffer form costs some twenty numpy calls whatever the size; the causal density
+    draws the strokes of a drawing in progress one or two at a time.)
+    """
+    poly_start = np.zeros(len(sizes) + 1, np.int64)
+    np.cumsum(sizes, out=poly_start[1:])
+    parts, starts = [], [0]
+    at = poly_start.tolist()
+    for g0, g1 in zip(groups[:-1].tolist(), groups[1:].tolist(), strict=True):
+        npts = at[g1] - at[g0]
+        verbs = b"".join(b"\x00" + b"\x01" * (n - 1) + b"\x05" for n in sizes[g0:g1].tolist())
+        pad = b"\x00" * (-len(verbs) % 4)
+        head = np.array([5, npts, 0, len(verbs)], np.int32).tobytes()  # version 5, winding
+        parts.append(head + pts[at[g0] : at[g1]].tobytes() + verbs + pad)
+        starts.append(starts[-1] + len(parts[-1]))
+    return np.frombuffer(b"".join(parts), np.uint8), np.array(starts, np.int64)
+
+
 def _read_paths(pts, sizes, groups):
     import skia
 
-    buffer, starts = _serialise(pts, sizes, groups)
+    few = len(groups) <= _FEW + 1
+    buffer, starts = (_serialise_few if few else _serialise)(pts, sizes, groups)
     view = memoryview(buffer)
     nonempty = (groups[1:] > groups[:-1]).tolist()
     paths = []
