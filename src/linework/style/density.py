@@ -22,6 +22,11 @@ from linework.errors import StyleError
 
 # below this many query points a changing drawing is read locally, not blurred whole
 LOCAL_QUERIES = 4096
+# tiles of this many pixels square tell where the coverage may be nonzero; a query of more
+# than SKIP_WORK window pixels in all reads only the windows that meet an inked tile (the
+# others hold zeros: their density is 0 exactly)
+TILE = 16
+SKIP_WORK = 20_000
 
 
 class CausalDensity:
@@ -54,6 +59,9 @@ class CausalDensity:
         self._version = 0
         self._last_query = None
         self._windows = {}  # window size -> strided (W, W) windows of the coverage
+        # which tiles hold a nonzero pixel, and their summed-area table (None: to be made)
+        self._inked = np.zeros((-(-self.height // TILE), -(-self.width // TILE)), bool)
+        self._inked_sums = None
 
     # --- drawing ------------------------------------------------------------------------
 
@@ -128,6 +136,14 @@ class CausalDensity:
         part = self._surface.makeImageSnapshot(skia.IRect.MakeLTRB(x0, h - y1, x1, h - y0))
         # ink on the inverted page: the mean of the colour channels
         self._coverage[y0:y1, x0:x1] = part.toarray()[::-1, :, :3].mean(axis=2) / 255.0
+        # the tiles these pixels lie in, read again from the coverage
+        ty0, tx0 = y0 // TILE, x0 // TILE
+        ty1, tx1 = -(-y1 // TILE), -(-x1 // TILE)
+        block = self._coverage[ty0 * TILE : ty1 * TILE, tx0 * TILE : tx1 * TILE] != 0
+        rows = np.logical_or.reduceat(block, np.arange(0, block.shape[0], TILE), axis=0)
+        self._inked[ty0:ty1, tx0:tx1] = np.logical_or.reduceat(
+            rows, np.arange(0, block.shape[1], TILE), axis=1)  # fmt: skip
+        self._inked_sums = None
 
     def _draw(self, marks):
         """Draw marks with the mark renderer itself, so what is counted is what is drawn
@@ -164,6 +180,44 @@ class CausalDensity:
         out[cy0 - y0 : cy1 - y0, cx0 - x0 : cx1 - x0] = self._coverage[cy0:cy1, cx0:cx1]
         return out
 
+    def _inked_windows(self, iy, ix, w):
+        """Whether the (w, w) window with first row ``iy`` and column ``ix`` (each ndarray of
+        shape (Q,)) meets a tile that holds ink; False means all its pixels are 0."""
+        sums = self._inked_sums
+        if sums is None:
+            sums = np.zeros((self._inked.shape[0] + 1, self._inked.shape[1] + 1), np.int64)
+            np.cumsum(np.cumsum(self._inked, axis=0), axis=1, out=sums[1:, 1:])
+            self._inked_sums = sums
+        # the window's pixels inside the picture, and the tiles they lie in
+        y0, y1 = np.maximum(iy, 0), np.minimum(iy + w, self.height) - 1
+        x0, x1 = np.maximum(ix, 0), np.minimum(ix + w, self.width) - 1
+        inside = (y0 <= y1) & (x0 <= x1)
+        h, w_ = self.height - 1, self.width - 1  # (windows off the picture: any tile)
+        ty0, ty1 = np.clip(y0, 0, h) // TILE, np.clip(y1, 0, h) // TILE + 1
+        tx0, tx1 = np.clip(x0, 0, w_) // TILE, np.clip(x1, 0, w_) // TILE + 1
+        count = sums[ty1, tx1] - sums[ty0, tx1] - sums[ty1, tx0] + sums[ty0, tx0]
+        return inside & (count > 0)
+
+    def _window_sums(self, windows, rows, cols, wx, wy, iy, ix):
+        """The Gaussian-weighted sums of the windows ``windows[rows, cols]`` (unclipped),
+        ndarray of shape (Q,): the window's rows weighed by the column weights, then summed
+        by the row weights (a batched product: three times faster than one three-operand
+        einsum). ``iy``, ``ix``: the windows' first pixel in the picture.
+
+        A large query reads only the windows that may hold ink (each point's sum is
+        computed on its own: the same value whichever points are computed with it).
+        """
+        w = wx.shape[1]
+        if len(rows) * w * w <= SKIP_WORK:
+            patch = windows[rows, cols]  # (Q, W, W)
+            return np.einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
+        out = np.zeros(len(rows))
+        some = np.flatnonzero(self._inked_windows(iy, ix, w))
+        if len(some):
+            patch = windows[rows[some], cols[some]]
+            out[some] = np.einsum("qi,qi->q", wy[some], (patch @ wx[some][:, :, None])[:, :, 0])
+        return out
+
     def _local_density(self, xs, ys, sigma):
         """Gaussian-weighted coverage around each point, from the pixels within 4 sigma."""
         r = int(np.ceil(4.0 * sigma))
@@ -193,10 +247,7 @@ class CausalDensity:
         h0, w0 = region.shape  # at least (w, w): the windows' own rows and columns
         windows = as_strided(region, (h0 - w + 1, w0 - w + 1, w, w), region.strides * 2,
                              writeable=False)  # fmt: skip
-        patch = windows[gy[:, 0] - y0, gx[:, 0] - x0]  # (Q, W, W)
-        # the window's rows weighed by the column weights, then summed by the row weights (a
-        # batched product: three times faster than one three-operand einsum)
-        out = np.einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
+        out = self._window_sums(windows, gy[:, 0] - y0, gx[:, 0] - x0, wx, wy, gy[:, 0], gx[:, 0])
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
         out = float(out) if out.ndim == 0 else out
         self._last_query = (self._version, query, out if np.ndim(out) == 0 else out.copy())
@@ -227,11 +278,9 @@ class CausalDensity:
             windows = self._windows[w] = as_strided(
                 cov, (self.height - w + 1, self.width - w + 1, w, w), cov.strides * 2,
                 writeable=False)  # fmt: skip
-        # as _local_density: the (W, W) pixels around each point, the rows weighed by the
-        # column weights, then summed by the row weights
-        patch = windows[queries.iy[lo:hi], queries.ix[lo:hi]]
-        out = np.einsum("qi,qi->q", queries.wy[lo:hi],
-                        (patch @ queries.wx[lo:hi, :, None])[:, :, 0])  # fmt: skip
+        # as _local_density: the (W, W) pixels around each point, weighed
+        iy, ix = queries.iy[lo:hi], queries.ix[lo:hi]
+        out = self._window_sums(windows, iy, ix, queries.wx[lo:hi], queries.wy[lo:hi], iy, ix)
         return np.clip(out, 0.0, 1.0)
 
     def _smoothed(self, sigma):
@@ -337,13 +386,13 @@ class PreparedQueries:
         at = ends - counts
         lo_x, hi_x = np.minimum.reduceat(jx, at), np.maximum.reduceat(jx, at)
         lo_y, hi_y = np.minimum.reduceat(jy, at), np.maximum.reduceat(jy, at)
-        self.boxes = list(zip((lo_x - r).tolist(), (lo_y - r).tolist(),
-                              (hi_x + r + 2).tolist(), (hi_y + r + 2).tolist()))  # fmt: skip
+        self.boxes = list(zip((lo_x - r).tolist(), (lo_y - r).tolist(), (hi_x + r + 2).tolist(),
+                              (hi_y + r + 2).tolist(), strict=True))  # fmt: skip
         # a set with a non-finite point is sent to the general path (which rejects it)
         bad = np.add.reduceat((~finite).astype(np.int64), at) > 0
         lo_y = np.where(bad, -1, lo_y - r)
         self.spans = list(zip(lo_y.tolist(), (hi_y - r).tolist(), (lo_x - r).tolist(),
-                              (hi_x - r).tolist()))  # fmt: skip
+                              (hi_x - r).tolist(), strict=True))  # fmt: skip
 
 
 def _bounds(mark, width, height):

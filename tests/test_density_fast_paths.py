@@ -1,0 +1,189 @@
+"""The causal density's fast paths against its general path, bit for bit.
+
+``Operators.create`` with the built-in ``pyDensityUP1D`` prepares every chain's points and
+weights at once (``style/fastdensity.py``, ``PreparedQueries``); a large query reads only the
+windows that meet inked tiles. Both must answer what the general path answers, to the last
+bit, or a chain near the threshold would be chosen differently.
+"""
+
+import numpy as np
+import pytest
+import trimesh
+
+from conftest import inline, make_scene
+from linework.errors import StyleError
+from linework.style import density as D
+from linework.style.curve import Stroke
+from linework.style.density import CausalDensity, PreparedQueries
+from linework.style.runner import run_style_modules
+from linework.viewmap.build import build_viewmap
+
+
+@pytest.fixture(scope="module")
+def torus_vm():
+    t = trimesh.creation.torus(1.0, 0.35, major_sections=64, minor_sections=32)
+    return build_viewmap(make_scene([inline(t, "torus")], eye=(2.5, -3.5, 3.0), smooth=True))
+
+
+def free_stroke(points, thickness=3.0):
+    pts = np.asarray(points, float)
+    n = len(pts)
+    s = Stroke._from_points(None, np.full(n, -1), np.full(n, -1), np.zeros(n), pts)
+    s.thickness_array[:] = thickness
+    return s
+
+
+def drawn(seed, width=160, height=120, strokes=6):
+    """A density with a few strokes added (not yet drawn: queries draw what they need)."""
+    rng = np.random.default_rng(seed)
+    d = CausalDensity(width, height)
+    for _ in range(strokes):
+        d.add(free_stroke(rng.uniform((-10, -10), (width + 10, height + 10), (4, 2)),
+                          rng.uniform(0.5, 4)))  # fmt: skip
+    return d
+
+
+def point_sets(rng, width, height, m):
+    """m sets of points along short random walks, some off the picture."""
+    counts = rng.integers(1, 40, m)
+    starts = rng.uniform((-30, -30), (width + 30, height + 30), (m, 2))
+    steps = rng.normal(0, 2, (int(counts.sum()), 2))
+    run = np.repeat(np.arange(m), counts)
+    xy = starts[run] + steps
+    return xy[:, 0], xy[:, 1], counts
+
+
+@pytest.mark.parametrize("sigma", [0.0, 0.4, 1.0, 2.0, 3.0, 8.0])
+def test_prepared_queries_answer_as_density_does(sigma):
+    rng = np.random.default_rng(int(sigma * 10))
+    x, y, counts = point_sets(rng, 160, 120, 30)
+    fast, slow = drawn(3), drawn(3)
+    queries = PreparedQueries(x, y, counts, sigma)
+    ends = np.cumsum(counts)
+    for k, (lo, hi) in enumerate(zip((ends - counts).tolist(), ends.tolist(), strict=True)):
+        got = fast.prepared_density(queries, k)
+        want = slow.density(x[lo:hi], y[lo:hi], sigma)
+        assert np.array_equal(got, want), k
+        if k == 10:  # strokes added between queries are drawn when a query needs them
+            for d in (fast, slow):
+                d.add(free_stroke([[20, 20], [140, 100]], 5.0))
+    assert np.array_equal(fast.coverage, slow.coverage) and fast.coverage.max() > 0.5
+
+
+def test_prepared_queries_of_bad_points_fail_as_density_does():
+    d = drawn(1)
+    queries = PreparedQueries(np.array([10.0, np.nan, 30.0]), np.array([10.0, 20.0, 30.0]),
+                              np.array([1, 2]), 2.0)  # fmt: skip
+    assert d.prepared_density(queries, 0).shape == (1,)
+    with pytest.raises(StyleError, match="finite"):
+        d.prepared_density(queries, 1)
+    empty = PreparedQueries(np.zeros(0), np.zeros(0), np.zeros(0, np.int64), 2.0)
+    assert empty.boxes == [] and empty.spans == []
+
+
+def test_prepared_queries_after_a_blur_take_the_blurred_picture():
+    d, ref = drawn(2), drawn(2)
+    for c in (d, ref):
+        c.density(np.zeros(5000), np.zeros(5000), 2.0)  # many points: the picture is blurred
+    x, y = np.linspace(5, 150, 20), np.linspace(5, 110, 20)
+    got = d.prepared_density(PreparedQueries(x, y, np.array([20]), 2.0), 0)
+    assert np.array_equal(got, ref.density(x, y, 2.0))
+
+
+def test_large_queries_reading_only_inked_windows_equal_reading_all(monkeypatch):
+    """Windows that meet no inked tile are left out: the same sums, to the last bit."""
+    rng = np.random.default_rng(11)
+    x, y = rng.uniform(-40, 200, 3000), rng.uniform(-40, 160, 3000)
+    skipping, reading = drawn(5), drawn(5)
+    got = skipping.density(x, y, 3.0)
+    monkeypatch.setattr(D, "SKIP_WORK", np.inf)
+    want = reading.density(x, y, 3.0)
+    assert np.array_equal(got, want)
+    assert 0 < np.count_nonzero(got) < len(got) // 2  # ink in some windows, not most
+    # the tiles marked inked are those with a nonzero pixel
+    cov = skipping.coverage
+    h, w = cov.shape
+    pad = np.zeros((-(-h // D.TILE) * D.TILE, -(-w // D.TILE) * D.TILE))
+    pad[:h, :w] = cov
+    tiles = pad.reshape(pad.shape[0] // D.TILE, D.TILE, -1, D.TILE).any(axis=(1, 3))
+    assert np.array_equal(skipping._inked, tiles) and tiles.any() and not tiles.all()
+
+
+def test_a_window_sum_does_not_depend_on_the_others_computed_with_it():
+    """The batched product gives each point the same value, whatever points come with it
+    (what reading only some windows relies on)."""
+    rng = np.random.default_rng(2)
+    for w in (4, 10, 18, 66):
+        wx, wy = rng.random((200, w)), rng.random((200, w))
+        patch = rng.random((200, w, w)) * (rng.random((200, 1, 1)) < 0.5)
+        every = np.einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
+        for _ in range(50):
+            some = np.sort(rng.choice(200, rng.integers(1, 30), replace=False))
+            part = np.einsum("qi,qi->q", wy[some], (patch[some] @ wx[some][:, :, None])[:, :, 0])
+            assert np.array_equal(part, every[some])
+
+
+MODULE = """
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.predicates import (QuantitativeInvisibilityUP1D, TrueUP1D, pyDensityUP1D,
+                                  pyParameterUP0D)
+from freestyle.shaders import ConstantThicknessShader, SamplingShader
+from freestyle.types import IntegrationType, Operators, UnaryPredicate1D
+
+class Slow1D(UnaryPredicate1D):  # the same predicate, hidden from linework's fast paths
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator())
+Operators.sequential_split(pyParameterUP0D(0.0, 1.0), 30)  # many pieces, side by side
+Operators.create(@PRED@, [ConstantThicknessShader(4), SamplingShader(5.0)])
+"""
+
+
+def strokes_of(vm, source, tmp_path, name):
+    path = tmp_path / f"{name}.py"
+    path.write_text(source)
+    layers, _ = run_style_modules(vm, [str(path)])
+    return [s for layer in layers for s in layer.strokes]
+
+
+@pytest.mark.parametrize("kind, sigma, threshold, sampling", [
+    ("MEAN", 2, 0.05, 4), ("MIN", 2, 0.02, 2), ("MAX", 3, 0.3, 4), ("FIRST", 1, 0.2, 2),
+    ("LAST", 2, 0.2, 0), ("VARIANCE", 2, 0.001, 4), ("MEAN", 0, 0.1, 3)])  # fmt: skip
+def test_density_create_equals_the_predicate_called_chain_by_chain(torus_vm, tmp_path, kind,
+                                                                   sigma, threshold, sampling,
+                                                                   monkeypatch):  # fmt: skip
+    from linework.style.fastdensity import DensityPlan
+
+    asked = []
+    holds = DensityPlan.holds
+    monkeypatch.setattr(DensityPlan, "holds", lambda self, k: asked.append(k) or holds(self, k))
+    pred = f"pyDensityUP1D({sigma}, {threshold}, IntegrationType.{kind}, {sampling})"
+    fast = strokes_of(torus_vm, MODULE.replace("@PRED@", pred), tmp_path, "fast")
+    assert len(asked) > 20  # (the fast path answered)
+    asked.clear()
+    slow = strokes_of(torus_vm, MODULE.replace("@PRED@", f"Slow1D({pred})"), tmp_path, "slow")
+    every = strokes_of(torus_vm, MODULE.replace("@PRED@", "TrueUP1D()"), tmp_path, "all")
+    assert not asked  # (and the slow one did not)
+    assert len(fast) == len(slow)
+    for s, t in zip(fast, slow, strict=True):
+        assert np.array_equal(s.points, t.points)
+        assert np.array_equal(s.thickness_array, t.thickness_array)
+    if kind in ("MEAN", "MIN", "FIRST"):
+        assert 0 < len(fast) < len(every)  # the density left some out
+
+
+def test_density_plan_applies_to_the_built_in_alone(torus_vm):
+    from linework.freestyle.predicates import pyDensityUP1D
+    from linework.style.fastdensity import density_plan
+
+    class Mine(pyDensityUP1D):
+        pass
+
+    assert density_plan(pyDensityUP1D(2, 0.1), [], None) is None  # nothing to ask about
+    assert density_plan(Mine(2, 0.1), [object()], None) is None
+    assert density_plan(pyDensityUP1D(2, 0.1), [object()], None) is None  # not a Chain
