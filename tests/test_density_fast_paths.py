@@ -187,3 +187,61 @@ def test_density_plan_applies_to_the_built_in_alone(torus_vm):
     assert density_plan(pyDensityUP1D(2, 0.1), [], None) is None  # nothing to ask about
     assert density_plan(Mine(2, 0.1), [object()], None) is None
     assert density_plan(pyDensityUP1D(2, 0.1), [object()], None) is None  # not a Chain
+
+
+def random_strokes(rng, sizes):
+    out = []
+    for n in sizes:
+        p = np.cumsum(rng.normal(0, rng.choice([0.5, 3.0, 20.0]), (n, 2)), axis=0)
+        if n > 3:
+            p[2] = p[1]  # a zero-length segment
+        s = Stroke._from_points(None, np.full(n, -1), np.full(n, -1), np.zeros(n), p)
+        s.thickness_array[:] = rng.uniform(0, 3, (n, 2))
+        s.color_array[:] = rng.random((n, 3))
+        s.alpha_array[:] = rng.random(n)
+        out.append(s)
+    return out
+
+
+@pytest.mark.parametrize("spacing", [0.5, 2.0, 5.0, 7.3])
+def test_resampling_all_strokes_at_once_equals_the_shader_on_each(spacing):
+    from linework.freestyle.shaders import SamplingShader
+    from linework.style.preshade import resample_every
+
+    rng = np.random.default_rng(int(spacing * 10))
+    made = random_strokes(rng, [0, 1, 2, 3, 5, 20, 60, 7, 2, 40])
+    made[4]._sampling = 1.0  # sampled finely already: left alone
+    made[5]._sampling = 10.0
+    made[6]._set_extra("mine", 3, [1.0, 2.0])  # an extra attribute: resampled on its own
+    one, many = [Stroke(s) for s in made], [Stroke(s) for s in made]
+    before = [(s._uid.tolist(), t._uid.tolist()) for s, t in zip(one, many, strict=True)]
+    for s in one:
+        SamplingShader(spacing).shade(s)
+    resample_every(many, spacing)
+    for a, b, old in zip(one, many, before, strict=True):
+        assert a._arr.keys() == b._arr.keys()
+        for name in a._arr:
+            assert np.array_equal(a._arr[name], b._arr[name]), name
+        assert np.array_equal(a._a, b._a) and np.array_equal(a._t, b._t)
+        assert a._extra.keys() == b._extra.keys() and a._sampling == b._sampling
+        # the old vertices keep their identities (the same ones), the new get fresh ones
+        where_a, where_b = ({u: i for i, u in enumerate(o)} for o in old)
+        assert [where_a.get(u) for u in a._uid.tolist()] == [where_b.get(u) for u in
+                                                              b._uid.tolist()]  # fmt: skip
+        assert len(set(b._uid.tolist())) == len(b)
+    assert sum(len(s) for s in many) > sum(len(s) for s in made)  # it resampled
+    resample_every([], spacing)  # nothing to do
+
+
+def test_preshading_takes_only_built_in_shaders_of_one_stroke():
+    from linework.freestyle import shaders as S
+    from linework.style.preshade import shades_alone
+
+    class Mine(S.SamplingShader):
+        pass
+
+    assert shades_alone([S.ConstantThicknessShader(3), S.SamplingShader(5.0),
+                         S.ConstantColorShader(0, 0, 0, 1)])  # fmt: skip
+    assert shades_alone([])
+    assert not shades_alone([Mine(5.0)])
+    assert not shades_alone([S.SamplingShader(5.0), S.TipRemoverShader(10)])

@@ -133,9 +133,18 @@ class CausalDensity:
             return
         self._version += 1
         # skia's rows go down: Freestyle rows [y0, y1) are skia rows [h - y1, h - y0)
-        part = self._surface.makeImageSnapshot(skia.IRect.MakeLTRB(x0, h - y1, x1, h - y0))
-        # ink on the inverted page: the mean of the colour channels
-        self._coverage[y0:y1, x0:x1] = part.toarray()[::-1, :, :3].mean(axis=2) / 255.0
+        px = np.empty((y1 - y0, x1 - x0, 4), np.uint8)
+        info = skia.ImageInfo.MakeN32Premul(x1 - x0, y1 - y0)
+        if not self._surface.readPixels(info, px, 4 * (x1 - x0), x0, h - y1):
+            px = self._surface.makeImageSnapshot(  # pragma: no cover - readPixels works
+                skia.IRect.MakeLTRB(x0, h - y1, x1, h - y0)).toarray()  # fmt: skip
+        # ink on the inverted page: the mean of the colour channels (their sum, exact in
+        # integers, over 3: what a float mean gives, a fifth of the time)
+        px = px[::-1]
+        total = px[..., 0].astype(np.uint16)
+        total += px[..., 1]
+        total += px[..., 2]
+        self._coverage[y0:y1, x0:x1] = total / 3.0 / 255.0
         # the tiles these pixels lie in, read again from the coverage
         ty0, tx0 = y0 // TILE, x0 // TILE
         ty1, tx1 = -(-y1 // TILE), -(-x1 // TILE)

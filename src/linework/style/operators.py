@@ -571,11 +571,22 @@ def create(pred, shaders):
                 # a built-in predicate, which leaves the chains as they are: their strokes
                 # can be made all together (when the first is chosen)
                 made = []
+            from linework.style.preshade import preshade, shades_alone
+
+            # shaders that shade each stroke alone, after a built-in predicate: every stroke
+            # shaded beforehand, all together (the chosen ones come out the same)
+            ahead = made is not None and shades_alone(shaders)
             for k, inter in enumerate(elements):
                 if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
                     if made == []:
                         made = _strokes_from(elements)
-                    shade(made[k] if made else _strokes_from([inter])[0])
+                        if ahead:
+                            preshade(ctx, shaders, made)
+                    if ahead:
+                        ctx.strokes.append(made[k])
+                        ctx.stroke_made(made[k])
+                    else:
+                        shade(made[k] if made else _strokes_from([inter])[0])
 
 
 def _sample_for(pred, elements):
