@@ -245,3 +245,65 @@ def test_preshading_takes_only_built_in_shaders_of_one_stroke():
     assert shades_alone([])
     assert not shades_alone([Mine(5.0)])
     assert not shades_alone([S.SamplingShader(5.0), S.TipRemoverShader(10)])
+
+
+ANISOTROPY = """
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.predicates import (NotUP1D, QuantitativeInvisibilityUP1D, TrueUP1D,
+                                  pyHighDensityAnisotropyUP1D, pyHigherLengthUP1D,
+                                  pyParameterUP0D)
+from freestyle.shaders import ConstantThicknessShader
+from freestyle.types import Operators, UnaryPredicate1D
+
+class Slow1D(UnaryPredicate1D):
+    def __init__(self, p):
+        UnaryPredicate1D.__init__(self)
+        self.p = p
+    def __call__(self, inter):
+        return self.p(inter)
+
+Operators.select(QuantitativeInvisibilityUP1D(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(QuantitativeInvisibilityUP1D(0)))
+Operators.sequential_split(pyParameterUP0D(0.0, 1.0), 20)  # many pieces
+Operators.select(@LENGTH@)
+Operators.select(@PRED@)
+Operators.create(TrueUP1D(), [ConstantThicknessShader(2)])
+"""
+
+
+@pytest.mark.parametrize("threshold, level", [(0.3, 4), (0.7, 0), (0.8, 0), (0.6, 1)])
+def test_density_anisotropy_over_all_chains_equals_asking_each(torus_vm, tmp_path, threshold,
+                                                               level):
+    pred = f"pyHighDensityAnisotropyUP1D({threshold}, {level})"
+    length = "pyHigherLengthUP1D(10)"
+    src = ANISOTROPY.replace("@PRED@", pred).replace("@LENGTH@", length)
+    fast = strokes_of(torus_vm, src, tmp_path, "fast")
+    src = ANISOTROPY.replace("@PRED@", f"Slow1D({pred})").replace("@LENGTH@", f"Slow1D({length})")
+    slow = strokes_of(torus_vm, src, tmp_path, "slow")
+    assert len(fast) == len(slow) > 0
+    for s, t in zip(fast, slow, strict=True):
+        assert np.array_equal(s.points, t.points)
+    if threshold >= 0.7:  # (where the anisotropy leaves some out)
+        src = ANISOTROPY.replace("@PRED@", "TrueUP1D()").replace("@LENGTH@", length)
+        assert len(fast) < len(strokes_of(torus_vm, src, tmp_path, "all"))
+
+
+@pytest.mark.parametrize("kind", range(6))
+def test_pointwise_integrals_equal_integrate_on_each_chain(torus_vm, kind):
+    from linework.freestyle.functions import integrate, pyDensityAnisotropyF0D
+    from linework.style.curve import Chain
+    from linework.style.elements import ViewEdge
+    from linework.style.pieces import _pointwise_integrals, chain_pieces
+
+    vm = torus_vm
+    chains = []
+    for i in range(0, min(vm.n_viewedges, 60), 3):
+        c = Chain()
+        c.push_viewedge_back(ViewEdge(vm, i), True)
+        chains.append(c)
+    f = pyDensityAnisotropyF0D(1)
+    for step in (0.0, 2.0, 7.5):
+        got = _pointwise_integrals(chain_pieces(chains), f, step, kind)
+        want = [integrate(f, c.points_begin(step), c.points_end(step), kind) for c in chains]
+        assert np.array_equal(got, np.array(want, float)), step
+    assert np.any(got != 0)

@@ -62,7 +62,7 @@ def density_plan(pred, elements, ctx):
     from linework.freestyle.predicates import pyDensityUP1D
     from linework.style.curve import Chain, _PointSequence
     from linework.style.density import PreparedQueries
-    from linework.style.pieces import curve_points
+    from linework.style.pieces import curve_points, sample_curves
 
     if type(pred) is not pyDensityUP1D or type(pred._func) is not DensityF1D:
         return None
@@ -84,7 +84,7 @@ def density_plan(pred, elements, ctx):
     a, b, t, counts = curve_points(elements)
     sampling = func._sampling
     if sampling > 0:  # as each chain's points_begin(sampling): chains of 2 points or more
-        a, b, t, counts = _sampled(vm, a, b, t, counts, sampling)
+        a, b, t, counts = sample_curves(vm, a, b, t, counts, sampling)
     # the points integrate() asks about: all of them, or the first or the last
     ends = np.cumsum(counts)
     starts = ends - counts
@@ -99,39 +99,3 @@ def density_plan(pred, elements, ctx):
     xy = _Geom(_PointSequence(vm, a, b, t)).xy(rows)
     queries = PreparedQueries(xy[:, 0], xy[:, 1], q_counts, sigma)
     return DensityPlan(ctx, pred, elements, queries, counts, kind)
-
-
-def _sampled(vm, a, b, t, counts, step):
-    """The points of curves sampled every ``step`` (each as ``Curve._point_sequence(step)``:
-    a curve of fewer than two points keeps its own).
-
-    Parameters
-    ----------
-    vm : ViewMap
-    a, b, t : ndarray of shape (n,)
-        The curves' points, one curve after the other.
-    counts : ndarray of shape (m,), int
-    step : float
-
-    Returns
-    -------
-    a, b, t : ndarray of shape (n2,)
-    counts : ndarray of shape (m,)
-    """
-    from linework.style.pieces import Pieces, sample_pieces
-
-    many = counts >= 2
-    if not many.any():
-        return a, b, t, counts
-    sampled = sample_pieces(Pieces(vm, a, b, t, counts).take(np.flatnonzero(many)), step)
-    new_counts = counts.copy()
-    new_counts[many] = sampled.counts
-    into = np.repeat(many, new_counts)  # the new rows that are samples
-    own = np.repeat(~many, counts)  # the old rows kept as they are
-    out = []
-    for old, new in ((a, sampled.a), (b, sampled.b), (t, sampled.t)):
-        arr = np.empty(int(new_counts.sum()), old.dtype)
-        arr[into] = new
-        arr[~into] = old[own]
-        out.append(arr)
-    return (*out, new_counts)

@@ -181,6 +181,40 @@ def sample_pieces(pieces, step):
     return Pieces(pieces.vm, a, b, t, counts)
 
 
+def sample_curves(vm, a, b, t, counts, step):
+    """The points of curves sampled every ``step`` (each as ``Curve._point_sequence(step)``:
+    a curve of fewer than two points keeps its own).
+
+    Parameters
+    ----------
+    vm : ViewMap
+    a, b, t : ndarray of shape (n,)
+        The curves' points, one curve after the other.
+    counts : ndarray of shape (m,), int
+    step : float
+
+    Returns
+    -------
+    a, b, t : ndarray of shape (n2,)
+    counts : ndarray of shape (m,)
+    """
+    many = counts >= 2
+    if not many.any():
+        return a, b, t, counts
+    sampled = sample_pieces(Pieces(vm, a, b, t, counts).take(np.flatnonzero(many)), step)
+    new_counts = counts.copy()
+    new_counts[many] = sampled.counts
+    into = np.repeat(many, new_counts)  # the new rows that are samples
+    own = np.repeat(~many, counts)  # the old rows kept as they are
+    out = []
+    for old, new in ((a, sampled.a), (b, sampled.b), (t, sampled.t)):
+        arr = np.empty(int(new_counts.sum()), old.dtype)
+        arr[into] = new
+        arr[~into] = old[own]
+        out.append(arr)
+    return (*out, new_counts)
+
+
 # --- built-in 1D predicates over many pieces ---------------------------------------------
 
 
@@ -203,11 +237,16 @@ def _turns(pieces, angle):
 def predicate_1d_form(pred):
     """``holds(pieces)`` for a built-in 1D predicate, bool (m,) (what calling it on each
     piece as a Chain gives), else None."""
-    from linework.freestyle.functions import Curvature2DAngleF0D
+    from linework.freestyle.functions import (
+        Curvature2DAngleF0D,
+        pyDensityAnisotropyF0D,
+        pyDensityAnisotropyF1D,
+    )
     from linework.freestyle.predicates import (
         FalseUP1D,
         NotUP1D,
         TrueUP1D,
+        pyHighDensityAnisotropyUP1D,
         pyHigherLengthUP1D,
         pyHigherNumberOfTurnsUP1D,
     )
@@ -224,7 +263,46 @@ def predicate_1d_form(pred):
         return lambda pieces: pieces.lengths() > pred._l
     if kind is pyHigherNumberOfTurnsUP1D and type(pred.func) is Curvature2DAngleF0D:
         return lambda pieces: _turns(pieces, pred._a) > pred._n
+    if (kind is pyHighDensityAnisotropyUP1D and type(pred.func) is pyDensityAnisotropyF1D
+            and type(pred.func._func) is pyDensityAnisotropyF0D):  # fmt: skip
+        integration = _integration_kind(pred.func.integration_type)
+        if integration is None:
+            return None  # (the general path says what is wrong)
+        f = pred.func
+        return lambda pieces: _pointwise_integrals(pieces, f._func, f._sampling,
+                                                   integration) > pred._l  # fmt: skip
     return None
+
+
+def _integration_kind(integration_type):
+    """The IntegrationType as an int, or None when it is not one."""
+    try:
+        kind = int(integration_type)
+    except (TypeError, ValueError):
+        return None
+    return kind if kind in range(6) else None
+
+
+def _pointwise_integrals(pieces, func0d, step, kind):
+    """Per piece, what ``integrate(func0d, points_begin(step), points_end(step), kind)`` gives
+    on it as a Chain, for a 0D function whose value at a point depends on that point alone
+    (evaluated at every piece's samples at once, reduced piece by piece as ``integrate``
+    reduces them), ndarray of shape (m,)."""
+    from linework.freestyle.functions import _Geom, _reduce
+
+    a, b, t, counts = pieces.a, pieces.b, pieces.t, pieces.counts
+    if step > 0:
+        a, b, t, counts = sample_curves(pieces.vm, a, b, t, counts, step)
+    values = np.asarray(func0d._values(_Geom(_PointSequence(pieces.vm, a, b, t)),
+                                       np.arange(len(a))), float)  # fmt: skip
+    ends = np.cumsum(counts)
+    out = np.zeros(len(counts))  # (no point: 0)
+    for k, (lo, hi) in enumerate(zip((ends - counts).tolist(), ends.tolist(), strict=True)):
+        if hi > lo:
+            part = values[lo:lo + 1] if kind == 3 else values[hi - 1:hi] if kind == 4 else (
+                values[lo:hi])  # (FIRST, LAST, or all the points)
+            out[k] = float(_reduce(part, kind, False))
+    return out
 
 
 
@@ -309,8 +387,8 @@ def curve_points(curves):
 
 
 def chain_pieces(chains):
-    """The points of ``chains`` (of one view map) as :class:`Pieces`, their arc lengths kept
-    where the chains have them already; None when they are not all Chains of one view map."""
+    """The points of ``chains`` (of one view map) as :class:`Pieces` (their arc lengths measured
+    anew, all together); None when they are not all Chains of one view map."""
     from linework.style.curve import Chain
 
     if not chains or any(type(c) is not Chain or c._vm is None for c in chains):
@@ -318,9 +396,6 @@ def chain_pieces(chains):
     vm = chains[0]._vm
     if any(c._vm is not vm for c in chains):
         return None
-    seqs = [c._sequence() for c in chains]
-    a, b, t = (np.concatenate([getattr(q, k) for q in seqs]) for k in "abt")
-    x = None
-    if all(q._abscissa is not None and len(q._abscissa) == len(q) for q in seqs):
-        x = np.concatenate([q._abscissa for q in seqs])
-    return Pieces(vm, a, b, t, [len(q) for q in seqs], x)
+    # (fresh chains' points made all together, not each chain's sequence one by one)
+    a, b, t, counts = curve_points(chains)
+    return Pieces(vm, a, b, t, counts)
