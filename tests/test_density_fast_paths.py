@@ -307,3 +307,97 @@ def test_pointwise_integrals_equal_integrate_on_each_chain(torus_vm, kind):
         want = [integrate(f, c.points_begin(step), c.points_end(step), kind) for c in chains]
         assert np.array_equal(got, np.array(want, float)), step
     assert np.any(got != 0)
+
+
+def drawing_strokes(rng, n_strokes):
+    """Drawing strokes of every kind the renderer draws as one path, and some it does not."""
+    from linework.marks.drawing import DrawingStroke
+
+    out = []
+    for i in range(n_strokes):
+        n = int(rng.choice([1, 2, 3, 8, 30]))
+        pts = rng.uniform(-20, 140, 2) + np.cumsum(rng.normal(0, 8, (n, 2)), axis=0)
+        th = np.full((n, 2), rng.uniform(0.2, 4))
+        col = np.tile(rng.random(3), (n, 1))
+        alpha = np.full(n, rng.uniform(0.2, 1))
+        vis = np.ones(n, bool)
+        if i % 5 == 1:
+            col = rng.random((n, 3))  # varying colour: drawn in a layer
+        if i % 7 == 2 and n > 2:
+            vis[1] = False  # pieces
+        if i % 11 == 3:
+            vis[:] = False  # nothing to draw
+        out.append(DrawingStroke(pts, th, col, alpha, vis, medium=("opaque", "humid", "dry")[i % 3],
+                                 cap=("butt", "round", "square")[i % 3]))  # fmt: skip
+    return out
+
+
+def test_prepared_strokes_draw_the_pixels_draw_drawing_draws():
+    import skia
+
+    from linework.marks.drawing import Drawing, DrawingLayer
+    from linework.marks.raster import draw_drawing, draw_prepared, prepare_strokes
+
+    rng = np.random.default_rng(8)
+    strokes = drawing_strokes(rng, 40)
+    commands = prepare_strokes(strokes, 120, 100)
+    assert sum(c is None for c in commands) >= 5 and sum(bool(c) for c in commands) >= 20
+    assert any(c == () for c in commands)
+    one, other = skia.Surface(120, 100), skia.Surface(120, 100)
+    for surface in (one, other):
+        surface.getCanvas().clear(skia.ColorBLACK)
+    for k, (s, c) in enumerate(zip(strokes, commands, strict=True)):
+        draw_drawing(one.getCanvas(), Drawing(120, 100, [DrawingLayer("a", [s])]))
+        if c is None:
+            draw_drawing(other.getCanvas(), Drawing(120, 100, [DrawingLayer("b", [s])]))
+        else:
+            draw_prepared(other.getCanvas(), [c])
+        if k % 10 == 9:
+            assert np.array_equal(one.makeImageSnapshot().toarray(),
+                                  other.makeImageSnapshot().toarray())  # fmt: skip
+    assert one.makeImageSnapshot().toarray().max() > 200
+    assert prepare_strokes([], 10, 10) == []
+
+
+def test_strokes_frozen_together_equal_each_frozen_alone():
+    from linework.marks.drawing import stroke_to_drawing, strokes_to_drawings
+
+    rng = np.random.default_rng(9)
+    made = random_strokes(rng, [0, 1, 2, 5, 30, 4])
+    made[3].color_array[:] = 1.5  # clipped
+    made[5].thickness_array[1] = np.nan  # left to stroke_to_drawing, which rejects it
+    made[4].medium_type = 2
+    got = strokes_to_drawings(made, "x")
+    assert got[0] is None and got[5] is None
+    with pytest.raises(StyleError, match="non-finite"):
+        stroke_to_drawing(made[5], "x")
+    for s, d in zip(made[1:5], got[1:5], strict=True):
+        want = stroke_to_drawing(s, "x")
+        for name in ("points", "thickness", "color", "alpha", "visible"):
+            assert np.array_equal(getattr(d, name), getattr(want, name)), name
+        assert (d.medium, d.texture, d.mark, d.cap) == (want.medium, want.texture, want.mark,
+                                                        want.cap)  # fmt: skip
+    got[1].points[0] = 99.0  # a snapshot: the stroke is not changed
+    assert made[1].points[0, 0] != 99.0
+
+
+def test_expected_strokes_count_as_strokes_added_alone():
+    rng = np.random.default_rng(10)
+    made = random_strokes(rng, [5, 30, 8, 2, 12, 3, 40])
+    for s in made:
+        s.points[:] = s.points + (60, 50)
+    made[2].color_array[:] = rng.random((8, 3))  # varying colour: drawn by draw_drawing
+    fast, slow = CausalDensity(160, 120), CausalDensity(160, 120)
+    fast.expect(made)
+    assert len(fast._expected) == len(made)
+    assert sum(c is not None for _, _, c in fast._expected.values()) == len(made) - 1
+    x, y = np.linspace(20, 140, 40), np.linspace(10, 110, 40)
+    for k, s in enumerate(made):
+        if k % 3 == 1:
+            continue
+        fast.add(s)
+        slow.add(s)
+        assert np.array_equal(fast.density(x, y, 2.0), slow.density(x, y, 2.0))
+    fast.expect([])
+    assert not fast._expected
+    assert np.array_equal(fast.coverage, slow.coverage) and fast.coverage.max() > 0.3

@@ -399,6 +399,58 @@ def stroke_to_drawing(stroke, layer_name="layer"):
     )
 
 
+def strokes_to_drawings(strokes, layer_name="layer"):
+    """:func:`stroke_to_drawing` of many strokes at once: their arrays concatenated, checked,
+    clipped and copied together (each drawing stroke's arrays are views of those copies).
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+    layer_name : str
+
+    Returns
+    -------
+    list of DrawingStroke or None
+        None for a stroke that :func:`stroke_to_drawing` would reject (non-finite values, an
+        unknown medium) or whose arrays are not the usual ones: left to it, to say what is
+        wrong when that stroke is frozen (if ever).
+    """
+    out = [None] * len(strokes)
+    names = ("point", "thickness", "color", "alpha", "visible")
+    ok = [k for k, st in enumerate(strokes) if st._arr.keys() == set(names)
+          and len(st._arr["point"])]  # fmt: skip
+    if not ok:
+        return out
+    arrays = {name: np.concatenate([strokes[k]._arr[name] for k in ok]) for name in names}
+    counts = np.array([len(strokes[k]._arr["point"]) for k in ok], np.int64)
+    ends = np.cumsum(counts)
+    starts = ends - counts
+    finite = np.ones(len(ok), bool)
+    for name in names[:4]:
+        good = np.isfinite(arrays[name]).reshape(len(arrays[name]), -1).all(axis=1)
+        finite &= np.logical_and.reduceat(good, starts)
+    arrays["color"] = np.clip(arrays["color"], 0.0, 1.0)
+    arrays["alpha"] = np.clip(arrays["alpha"], 0.0, 1.0)
+    for k, fine, lo, hi in zip(ok, finite.tolist(), starts.tolist(), ends.tolist(),
+                               strict=True):  # fmt: skip
+        st = strokes[k]
+        medium = st.medium_type
+        if not fine or not (isinstance(medium, int | np.integer) and int(medium) in MEDIA):
+            continue
+        out[k] = DrawingStroke(
+            points=arrays["point"][lo:hi],
+            thickness=arrays["thickness"][lo:hi],
+            color=arrays["color"][lo:hi],
+            alpha=arrays["alpha"][lo:hi],
+            visible=arrays["visible"][lo:hi],
+            medium=MEDIA[int(medium)],
+            texture=getattr(st, "texture", None),
+            mark=getattr(st, "mark", None),
+            cap=getattr(st, "cap", "butt"),
+        )
+    return out
+
+
 def _medium_name(medium_type, layer_name):
     """``"opaque"``, ``"humid"`` or ``"dry"`` from a ``MediumType`` (an int) or a name.
 

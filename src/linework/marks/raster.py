@@ -263,6 +263,116 @@ def _texture_image(name):
     return _TEXTURE_IMAGES[key]
 
 
+class _StrokePlan:
+    """What :func:`draw_drawing` draws for each stroke of a drawing (of strokes alone): the
+    visible pieces, the outline paths (all made at once), and per stroke that has pieces
+    whether it is one ``drawPath`` (``simple``) with its colour and blend."""
+
+    def __init__(self, drawing, scale, inverted, tolerance):
+        self.pieces = pieces = _Pieces(drawing, scale)
+        self.empty = len(pieces.owner) == 0
+        if self.empty:
+            return
+        for k in np.flatnonzero(pieces.textured).tolist():  # fail before drawing anything
+            _texture_image(pieces.strokes[k].texture)
+        height = drawing.height * scale
+        skeletal = pieces.skeletal
+        marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted)
+        # the strip outlines of the other strokes, all at once; a skeletal stroke's pieces get
+        # empty outlines, so that every piece keeps its place in the arrays
+        owner = pieces.owner
+        plain = ~skeletal[owner]
+        sizes_in = np.diff(pieces.offsets)
+        poly = np.zeros((0, 2))
+        sizes = np.zeros(len(plain), np.int64)
+        if plain.all():  # (the usual case: no copies)
+            poly, poff_in = outlines(pieces.points, pieces.thickness, pieces.offsets,
+                                     pieces.caps[owner], tolerance)  # fmt: skip
+            sizes = np.diff(poff_in)
+        elif plain.any():
+            rows = np.repeat(plain, sizes_in)
+            offs_in = np.r_[0, np.cumsum(sizes_in[plain])]
+            poly, poff_in = outlines(pieces.points[rows], pieces.thickness[rows], offs_in,
+                                     pieces.caps[owner[plain]], tolerance)  # fmt: skip
+            sizes[plain] = np.diff(poff_in)
+        poly[:, 1] = height - poly[:, 1]
+        # one path per stroke: the polygons of its pieces follow each other
+        bounds = pieces.bounds  # (where each stroke's pieces start)
+        starts, ends = bounds[:-1], bounds[1:]
+        paths = paths_from_polygons(poly, sizes, bounds)
+
+        # a stroke of one colour and alpha, untextured, with one hairline factor, is one drawPath
+        factor = pieces.alpha_factor
+        one_factor = np.maximum.reduceat(factor, starts) == np.minimum.reduceat(factor, starts)
+        ks = owner[starts]
+        simple = (pieces.uniform[ks] & ~pieces.textured[ks] & one_factor & ~skeletal[ks]).tolist()
+        rgba = pieces.first_rgba[ks]
+        if inverted:
+            rgba[:, :3] = 1.0 - rgba[:, :3]
+        rgba[:, 3] *= factor[starts]
+        blends = [_blend(pieces.strokes[k].medium, inverted) for k in ks.tolist()]
+        self.marks, self.height, self.skeletal, self.sizes_in = marks, height, skeletal, sizes_in
+        self.starts, self.ends, self.paths, self.ks = starts, ends, paths, ks
+        self.simple, self.rgba, self.blends = simple, rgba, blends
+
+
+def prepare_strokes(strokes, width, height, scale=1.0, inverted=True, tolerance=TOLERANCE):
+    """What :func:`draw_drawing` draws of each of ``strokes``, made for all of them at once,
+    to be drawn later a few at a time (:func:`draw_prepared`): the same paths, colours and
+    blends, so the same pixels. (The causal density draws the strokes of a drawing in
+    progress one or two at a time, as it needs them: one outline pass for all of them then.)
+
+    Parameters
+    ----------
+    strokes : list of DrawingStroke
+    width, height : int
+        The drawing's size.
+    scale, inverted, tolerance
+        As for :func:`draw_drawing`.
+
+    Returns
+    -------
+    list
+        Per stroke: a tuple of draw commands (``(path, rgba, blend)``, none when it draws
+        nothing) for a stroke drawn as one path of one colour, else None (a stroke with a
+        texture, a mark or a varying colour, or one the renderer would reject: to be drawn by
+        :func:`draw_drawing` itself, which says what is wrong).
+    """
+    from linework.marks.drawing import Drawing, DrawingLayer
+
+    out = [None] * len(strokes)
+    plain = [k for k, st in enumerate(strokes) if not st.texture and st.mark is None]
+    if not plain:
+        return out
+    try:
+        plan = _StrokePlan(Drawing(width, height, [DrawingLayer("prepared", [strokes[k] for k in
+                                                                            plain])]),
+                           scale, inverted, tolerance)  # fmt: skip
+    except RenderError:  # (draw_drawing will raise it when the stroke is drawn, if ever)
+        return out
+    for k in plain:
+        out[k] = ()  # no visible piece: nothing drawn
+    if plan.empty:
+        return out
+    for k, path, easy, colour, blend in zip(plan.ks.tolist(), plan.paths, plan.simple,
+                                            plan.rgba.tolist(), plan.blends,
+                                            strict=True):  # fmt: skip
+        out[plain[k]] = (((path, colour, blend),) if path is not None else ()) if easy else None
+    return out
+
+
+def draw_prepared(canvas, commands):
+    """Draw the commands of :func:`prepare_strokes` (tuples, in order) as :func:`draw_drawing`
+    draws them."""
+    skia = _skia()
+    paint = skia.Paint(AntiAlias=True)
+    for command in commands:
+        for path, colour, blend in command:
+            paint.setColor4f(skia.Color4f(*colour))
+            paint.setBlendMode(blend)
+            canvas.drawPath(path, paint)
+
+
 def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE):
     """Draw every stroke of a drawing on a skia canvas, in order.
 
@@ -286,51 +396,17 @@ def draw_drawing(canvas, drawing, scale=1.0, inverted=True, tolerance=TOLERANCE)
     skia = _skia()
     if any(getattr(la, "shapes", None) or getattr(la, "labels", None) for la in drawing.layers):
         return _draw_layers(canvas, drawing, scale, inverted, tolerance)
-    pieces = _Pieces(drawing, scale)
-    if len(pieces.owner) == 0:
+    plan = _StrokePlan(drawing, scale, inverted, tolerance)
+    if plan.empty:
         return
-    for k in np.flatnonzero(pieces.textured).tolist():  # fail before drawing anything
-        _texture_image(pieces.strokes[k].texture)
-    height = drawing.height * scale
-    skeletal = pieces.skeletal
-    marks = _skeletal_paths(drawing, pieces, skeletal, scale, height, tolerance, inverted)
-    # the strip outlines of the other strokes, all at once; a skeletal stroke's pieces get
-    # empty outlines, so that every piece keeps its place in the arrays
-    owner = pieces.owner
-    plain = ~skeletal[owner]
-    sizes_in = np.diff(pieces.offsets)
-    poly = np.zeros((0, 2))
-    sizes = np.zeros(len(plain), np.int64)
-    if plain.all():  # (the usual case: no copies)
-        poly, poff_in = outlines(pieces.points, pieces.thickness, pieces.offsets,
-                                 pieces.caps[owner], tolerance)  # fmt: skip
-        sizes = np.diff(poff_in)
-    elif plain.any():
-        rows = np.repeat(plain, sizes_in)
-        offs_in = np.r_[0, np.cumsum(sizes_in[plain])]
-        poly, poff_in = outlines(pieces.points[rows], pieces.thickness[rows], offs_in,
-                                 pieces.caps[owner[plain]], tolerance)  # fmt: skip
-        sizes[plain] = np.diff(poff_in)
-    poly[:, 1] = height - poly[:, 1]
-    # one path per stroke: the polygons of its pieces follow each other
-    bounds = pieces.bounds  # (where each stroke's pieces start)
-    starts, ends = bounds[:-1], bounds[1:]
-    paths = paths_from_polygons(poly, sizes, bounds)
-
-    # a stroke of one colour and alpha, untextured, with one hairline factor, is one drawPath
-    factor = pieces.alpha_factor
-    one_factor = np.maximum.reduceat(factor, starts) == np.minimum.reduceat(factor, starts)
-    ks = owner[starts]
-    simple = (pieces.uniform[ks] & ~pieces.textured[ks] & one_factor & ~skeletal[ks]).tolist()
-    rgba = pieces.first_rgba[ks]
-    if inverted:
-        rgba[:, :3] = 1.0 - rgba[:, :3]
-    rgba[:, 3] *= factor[starts]
-    blends = [_blend(pieces.strokes[k].medium, inverted) for k in ks.tolist()]
+    pieces, marks, height, skeletal = plan.pieces, plan.marks, plan.height, plan.skeletal
+    starts, ends, paths = plan.starts, plan.ends, plan.paths
+    factor, sizes_in = pieces.alpha_factor, plan.sizes_in
     paint = skia.Paint(AntiAlias=True)
     offs = pieces.offsets
-    for a, b, k, path, easy, colour, blend in zip(starts.tolist(), ends.tolist(), ks.tolist(),
-                                                  paths, simple, rgba.tolist(), blends,
+    for a, b, k, path, easy, colour, blend in zip(starts.tolist(), ends.tolist(),
+                                                  plan.ks.tolist(), paths, plan.simple,
+                                                  plan.rgba.tolist(), plan.blends,
                                                   strict=True):  # fmt: skip
         if easy:
             if path is not None:

@@ -52,7 +52,8 @@ class CausalDensity:
         # small, queries are many: reading the surface per query would cost more)
         self._coverage = np.zeros((self.height, self.width))
         self._blurred = {}
-        self._pending = []  # (mark, its pixel bounds) added but not yet drawn
+        self._pending = []  # (mark, its pixel bounds, its draw commands) not yet drawn
+        self._expected = {}  # id(stroke) -> (stroke, mark, draw commands), see expect()
         # the coverage changes only where strokes are read back: its version, and the last
         # local query with the version it read (a predicate often asks twice at the same
         # points, the mean and the maximum of one density)
@@ -78,6 +79,25 @@ class CausalDensity:
         """Count one stroke from now on."""
         self._pending_add(stroke)
 
+    def expect(self, strokes):
+        """Strokes that may be added soon, as they are now (and will be when added): their
+        snapshots and draw commands are made for all of them at once (the mark renderer's own,
+        :func:`linework.marks.raster.prepare_strokes`), instead of one or two at a time when
+        a query draws them. ``create`` with the built-in density predicate and shaders shades
+        every stroke first, then adds the chosen ones. An empty list forgets them.
+        """
+        from linework.marks.drawing import strokes_to_drawings
+        from linework.marks.raster import prepare_strokes
+
+        self._expected = {}
+        if not strokes:
+            return
+        marks = strokes_to_drawings(strokes, "causal density")
+        ready = [k for k, m in enumerate(marks) if m is not None]
+        commands = prepare_strokes([marks[k] for k in ready], self.width, self.height)
+        for k, command in zip(ready, commands, strict=True):
+            self._expected[id(strokes[k])] = (strokes[k], marks[k], command)
+
     def commit(self, strokes):
         """Count the strokes of a finished style module (called by ``end_layer``)."""
         for s in strokes:
@@ -94,10 +114,14 @@ class CausalDensity:
 
         if len(stroke) == 0:
             return
+        ready = self._expected.pop(id(stroke), None)
+        if ready is not None and ready[0] is stroke:  # its snapshot made already
+            self._pending.append((ready[1], _bounds(ready[1], self.width, self.height), ready[2]))
+            return
         mark = stroke if hasattr(stroke, "points") and not hasattr(stroke, "_arr") else None
         if mark is None:  # a snapshot: what the stroke is now is what is counted
             mark = stroke_to_drawing(stroke, "causal density")
-        self._pending.append((mark, _bounds(mark, self.width, self.height)))
+        self._pending.append((mark, _bounds(mark, self.width, self.height), None))
 
     def _flush(self, region=None):
         """Draw the pending strokes if one of them may ink ``region`` (x0, y0, x1, y1;
@@ -107,10 +131,10 @@ class CausalDensity:
         if region is not None:
             x0, y0, x1, y1 = region
             if not any(b[0] < x1 and x0 < b[2] and b[1] < y1 and y0 < b[3]
-                       for _, b in self._pending):  # fmt: skip
+                       for _, b, _ in self._pending):  # fmt: skip
                 return
-        self._draw([m for m, _ in self._pending])
-        boxes = np.array([b for _, b in self._pending], np.int64)
+        self._draw([(m, c) for m, _, c in self._pending])
+        boxes = np.array([b for _, b, _ in self._pending], np.int64)
         self._pending = []
         union = (*boxes[:, :2].min(axis=0), *boxes[:, 2:].max(axis=0))
         area = (boxes[:, 2] - boxes[:, 0]) * (boxes[:, 3] - boxes[:, 1])
@@ -156,12 +180,30 @@ class CausalDensity:
 
     def _draw(self, marks):
         """Draw marks with the mark renderer itself, so what is counted is what is drawn
-        (their width, caps, medium, texture and colour: a light mark counts for little)."""
-        from linework.marks.drawing import Drawing, DrawingLayer
-        from linework.marks.raster import draw_drawing
+        (their width, caps, medium, texture and colour: a light mark counts for little).
 
-        batch = Drawing(self.width, self.height, [DrawingLayer("density", marks)])
-        draw_drawing(self._canvas(), batch, 1.0, inverted=True)
+        ``marks``: (DrawingStroke, draw commands or None) in order; the commands made for it
+        already (:meth:`expect`) are drawn as they are, the others by ``draw_drawing``.
+        """
+        from linework.marks.drawing import Drawing, DrawingLayer
+        from linework.marks.raster import draw_drawing, draw_prepared
+
+        canvas = self._canvas()
+        run = []  # marks without commands, drawn together
+
+        def draw_run():
+            if run:
+                batch = Drawing(self.width, self.height, [DrawingLayer("density", run)])
+                draw_drawing(canvas, batch, 1.0, inverted=True)
+                run.clear()
+
+        for mark, command in marks:
+            if command is None:
+                run.append(mark)
+                continue
+            draw_run()
+            draw_prepared(canvas, [command])
+        draw_run()
 
     @property
     def coverage(self):

@@ -576,17 +576,34 @@ def create(pred, shaders):
             # shaders that shade each stroke alone, after a built-in predicate: every stroke
             # shaded beforehand, all together (the chosen ones come out the same)
             ahead = made is not None and shades_alone(shaders)
+            density = None
             for k, inter in enumerate(elements):
                 if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
                     if made == []:
                         made = _strokes_from(elements)
                         if ahead:
                             preshade(ctx, shaders, made)
+                            # (as they are added: the density makes their outlines together)
+                            density = _expecting(ctx, made)
                     if ahead:
                         ctx.strokes.append(made[k])
                         ctx.stroke_made(made[k])
                     else:
                         shade(made[k] if made else _strokes_from([inter])[0])
+            if density is not None:
+                density.expect([])
+
+
+def _expecting(ctx, strokes):
+    """Tell the causal density (a built-in one) that ``strokes`` may be added as they are;
+    it, or None."""
+    from linework.style.density import CausalDensity
+
+    density = getattr(ctx, "density", None)
+    if type(density) is not CausalDensity:
+        return None
+    density.expect(strokes)
+    return density
 
 
 def _sample_for(pred, elements):
