@@ -386,6 +386,8 @@ def test_expected_strokes_count_as_strokes_added_alone():
     made = random_strokes(rng, [5, 30, 8, 2, 12, 3, 40])
     for s in made:
         s.points[:] = s.points + (60, 50)
+        s.color_array[:] = rng.random(3)
+        s.alpha_array[:] = rng.uniform(0.3, 1)
     made[2].color_array[:] = rng.random((8, 3))  # varying colour: drawn by draw_drawing
     fast, slow = CausalDensity(160, 120), CausalDensity(160, 120)
     fast.expect(made)
