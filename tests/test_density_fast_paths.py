@@ -403,3 +403,11 @@ def test_expected_strokes_count_as_strokes_added_alone():
     fast.expect([])
     assert not fast._expected
     assert np.array_equal(fast.coverage, slow.coverage) and fast.coverage.max() > 0.3
+
+
+def test_the_mean_of_a_plan_is_numpys_mean():
+    """DensityPlan takes the mean as np.mean does (the same sum, the same division)."""
+    rng = np.random.default_rng(12)
+    for n in (1, 2, 7, 8, 9, 31, 128, 129, 300, 1000):
+        v = rng.random(n) * rng.choice([1e-3, 1.0])
+        assert float(np.add.reduce(v) / len(v)) == float(np.mean(v))

@@ -20,6 +20,12 @@ from scipy.ndimage import gaussian_filter, map_coordinates
 
 from linework.errors import StyleError
 
+# np.einsum and np.clip as their wrappers call them (a few microseconds less a call: the
+# density is asked once per chain)
+_einsum = getattr(getattr(np, "_core", None), "multiarray", None)
+_einsum = getattr(_einsum, "c_einsum", np.einsum)
+_clip = getattr(getattr(getattr(np, "_core", None), "umath", None), "clip", np.clip)
+
 # below this many query points a changing drawing is read locally, not blurred whole
 LOCAL_QUERIES = 4096
 # tiles of this many pixels square tell where the coverage may be nonzero; a query of more
@@ -261,12 +267,12 @@ class CausalDensity:
         w = wx.shape[1]
         if len(rows) * w * w <= SKIP_WORK:
             patch = windows[rows, cols]  # (Q, W, W)
-            return np.einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
+            return _einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
         out = np.zeros(len(rows))
         some = np.flatnonzero(self._inked_windows(iy, ix, w))
         if len(some):
             patch = windows[rows[some], cols[some]]
-            out[some] = np.einsum("qi,qi->q", wy[some], (patch @ wx[some][:, :, None])[:, :, 0])
+            out[some] = _einsum("qi,qi->q", wy[some], (patch @ wx[some][:, :, None])[:, :, 0])
         return out
 
     def _local_density(self, xs, ys, sigma):
@@ -332,7 +338,7 @@ class CausalDensity:
         # as _local_density: the (W, W) pixels around each point, weighed
         iy, ix = queries.iy[lo:hi], queries.ix[lo:hi]
         out = self._window_sums(windows, iy, ix, queries.wx[lo:hi], queries.wy[lo:hi], iy, ix)
-        return np.clip(out, 0.0, 1.0)
+        return _clip(out, 0.0, 1.0)
 
     def _smoothed(self, sigma):
         key = round(float(sigma), 6)

@@ -32,23 +32,32 @@ class DensityPlan:
         self._which = np.flatnonzero(counts > 0).tolist()  # chain -> its set in ``queries``
         self._set_of = dict(zip(self._which, range(len(self._which)), strict=True))
         self._kind = kind
-
-    def holds(self, k):
-        """Whether the predicate holds for chain ``k`` now (the drawing as it is)."""
+        self._provider = None
         from linework.freestyle.functions import _reduce
         from linework.style.density import CausalDensity
         from linework.style.operators import _call_predicate
 
+        self._reduce, self._CausalDensity, self._call_predicate = (_reduce, CausalDensity,
+                                                                   _call_predicate)  # fmt: skip
+
+    def holds(self, k):
+        """Whether the predicate holds for chain ``k`` now (the drawing as it is)."""
         pred = self._pred
         q = self._set_of.get(k)
         if q is None:  # no point: integrate gives 0 without asking the density
             return bool(0.0 < pred._threshold)
-        ctx = self._ctx
-        provider = ctx.causal_density() if hasattr(ctx, "causal_density") else ctx.density
-        if type(provider) is not CausalDensity:  # another provider: ask as the general path
-            return _call_predicate(pred, self._chains[k])
-        values = np.asarray(provider.prepared_density(self._queries, q), float)
-        value = float(_reduce(values, self._kind, False))
+        provider = self._provider
+        if provider is None:  # (made on first use, then the same one)
+            ctx = self._ctx
+            provider = ctx.causal_density() if hasattr(ctx, "causal_density") else ctx.density
+            self._provider = provider
+        if type(provider) is not self._CausalDensity:  # another one: as the general path
+            return self._call_predicate(pred, self._chains[k])
+        values = provider.prepared_density(self._queries, q)
+        if self._kind == 0:  # MEAN: np.mean's sum and division, without its wrappers
+            value = float(np.add.reduce(values) / len(values))
+        else:
+            value = float(self._reduce(values, self._kind, False))
         return bool(value < pred._threshold)
 
 
