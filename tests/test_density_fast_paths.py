@@ -392,7 +392,9 @@ def test_expected_strokes_count_as_strokes_added_alone():
     fast, slow = CausalDensity(160, 120), CausalDensity(160, 120)
     fast.expect(made)
     assert len(fast._expected) == len(made)
-    assert sum(c is not None for _, _, c in fast._expected.values()) == len(made) - 1
+    assert sum(c is not None for _, _, c, _ in fast._expected.values()) == len(made) - 1
+    for _, mark, _, box in fast._expected.values():  # the bounds as each stroke's own
+        assert box == D._bounds(mark, 160, 120)
     x, y = np.linspace(20, 140, 40), np.linspace(10, 110, 40)
     for k, s in enumerate(made):
         if k % 3 == 1:

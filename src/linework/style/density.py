@@ -100,9 +100,12 @@ class CausalDensity:
             return
         marks = strokes_to_drawings(strokes, "causal density")
         ready = [k for k, m in enumerate(marks) if m is not None]
+        if not ready:
+            return
         commands = prepare_strokes([marks[k] for k in ready], self.width, self.height)
-        for k, command in zip(ready, commands, strict=True):
-            self._expected[id(strokes[k])] = (strokes[k], marks[k], command)
+        boxes = _many_bounds([marks[k] for k in ready], self.width, self.height)
+        for k, command, box in zip(ready, commands, boxes, strict=True):
+            self._expected[id(strokes[k])] = (strokes[k], marks[k], command, box)
 
     def commit(self, strokes):
         """Count the strokes of a finished style module (called by ``end_layer``)."""
@@ -122,7 +125,7 @@ class CausalDensity:
             return
         ready = self._expected.pop(id(stroke), None)
         if ready is not None and ready[0] is stroke:  # its snapshot made already
-            self._pending.append((ready[1], _bounds(ready[1], self.width, self.height), ready[2]))
+            self._pending.append((ready[1], ready[3], ready[2]))
             return
         mark = stroke if hasattr(stroke, "points") and not hasattr(stroke, "_arr") else None
         if mark is None:  # a snapshot: what the stroke is now is what is counted
@@ -463,6 +466,21 @@ def _bounds(mark, width, height):
     lo = np.floor(pts.min(axis=0) - reach)
     hi = np.ceil(pts.max(axis=0) + reach)
     return int(lo[0]), int(lo[1]), int(hi[0]) + 1, int(hi[1]) + 1
+
+
+def _many_bounds(marks, width, height):
+    """:func:`_bounds` of many marks (each with points) at once: the same numbers."""
+    counts = np.array([len(m.points) for m in marks], np.int64)
+    at = np.cumsum(counts) - counts
+    pts = np.concatenate([np.asarray(m.points, float) for m in marks])
+    width_at = np.sum(np.concatenate([m.thickness for m in marks]), axis=1)
+    reach = np.maximum(np.maximum.reduceat(width_at, at), 0.0) + 3.0  # (max(..., initial=0))
+    lo = np.floor(np.minimum.reduceat(pts, at) - reach[:, None]).astype(np.int64)
+    hi = np.ceil(np.maximum.reduceat(pts, at) + reach[:, None]).astype(np.int64) + 1
+    boxes = list(zip(lo[:, 0].tolist(), lo[:, 1].tolist(), hi[:, 0].tolist(), hi[:, 1].tolist(),
+                     strict=True))  # fmt: skip
+    return [(0, 0, width, height) if m.mark is not None else box
+            for m, box in zip(marks, boxes, strict=True)]  # fmt: skip
 
 
 def _gaussian(d, sigma):

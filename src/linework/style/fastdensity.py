@@ -90,7 +90,7 @@ def density_plan(pred, elements, ctx):
     sigma = func._func._sigma
     if kind not in range(6) or not (math.isfinite(sigma) and sigma >= 0):
         return None  # (the general path says what is wrong)
-    a, b, t, counts = curve_points(elements)
+    a, b, t, counts = points = curve_points(elements)
     sampling = func._sampling
     if sampling > 0:  # as each chain's points_begin(sampling): chains of 2 points or more
         a, b, t, counts = sample_curves(vm, a, b, t, counts, sampling)
@@ -107,4 +107,6 @@ def density_plan(pred, elements, ctx):
     q_counts = counts[some] if kind not in (3, 4) else np.ones(int(some.sum()), np.int64)
     xy = _Geom(_PointSequence(vm, a, b, t)).xy(rows)
     queries = PreparedQueries(xy[:, 0], xy[:, 1], q_counts, sigma)
-    return DensityPlan(ctx, pred, elements, queries, counts, kind)
+    plan = DensityPlan(ctx, pred, elements, queries, counts, kind)
+    plan.points = points  # (the chains' own points, for their strokes)
+    return plan

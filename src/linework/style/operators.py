@@ -468,9 +468,11 @@ def _stroke_from(inter):
     return _strokes_from([inter])[0]
 
 
-def _strokes_from(inters):
+def _strokes_from(inters, points=None):
     """Strokes for many chains at once: one vertex per point, consecutive duplicates
-    (points closer than 1e-6 px) skipped, the last point always kept."""
+    (points closer than 1e-6 px) skipped, the last point always kept.
+
+    ``points``: the chains' ``curve_points`` when they are made already (Chains only)."""
     from linework.style.pieces import curve_points
 
     curves = []
@@ -480,7 +482,7 @@ def _strokes_from(inters):
             c.push_viewedge_back(inter, True)
             inter = c
         curves.append(inter)
-    a, b, t, counts = curve_points(curves)
+    a, b, t, counts = curve_points(curves) if points is None else points
     out = []
     if counts.sum() == 0:
         for inter in curves:
@@ -580,7 +582,7 @@ def create(pred, shaders):
             for k, inter in enumerate(elements):
                 if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
                     if made == []:
-                        made = _strokes_from(elements)
+                        made = _strokes_from(elements, plan and plan.points)
                         if ahead:
                             preshade(ctx, shaders, made)
                             # (as they are added: the density makes their outlines together)
