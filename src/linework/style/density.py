@@ -258,24 +258,27 @@ class CausalDensity:
         count = sums[ty1, tx1] - sums[ty0, tx1] - sums[ty1, tx0] + sums[ty0, tx0]
         return inside & (count > 0)
 
-    def _window_sums(self, windows, rows, cols, wx, wy, iy, ix):
-        """The Gaussian-weighted sums of the windows ``windows[rows, cols]`` (unclipped),
-        ndarray of shape (Q,): the window's rows weighed by the column weights, then summed
-        by the row weights (a batched product: three times faster than one three-operand
-        einsum). ``iy``, ``ix``: the windows' first pixel in the picture.
+    def _window_sums(self, windows, rows, cols, iy, ix, w, weights):
+        """The Gaussian-weighted sums of the (w, w) windows ``windows[rows, cols]``
+        (unclipped), ndarray of shape (Q,): the window's rows weighed by the column weights,
+        then summed by the row weights (a batched product: three times faster than one
+        three-operand einsum). ``iy``, ``ix``: the windows' first pixel in the picture;
+        ``weights(some)``: the column and row weights (each (len(some), w)) of points
+        ``some`` (an index array, or a slice of all).
 
-        A large query reads only the windows that may hold ink (each point's sum is
-        computed on its own: the same value whichever points are computed with it).
+        A large query reads (and weighs) only the windows that may hold ink: each point's
+        sum is computed on its own, the same value whichever points are computed with it.
         """
-        w = wx.shape[1]
         if len(rows) * w * w <= SKIP_WORK:
+            wx, wy = weights(slice(None))
             patch = windows[rows, cols]  # (Q, W, W)
             return _einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
         out = np.zeros(len(rows))
         some = np.flatnonzero(self._inked_windows(iy, ix, w))
         if len(some):
+            wx, wy = weights(some)
             patch = windows[rows[some], cols[some]]
-            out[some] = _einsum("qi,qi->q", wy[some], (patch @ wx[some][:, :, None])[:, :, 0])
+            out[some] = _einsum("qi,qi->q", wy, (patch @ wx[:, :, None])[:, :, 0])
         return out
 
     def _local_density(self, xs, ys, sigma):
@@ -295,11 +298,16 @@ class CausalDensity:
         if last is not None and last[0] == self._version and last[1] == query:
             return last[2] if np.ndim(last[2]) == 0 else last[2].copy()
         offsets = np.arange(-r, r + 2)
-        gx = jx[:, None] + offsets  # (Q, W) pixel columns around each point
-        gy = jy[:, None] + offsets
         norm = sigma * np.sqrt(2.0 * np.pi)  # the whole kernel: outside the picture is empty
-        wx = _gaussian(gx - cx[:, None], sigma) / norm
-        wy = _gaussian(gy - cy[:, None], sigma) / norm
+
+        def weights(some):
+            # (Q, W) pixel columns and rows around each point, and their Gaussian weights
+            gx = jx[some, None] + offsets
+            gy = jy[some, None] + offsets
+            wx = _gaussian(gx - cx[some, None], sigma) / norm
+            wy = _gaussian(gy - cy[some, None], sigma) / norm
+            return wx, wy
+
         region = self._region(x0, y0, x1, y1, flush=False)
         # the (W, W) pixels around each point: windows of the region (a copy of rows, not a
         # gather of single pixels; the same values)
@@ -307,7 +315,8 @@ class CausalDensity:
         h0, w0 = region.shape  # at least (w, w): the windows' own rows and columns
         windows = as_strided(region, (h0 - w + 1, w0 - w + 1, w, w), region.strides * 2,
                              writeable=False)  # fmt: skip
-        out = self._window_sums(windows, gy[:, 0] - y0, gx[:, 0] - x0, wx, wy, gy[:, 0], gx[:, 0])
+        iy, ix = jy - r, jx - r  # (the windows' first rows and columns)
+        out = self._window_sums(windows, iy - y0, ix - x0, iy, ix, w, weights)
         out = np.clip(out, 0.0, 1.0).reshape(xs.shape)
         out = float(out) if out.ndim == 0 else out
         self._last_query = (self._version, query, out if np.ndim(out) == 0 else out.copy())
@@ -340,7 +349,8 @@ class CausalDensity:
                 writeable=False)  # fmt: skip
         # as _local_density: the (W, W) pixels around each point, weighed
         iy, ix = queries.iy[lo:hi], queries.ix[lo:hi]
-        out = self._window_sums(windows, iy, ix, queries.wx[lo:hi], queries.wy[lo:hi], iy, ix)
+        wx, wy = queries.wx[lo:hi], queries.wy[lo:hi]
+        out = self._window_sums(windows, iy, ix, iy, ix, w, lambda some: (wx[some], wy[some]))
         return _clip(out, 0.0, 1.0)
 
     def _smoothed(self, sigma):
