@@ -413,3 +413,47 @@ def test_the_mean_of_a_plan_is_numpys_mean():
     for n in (1, 2, 7, 8, 9, 31, 128, 129, 300, 1000):
         v = rng.random(n) * rng.choice([1e-3, 1.0])
         assert float(np.add.reduce(v) / len(v)) == float(np.mean(v))
+
+
+def test_outlines_of_many_strokes_at_once_equal_each_alone():
+    """What prepare_strokes relies on: a stroke's outline does not depend on the strokes
+    outlined with it (to the last bit), whatever its caps, joints and repeated points."""
+    from linework.marks.outline import outlines
+
+    rng = np.random.default_rng(13)
+    caps = ("butt", "round", "square")
+    for _ in range(40):
+        pts, th, offs, cap, end = [], [], [0], [], []
+        for _ in range(int(rng.integers(1, 6))):
+            n = int(rng.choice([0, 1, 2, 3, 6, 25]))
+            p = np.cumsum(rng.normal(0, rng.choice([0.3, 4.0]), (n, 2)), axis=0)
+            if n > 3:
+                p[2] = p[1]
+            pts.append(p)
+            th.append(rng.uniform(0, 4, (n, 2)))
+            offs.append(offs[-1] + n)
+            cap.append(caps[rng.integers(3)])
+            end.append(caps[rng.integers(3)])
+        poly, poff = outlines(np.concatenate(pts), np.concatenate(th), offs, cap, 0.1, end)
+        for k in range(len(pts)):
+            alone, _ = outlines(pts[k], th[k], [0, len(pts[k])], cap[k], 0.1, end[k])
+            assert np.array_equal(poly[poff[k] : poff[k + 1]], alone)
+
+
+def test_a_few_paths_written_one_by_one_are_the_bytes_of_the_one_buffer():
+    from linework.marks import skia_paths as P
+
+    rng = np.random.default_rng(14)
+    for _ in range(200):
+        per = rng.integers(0, 4, int(rng.integers(1, 6)))
+        sizes = rng.integers(3, 30, int(per.sum()))
+        groups = np.r_[0, np.cumsum(per)]
+        pts = (rng.normal(size=(int(sizes.sum()), 2)) * 100).astype(np.float32)
+        many, at_many = P._serialise(pts, sizes, groups)
+        few, at_few = P._serialise_few(pts, sizes, groups)
+        assert np.array_equal(at_many, at_few) and many.tobytes() == few.tobytes()
+    paths = P.paths_from_polygons(pts, sizes, groups)
+    assert [p is None for p in paths] == (per == 0).tolist()
+    for g, p in enumerate(paths):
+        if p is not None:
+            assert bytes(p.serialize()) == many[at_many[g] : at_many[g + 1]].tobytes()
