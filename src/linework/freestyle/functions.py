@@ -470,6 +470,9 @@ def _reduce(values, kind, unsigned):
     if unsigned:
         # Freestyle sums unsigned integers and divides them as integers
         return int(np.sum(values.astype(np.int64)) // len(values))
+    if values.dtype == np.float64 and values.ndim == 1:
+        # np.mean's own sum and division, without its wrappers (integrate runs per element)
+        return float(np.add.reduce(values) / len(values))
     return float(np.mean(values))
 
 

@@ -417,7 +417,8 @@ def strokes_to_drawings(strokes, layer_name="layer"):
     """
     out = [None] * len(strokes)
     names = ("point", "thickness", "color", "alpha", "visible")
-    ok = [k for k, st in enumerate(strokes) if st._arr.keys() == set(names)
+    usual = set(names)
+    ok = [k for k, st in enumerate(strokes) if st._arr.keys() == usual
           and len(st._arr["point"])]  # fmt: skip
     if not ok:
         return out
