@@ -457,3 +457,22 @@ def test_a_few_paths_written_one_by_one_are_the_bytes_of_the_one_buffer():
     for g, p in enumerate(paths):
         if p is not None:
             assert bytes(p.serialize()) == many[at_many[g] : at_many[g + 1]].tobytes()
+
+
+def test_a_sequence_keeps_its_points_positions_once_asked_for_all(torus_vm):
+    from linework.freestyle.functions import _Geom
+    from linework.style.curve import Chain
+    from linework.style.elements import ViewEdge
+
+    c = Chain()
+    for i in range(3):
+        c.push_viewedge_back(ViewEdge(torus_vm, i), True)
+    seq = c._point_sequence(0.7)
+    n = len(seq)
+    part = np.array([0, n // 2, n - 1])
+    before = _Geom(seq).xy(part)  # (a few points: not kept)
+    assert getattr(seq, "_xy", None) is None
+    every = _Geom(seq).xy(np.arange(n))
+    assert seq._xy is not None and np.array_equal(_Geom(seq).xy(part), before)
+    every[:] = 0.0  # a copy: the kept positions stay
+    assert np.array_equal(_Geom(seq).xy(np.arange(n))[part], before) and before.any()

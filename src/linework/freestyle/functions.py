@@ -238,6 +238,13 @@ class _Geom:
         if self.kind == "cp":
             if self.vm is None:
                 return np.zeros((len(k), 2))
+            # all the points of a curve's sequence: kept on it (a 1D function often asks
+            # twice, its mean and its maximum, at the same sampled points)
+            whole = getattr(self.seq, "_xy", None)
+            if whole is None and len(k) == self.n:
+                whole = self.seq._xy = self._interp(self.vm.sv_point2d[:, :2], np.arange(self.n))
+            if whole is not None:
+                return whole[k]
             return self._interp(self.vm.sv_point2d[:, :2], k)
         objs = self._objects(k)
         return np.array([[o.projected_x, o.projected_y] for o in objs], float).reshape(-1, 2)
