@@ -563,6 +563,7 @@ def create(pred, shaders):
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
             from linework.style.fastdensity import density_plan
+            from linework.style.preshade import preshade, shades_alone
 
             elements = list(ctx.active)
             made = None
@@ -573,27 +574,27 @@ def create(pred, shaders):
                 # a built-in predicate, which leaves the chains as they are: their strokes
                 # can be made all together (when the first is chosen)
                 made = []
-            from linework.style.preshade import preshade, shades_alone
-
             # shaders that shade each stroke alone, after a built-in predicate: every stroke
             # shaded beforehand, all together (the chosen ones come out the same)
             ahead = made is not None and shades_alone(shaders)
             density = None
-            for k, inter in enumerate(elements):
-                if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
-                    if made == []:
-                        made = _strokes_from(elements, plan and plan.points)
+            try:
+                for k, inter in enumerate(elements):
+                    if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
+                        if made == []:
+                            made = _strokes_from(elements, plan and plan.points)
+                            if ahead:
+                                preshade(ctx, shaders, made)
+                                # (as they are added: the density outlines them together)
+                                density = _expecting(ctx, made)
                         if ahead:
-                            preshade(ctx, shaders, made)
-                            # (as they are added: the density makes their outlines together)
-                            density = _expecting(ctx, made)
-                    if ahead:
-                        ctx.strokes.append(made[k])
-                        ctx.stroke_made(made[k])
-                    else:
-                        shade(made[k] if made else _strokes_from([inter])[0])
-            if density is not None:
-                density.expect([])
+                            ctx.strokes.append(made[k])
+                            ctx.stroke_made(made[k])
+                        else:
+                            shade(made[k] if made else _strokes_from([inter])[0])
+            finally:
+                if density is not None:
+                    density.expect([])
 
 
 def _expecting(ctx, strokes):
