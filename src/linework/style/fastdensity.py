@@ -24,21 +24,23 @@ class DensityPlan:
     predicate on it would, at the time it is called.
     """
 
-    def __init__(self, ctx, pred, chains, queries, counts, kind):
-        self._ctx = ctx
-        self._pred = pred
-        self._chains = chains
-        self._queries = queries
-        self._which = np.flatnonzero(counts > 0).tolist()  # chain -> its set in ``queries``
-        self._set_of = dict(zip(self._which, range(len(self._which)), strict=True))
-        self._kind = kind
-        self._provider = None
+    def __init__(self, ctx, pred, chains, queries, counts, kind, points):
         from linework.freestyle.functions import _reduce
         from linework.style.density import CausalDensity
         from linework.style.operators import _call_predicate
 
-        self._reduce, self._CausalDensity, self._call_predicate = (_reduce, CausalDensity,
-                                                                   _call_predicate)  # fmt: skip
+        self._ctx = ctx
+        self._pred = pred
+        self._chains = chains
+        self._queries = queries
+        which = np.flatnonzero(counts > 0).tolist()  # the chains with points: sets of queries
+        self._set_of = dict(zip(which, range(len(which)), strict=True))
+        self._kind = kind
+        self._provider = None
+        self._reduce = _reduce
+        self._CausalDensity = CausalDensity
+        self._call_predicate = _call_predicate
+        self.points = points  # the chains' own (a, b, t, counts), for their strokes
 
     def holds(self, k):
         """Whether the predicate holds for chain ``k`` now (the drawing as it is)."""
@@ -107,6 +109,4 @@ def density_plan(pred, elements, ctx):
     q_counts = counts[some] if kind not in (3, 4) else np.ones(int(some.sum()), np.int64)
     xy = _Geom(_PointSequence(vm, a, b, t)).xy(rows)
     queries = PreparedQueries(xy[:, 0], xy[:, 1], q_counts, sigma)
-    plan = DensityPlan(ctx, pred, elements, queries, counts, kind)
-    plan.points = points  # (the chains' own points, for their strokes)
-    return plan
+    return DensityPlan(ctx, pred, elements, queries, counts, kind, points)
