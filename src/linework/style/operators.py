@@ -495,9 +495,11 @@ def _stroke_from(inter):
     return _strokes_from([inter])[0]
 
 
-def _strokes_from(inters):
+def _strokes_from(inters, points=None):
     """Strokes for many chains at once: one vertex per point, consecutive duplicates
-    (points closer than 1e-6 px) skipped, the last point always kept."""
+    (points closer than 1e-6 px) skipped, the last point always kept.
+
+    ``points``: the chains' ``curve_points`` when they are made already (Chains only)."""
     from linework.style.pieces import curve_points
 
     curves = []
@@ -507,7 +509,7 @@ def _strokes_from(inters):
             c.push_viewedge_back(inter, True)
             inter = c
         curves.append(inter)
-    a, b, t, counts = curve_points(curves)
+    a, b, t, counts = curve_points(curves) if points is None else points
     out = []
     if counts.sum() == 0:
         for inter in curves:
@@ -587,17 +589,51 @@ def create(pred, shaders):
                 ctx.stroke_made(stroke)
         else:
             # the predicate may read what is drawn so far (causal density): one at a time
+            from linework.style.fastdensity import density_plan
+            from linework.style.preshade import preshade, shades_alone
+
             elements = list(ctx.active)
             made = None
-            if _sample_for(pred, elements):
+            # the built-in density predicate: what does not depend on the drawing (points,
+            # pixels, weights) made for all chains at once, the coverage read chain by chain
+            plan = density_plan(pred, elements, ctx)
+            if plan is not None or _sample_for(pred, elements):
                 # a built-in predicate, which leaves the chains as they are: their strokes
                 # can be made all together (when the first is chosen)
                 made = []
-            for k, inter in enumerate(elements):
-                if _call_predicate(pred, inter):
-                    if made == []:
-                        made = _strokes_from(elements)
-                    shade(made[k] if made else _strokes_from([inter])[0])
+            # shaders that shade each stroke alone, after a built-in predicate: every stroke
+            # shaded beforehand, all together (the chosen ones come out the same)
+            ahead = made is not None and shades_alone(shaders)
+            density = None
+            try:
+                for k, inter in enumerate(elements):
+                    if plan.holds(k) if plan is not None else _call_predicate(pred, inter):
+                        if made == []:
+                            made = _strokes_from(elements, plan and plan.points)
+                            if ahead:
+                                preshade(ctx, shaders, made)
+                                # (as they are added: the density outlines them together)
+                                density = _expecting(ctx, made)
+                        if ahead:
+                            ctx.strokes.append(made[k])
+                            ctx.stroke_made(made[k])
+                        else:
+                            shade(made[k] if made else _strokes_from([inter])[0])
+            finally:
+                if density is not None:
+                    density.expect([])
+
+
+def _expecting(ctx, strokes):
+    """Tell the causal density (a built-in one) that ``strokes`` may be added as they are;
+    it, or None."""
+    from linework.style.density import CausalDensity
+
+    density = getattr(ctx, "density", None)
+    if type(density) is not CausalDensity:
+        return None
+    density.expect(strokes)
+    return density
 
 
 def _sample_for(pred, elements):
