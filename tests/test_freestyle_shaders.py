@@ -377,3 +377,22 @@ def test_every_batch_shader_on_all_kinds_of_strokes_at_once_equals_one_at_a_time
             else:
                 assert np.all(np.isfinite(y)), (case, name)
                 assert np.allclose(x, y, atol=1e-9, rtol=0), (case, name)
+
+
+def test_the_smoothing_filter_is_scipys_without_importing_scipy_signal():
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, numpy as np\n"
+        "from linework.freestyle import shaders as S\n"
+        "f = S._linear_filter()\n"
+        "assert 'scipy.signal' not in sys.modules, 'scipy.signal was imported'\n"
+        "x = np.random.default_rng(0).random(50)\n"
+        "y = f(np.array([1.0]), np.array([1.0, 0.0, -0.3]), x)\n"
+        "from scipy.signal import lfilter\n"
+        "assert np.array_equal(y, lfilter([1.0], [1.0, 0.0, -0.3], x))\n"
+        "print('ok')\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=False)
+    assert out.returncode == 0 and out.stdout.strip() == "ok", out.stderr

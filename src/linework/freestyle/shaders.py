@@ -37,6 +37,7 @@ Where this differs from Blender 5.0 on purpose:
 from __future__ import annotations
 
 import math
+import os
 from math import pi
 
 import numpy as np
@@ -330,15 +331,48 @@ def _reciprocal(x, out, plain):
 def _linear_filter():
     """scipy's linear filter ``f(b, a, x)`` along the last axis: its compiled core where scipy
     has it (lfilter's checks cost more than the filter on short strokes), else lfilter."""
-    from scipy.signal import lfilter  # imported on first use: it costs half a second
+    core = getattr(_sigtools(), "_linear_filter", None)
+    if core is None:  # pragma: no cover - another scipy
+        from scipy.signal import lfilter
 
-    try:
-        from scipy.signal import _sigtools
-
-        core = _sigtools._linear_filter
-    except (ImportError, AttributeError):  # pragma: no cover - another scipy
         return lfilter
     return lambda b, a, x: core(b, a, x, -1)
+
+
+def _sigtools():
+    """scipy.signal's compiled ``_sigtools`` module, or None.
+
+    Importing ``scipy.signal`` imports all of its submodules, half a second; its compiled
+    core alone loads in a millisecond. It is loaded from scipy's folder under its own name,
+    so that a later ``import scipy.signal`` finds it and uses the same module.
+    """
+    import importlib.machinery
+    import importlib.util
+    import sys
+
+    name = "scipy.signal._sigtools"
+    if name in sys.modules:
+        return sys.modules[name]
+    scipy_spec = importlib.util.find_spec("scipy")
+    for folder in scipy_spec.submodule_search_locations or ():
+        for suffix in importlib.machinery.EXTENSION_SUFFIXES:
+            path = os.path.join(folder, "signal", "_sigtools" + suffix)
+            if not os.path.exists(path):
+                continue
+            try:
+                spec = importlib.util.spec_from_file_location(name, path)
+                module = importlib.util.module_from_spec(spec)
+                spec.loader.exec_module(module)
+            except ImportError:  # pragma: no cover - then through scipy.signal
+                break
+            sys.modules[name] = module
+            return module
+    try:  # pragma: no cover - a scipy laid out otherwise
+        from scipy.signal import _sigtools
+
+        return _sigtools
+    except ImportError:  # pragma: no cover
+        return None
 
 
 def _stop(x, sigma):
