@@ -13,6 +13,8 @@ chaining that bridges short hidden gaps.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from linework.errors import StyleError
@@ -707,6 +709,11 @@ class _FillGaps(ChainingIterator):
     def _gap_allowed(self, gap, winner, orientation):
         raise NotImplementedError
 
+    def _longest_gap(self):
+        """A length past which no gap is allowed (whatever else ``_gap_allowed`` asks): the
+        walk along a hidden run stops there, since the run only grows."""
+        return getattr(self, "_absLength", math.inf)
+
     def _chain_length(self, winner, orientation):
         if self._length == 0.0:
             self._length = get_chain_length(winner, orientation)
@@ -721,12 +728,50 @@ class _FillGaps(ChainingIterator):
             winner, orientation = _single_of_nature(self.current_edge, candidates)
         if winner is None or not self._hidden(winner):
             return winner
-        gap = 0.0
-        for edge, back_at_start in _natural_walk(winner, orientation):
-            if back_at_start or not self._hidden(edge):
-                break
-            gap += edge.length_2d
-        return winner if self._gap_allowed(gap, winner, orientation) else None
+        gap = self._gap(winner, orientation)
+        return winner if gap is not None and self._gap_allowed(gap, winner, orientation) else None
+
+    def _walk_lists(self, ctx, vm):
+        """The selection and the ViewEdges' lengths as Python lists, made once per chaining
+        operation (the time stamp tells them apart; walks read them one edge at a time)."""
+        key = (id(ctx), ctx.time_stamp, id(vm))
+        cached = self.__dict__.get("_lists")
+        if cached is None or cached[0] != key:
+            lengths = vm.__dict__.get("_lengths2d_list")
+            if lengths is None:
+                lengths = vm.__dict__["_lengths2d_list"] = vm.viewedge_lengths2d.tolist()
+            cached = self.__dict__["_lists"] = (key, ctx.selected.tolist(), lengths)
+        return cached[1], cached[2]
+
+    def _gap(self, winner, orientation):
+        """The length of the hidden run that starts with ``winner`` on the natural walk, or
+        None once it is longer than :meth:`_longest_gap`."""
+        longest = self._longest_gap()
+        ctx = _running_context(self)
+        if type(self)._hidden is not _FillGaps._hidden or ctx is None:
+            gap = 0.0
+            for edge, back_at_start in _natural_walk(winner, orientation):
+                if back_at_start or not self._hidden(edge):
+                    break
+                gap += edge.length_2d
+                if gap > longest:
+                    return None
+            return gap
+        # the same walk over indices: hidden means outside the selection
+        vm = winner._vm
+        steps = _natural_steps(vm)
+        selected, lengths = self._walk_lists(ctx, vm)
+        e, o, seen, gap = winner._i, bool(orientation), set(), 0.0
+        while e is not None and e not in seen and not selected[e]:
+            seen.add(e)
+            gap += lengths[e]
+            if gap > longest:
+                return None
+            key = (e, o)
+            if key not in steps:
+                steps[key] = _natural_step(vm, e, o)
+            e, o = steps[key]
+        return gap
 
 
 class pyFillOcclusionsRelativeChainingIterator(_FillGaps):
