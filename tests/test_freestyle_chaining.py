@@ -263,6 +263,31 @@ def test_fill_occlusions_bridges_short_gaps_only(torus_vm):
             steps(vm, c)
 
 
+def test_fill_occlusions_walks_gaps_over_indices_as_over_edges(torus_vm):
+    # the built-in iterators walk a hidden run over index lists and stop past the longest
+    # gap allowed; a subclass with its own _hidden (the same test) walks ViewEdge objects to
+    # the run's end: the same chains, for gaps allowed, forbidden and in between
+    class Objects(ci.pyFillOcclusionsAbsoluteChainingIterator):
+        def _hidden(self, ve):
+            return ci.pyFillOcclusionsAbsoluteChainingIterator._hidden(self, ve)
+
+    class ObjectsBoth(ci.pyFillOcclusionsAbsoluteAndRelativeChainingIterator):
+        def _hidden(self, ve):
+            return ci.pyFillOcclusionsAbsoluteAndRelativeChainingIterator._hidden(self, ve)
+
+    vm = torus_vm
+    runs = {}
+    for length in (0.0, 5.0, 30.0, 1e9):
+        for fast, slow in ((ci.pyFillOcclusionsAbsoluteChainingIterator(length), Objects(length)),
+                           (ci.pyFillOcclusionsAbsoluteAndRelativeChainingIterator(0.3, length),
+                            ObjectsBoth(0.3, length))):  # fmt: skip
+            a = [c._edges for c in run_chaining(vm, fast).chains]
+            b = [c._edges for c in run_chaining(vm, slow).chains]
+            assert a == b, (type(fast).__name__, length)
+            runs[(type(fast).__name__, length)] = len(a)
+    assert len(set(runs.values())) > 1  # the lengths made a difference
+
+
 def test_chain_length_of_a_closed_line_is_its_perimeter(one_edge_vm, cube_vm):
     ve = ViewEdge(one_edge_vm, 0)
     perimeter = one_edge_vm.viewedge_lengths2d.sum()
