@@ -685,3 +685,65 @@ def test_material_colours_of_many_fedges_equal_one_at_a_time(tmp_path):
                      for f in fedges])  # fmt: skip
     assert np.array_equal(_left_diffuse(vm, fedges), want)
     assert len({tuple(c) for c in want.tolist()}) == 3  # red, blue and the default
+
+
+SUBCLASSED = """
+from freestyle.chainingiterators import ChainSilhouetteIterator
+from freestyle.predicates import (NotUP1D, QuantitativeInvisibilityUP1D, TrueUP1D,
+                                  pyVertexNatureUP0D)
+from freestyle.shaders import BezierCurveShader, ConstantThicknessShader, SamplingShader
+from freestyle.types import Nature, Operators
+
+class ShortOnly(QuantitativeInvisibilityUP1D):   # a built-in, its __call__ changed
+    def __call__(self, inter):
+        return QuantitativeInvisibilityUP1D.__call__(self, inter) and inter.length_2d < 20
+
+class NoCuts(pyVertexNatureUP0D):
+    def __call__(self, it):
+        return False
+
+class Wide(ConstantThicknessShader):              # a built-in, its shade changed
+    def shade(self, stroke):
+        stroke.thickness_array[:] = 7.0
+
+class Straight(BezierCurveShader):
+    def shade(self, stroke):
+        pass
+
+Operators.select(ShortOnly(0))
+Operators.bidirectional_chain(ChainSilhouetteIterator(), NotUP1D(ShortOnly(0)))
+Operators.sequential_split(NoCuts(Nature.VIEW_VERTEX), 2)
+Operators.create(TrueUP1D(), [SamplingShader(3), Wide(2), Straight(4)])
+"""
+
+
+def test_a_built_in_subclassed_with_its_own_method_is_asked_item_by_item(torus_vm, tmp_path):
+    from linework.style.forms import batch_form
+
+    strokes = run(torus_vm, SUBCLASSED, tmp_path, "sub")
+    assert strokes and all(s.length_2d < 20 + 1e-6 for s in strokes)
+    assert all(np.all(s.thickness_array == 7.0) for s in strokes)
+    everything = SUBCLASSED.replace("select(ShortOnly(0))", "select(TrueUP1D())")
+    plain = run(torus_vm, everything, tmp_path, "plain")
+    assert len(plain) != len(strokes)
+    unbent = run(torus_vm, SUBCLASSED.replace(", Straight(4)", ""), tmp_path, "unbent")
+    same_strokes(strokes, unbent)  # Straight's own shade (nothing) ran, not the Bézier fit
+
+    class Mine:
+        def __call__(self, x):
+            return x
+
+        def _holds(self, g, k):
+            return k
+
+    class Yours(Mine):
+        def __call__(self, x):
+            return not x
+
+    class Theirs(Mine):  # the batch form kept with the method
+        pass
+
+    assert batch_form(Mine(), "_holds", "__call__") is not None
+    assert batch_form(Yours(), "_holds", "__call__") is None
+    assert batch_form(Theirs(), "_holds", "__call__") is not None
+    assert batch_form(object(), "_holds", "__call__") is None

@@ -53,6 +53,7 @@ from linework.freestyle.types import (
 from linework.freestyle.utils import material_from_fedge
 from linework.style.context import current_context
 from linework.style.elements import SVertex, ViewEdge, ViewVertex
+from linework.style.forms import batch_form
 from linework.viewmap import nature as N
 
 _SIL_BORDER = N.SILHOUETTE | N.BORDER
@@ -285,7 +286,9 @@ class FalseUP1D(UnaryPredicate1D):
 
 
 def _array_form(pred):
-    return getattr(pred, "_evaluate_viewedges", None)
+    """``pred``'s answer for many ViewEdges at once, unless a subclass changed ``__call__``
+    (:func:`linework.style.forms.batch_form`)."""
+    return batch_form(pred, "_evaluate_viewedges", "__call__")
 
 
 class NotUP1D(UnaryPredicate1D):
@@ -358,7 +361,7 @@ class AndUP1D(UnaryPredicate1D):
             left = np.nonzero(keep)[0]
             if len(left) == 0:
                 break
-            fast = getattr(p, "_evaluate_viewedges", None)
+            fast = _array_form(p)
             if fast is not None:
                 keep[left] = np.asarray(fast(ctx, idx[left]), bool)
             else:

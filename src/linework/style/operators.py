@@ -15,6 +15,7 @@ from linework.errors import StyleError
 from linework.style.context import current_context
 from linework.style.curve import Chain, Stroke, _PointSequence, _sample
 from linework.style.elements import Id, ViewEdge
+from linework.style.forms import batch_form
 
 # recursive_split keeps pieces deeper than this as they are
 MAX_SPLIT_DEPTH = 64
@@ -39,7 +40,7 @@ def select(pred):
     """Keep the elements of the active set that satisfy a unary 1D predicate."""
     ctx = current_context()
     with ctx.running(f"Operators.select({_name(pred)})"):
-        fast = getattr(pred, "_evaluate_viewedges", None)
+        fast = batch_form(pred, "_evaluate_viewedges", "__call__")
         if fast is None:
             fast = getattr(pred, "_select_viewedges", None)
         if ctx.active_kind == "viewedges" and fast is not None:
@@ -154,7 +155,7 @@ def _fast_chains(ctx, it, pred, forward_only):
         rule is None or type(it).traverse is not rule[1] or type(it).init is not rule[2]
     ):
         return None
-    fast_pred = getattr(pred, "_evaluate_viewedges", None)
+    fast_pred = batch_form(pred, "_evaluate_viewedges", "__call__")
     if fast_pred is None:
         return None
     vm = ctx.viewmap
@@ -165,7 +166,7 @@ def _fast_chains(ctx, it, pred, forward_only):
                              _name(it))  # fmt: skip
     selected = ctx.selected if it._restrict_to_selection else np.ones(n, bool)
     if rule[0] == "predicate":
-        unary = getattr(it._upred, "_evaluate_viewedges", None)
+        unary = batch_form(it._upred, "_evaluate_viewedges", "__call__")
         if unary is None or type(it._bpred) not in (TrueBP1D, SameShapeIdBP1D):
             return None
         group = None
@@ -273,7 +274,7 @@ def sequential_split(*args):
                 # as Freestyle walks, a piece holds at least the point after its start, so the
                 # stopping predicate is first asked at the second point after it
                 starts = [0] + _points_where(start_pred, seq, 1, n - 1)
-                if hasattr(stop_pred, "_holds"):
+                if batch_form(stop_pred, "_holds", "__call__") is not None:
                     stops = _points_where(stop_pred, seq, 2, n)
                     after = [bisect.bisect_right(stops, s + 1) for s in starts]
                     ends = [stops[j] if j < len(stops) else n - 1 for j in after]
@@ -305,7 +306,7 @@ def _points_where(pred, seq, lo, hi):
 
     if hi <= lo:
         return []
-    holds = getattr(pred, "_holds", None)
+    holds = batch_form(pred, "_holds", "__call__")
     if holds is not None:
         k = np.arange(lo, hi, dtype=np.int64)
         return k[np.asarray(holds(_Geom(seq), k), bool)].tolist()
@@ -438,7 +439,7 @@ def _arg_min_inside(func, pred0, seq):
     k = np.arange(2, len(seq) - 1, dtype=np.int64)
     if len(k) == 0:
         return None
-    holds = getattr(pred0, "_holds", None)
+    holds = batch_form(pred0, "_holds", "__call__")
     if _is_vectorised(func) and (pred0 is None or holds is not None):
         g = _Geom(seq)
         keep = np.ones(len(k), bool) if pred0 is None else np.asarray(holds(g, k), bool)
@@ -564,14 +565,14 @@ def create(pred, shaders):
                 ctx.strokes.append(stroke)
                 ctx.stroke_made(stroke)
 
-        if getattr(pred, "_evaluate_viewedges", None) is not None:
+        if batch_form(pred, "_evaluate_viewedges", "__call__") is not None:
             # a predicate of the element alone: choose all first, make and shade the strokes
             # together, each shader over all of them (whole arrays where it can)
             chosen = [inter for inter in list(ctx.active) if _call_predicate(pred, inter)]
             alive = _strokes_from(chosen) if chosen else []
             for shader in shaders:
                 with ctx.running(f"shader {_name(shader)}"):
-                    many = getattr(shader, "shade_many", None)
+                    many = batch_form(shader, "shade_many", "shade")
                     if many is not None:
                         many(alive)
                         continue
