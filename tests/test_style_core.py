@@ -240,10 +240,11 @@ def test_batched_sampling_equals_one_stroke_at_a_time():
     SamplingShader(2.5).shade_many(many)
     for a, b in zip(one, many, strict=True):
         assert len(a) == len(b)
+        # the same arithmetic, stroke by stroke: equal to the last bit
         for name in ("point", "thickness", "color", "alpha", "visible"):
-            assert np.allclose(a._arr[name], b._arr[name])
+            assert np.array_equal(a._arr[name], b._arr[name])
         assert np.array_equal(a._a, b._a) and np.array_equal(a._b, b._b)
-        assert np.allclose(a._t, b._t)
+        assert np.array_equal(a._t, b._t)
 
 
 @pytest.mark.parametrize(

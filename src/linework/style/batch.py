@@ -2,7 +2,10 @@
 
 ``Operators.create`` hands the whole list of new strokes to a shader that defines
 ``shade_many(strokes)``; built-in shaders whose work is per-sample arithmetic use the helpers
-here so that the cost per stroke is a few array slices instead of a Python call chain.
+here so that the cost per stroke is a few array slices instead of a Python call chain. Each
+does the per-stroke arithmetic elementwise over the strokes' concatenated arrays, so a stroke
+comes out as it would alone (arc lengths restart at each stroke, as
+:func:`linework.style.pieces.restarting_cumsum` sums them).
 """
 
 from __future__ import annotations
@@ -12,90 +15,64 @@ import math
 import numpy as np
 
 from linework.style.curve import _fresh_uids
+from linework.style.pieces import restarting_cumsum
 
 
 def resample_every(strokes, spacing):
-    """Freestyle's ``Stroke.resample(float)`` on many strokes at once.
+    """``SamplingShader(spacing).shade`` of every stroke, bit for bit, all at once.
 
-    Inside each segment longer than ``spacing`` new vertices go at multiples of ``spacing``
-    from its start (up to 99 % of it); the vertices stay; attributes are interpolated, the
-    visibility taken from the nearer vertex. A stroke already sampled as finely is left alone.
+    Freestyle's ``Stroke.resample(float)`` (``shaders._resample_every`` then
+    ``shaders._rebuild``): inside each segment longer than ``spacing`` new vertices go at
+    multiples of ``spacing`` from its start (up to 99 % of it), the vertices stay, attributes
+    are interpolated, the visibility taken from the nearer vertex; a stroke already sampled as
+    finely is left alone. Strokes with extra attributes are resampled one by one.
 
     Parameters
     ----------
     strokes : list of Stroke
     spacing : float
     """
+    from linework.freestyle.shaders import _resample_every
+
     todo = []
     for s in strokes:
         current = s._sampling if s._sampling > 0 else math.inf
-        if 0 < spacing < current:
-            s._sampling = spacing
-            if len(s) >= 2:
-                todo.append(s)
+        if not 0 < spacing < current:
+            s.update_length()
+            continue
+        if s._extra or len(s) < 2 or (todo and s._arr.keys() != todo[0]._arr.keys()):
+            _resample_every(s, spacing)  # (an uncommon stroke: on its own)
+            s.update_length()
+            continue
+        s._sampling = spacing
+        todo.append(s)
     if not todo:
         return
     counts = np.array([len(s) for s in todo], np.int64)
     ends = np.cumsum(counts)
     starts = ends - counts
-    points = np.concatenate([s._arr["point"] for s in todo])
-    d = np.sqrt(((points[1:] - points[:-1]) ** 2).sum(axis=1))
-    # segment i joins samples i and i + 1; the last sample of a stroke starts no segment
-    is_seg = np.ones(len(points) - 1, bool)
-    is_seg[ends[:-1] - 1] = False
-    inserts = np.where(is_seg & (d > spacing), np.ceil(0.99 * d / spacing).astype(np.int64) - 1, 0)
-    # every sample starts 1 + inserts new samples, except a stroke's last (just itself)
-    per = np.ones(len(points), np.int64)
+    # each stroke's arc lengths, as Stroke._abscissa measures them, and its segments' lengths
+    p = np.concatenate([s._arr["point"] for s in todo])
+    d = np.sqrt(((p[1:] - p[:-1]) ** 2).sum(axis=1))
+    length = np.diff(restarting_cumsum(d, starts, counts))  # (across two strokes: not used)
+    last = ends - 1  # a stroke's last vertex starts no segment
+    ratio = np.divide(0.99 * length, spacing)
+    inserts = np.where(length > spacing, np.ceil(ratio).astype(np.int64) - 1, 0)
+    per = np.ones(len(p), np.int64)  # new samples per old vertex: 1 + inserts; the last, 1
     per[:-1] += inserts
-    src = np.repeat(np.arange(len(points)), per)
-    k = np.arange(len(src)) - np.repeat(np.cumsum(per) - per, per)
-    length = np.concatenate([d, [0.0]])[src]
-    w = np.divide(k * spacing, length, out=np.zeros(len(src)), where=length > 0)
-    i0 = src
-    i1 = np.where(k > 0, src + 1, src)
-    new_counts = np.add.reduceat(per, starts)
-
-    def lerp(arrays):
-        arr = np.concatenate(arrays)
-        if arr.dtype == bool:
-            return np.where(w < 0.5, arr[i0], arr[i1])
-        shape = (-1,) + (1,) * (arr.ndim - 1)
-        return arr[i0] + w.reshape(shape) * (arr[i1] - arr[i0])
-
-    names = list(todo[0]._arr)
-    new = {name: lerp([s._arr[name] for s in todo]) for name in names}
-    extra_names = set().union(*(s._extra.keys() for s in todo))
-    a = np.concatenate([s._a for s in todo])
-    b = np.concatenate([s._b for s in todo])
-    t = np.concatenate([s._t for s in todo])
-    near = np.where(w < 0.5, i0, i1)
-    same = (a[i0] == a[i1]) & (b[i0] == b[i1])
-    # a new vertex before the next FEdge lies on the one leading on (as shaders._rebuild)
-    leads = ~same & (b[i0] >= 0) & (t[i0] < 1.0)
-    new_t = np.where(
-        same, t[i0] + w * (t[i1] - t[i0]), np.where(leads, t[i0] + w * (1.0 - t[i0]), t[near])
-    )
-    near = np.where(same | leads, i0, near)
-    new_a, new_b = a[near], b[near]
-    old_uid = np.concatenate([s._uid for s in todo])
-    uid = np.where(k == 0, old_uid[src], -1)
-    fresh = uid < 0
-    uid[fresh] = _fresh_uids(int(fresh.sum()))
-    out_ends = np.cumsum(new_counts)
-    out_starts = out_ends - new_counts
-    for s, lo, hi in zip(todo, out_starts.tolist(), out_ends.tolist(), strict=True):
-        s._arr = {name: new[name][lo:hi] for name in names}
-        for name in extra_names:
-            if name in s._extra:
-                # extras differ between strokes: interpolate this stroke's own
-                arr = s._extra[name]
-                base = starts[todo.index(s)]
-                j0, j1 = i0[lo:hi] - base, i1[lo:hi] - base
-                ww = w[lo:hi].reshape((-1,) + (1,) * (arr.ndim - 1))
-                s._extra[name] = arr[j0] + ww * (arr[j1] - arr[j0])
-        s._a, s._b, s._t = new_a[lo:hi], new_b[lo:hi], new_t[lo:hi]
-        s._uid = uid[lo:hi]
-        s._structure_changed()
+    per[last] = 1
+    i0 = np.repeat(np.arange(len(p)), per)  # each new sample's segment (its first vertex)
+    k = np.arange(len(i0)) - np.repeat(np.cumsum(per) - per, per)
+    seg_len = np.zeros(len(p))
+    seg_len[:-1] = length
+    ls = seg_len[i0]
+    w = np.divide(k * spacing, ls, out=np.zeros(len(i0)), where=ls > 0)
+    # as _rebuild: i1 the segment's other end; a stroke's last vertex is itself (weight 0)
+    at_last = np.zeros(len(p), bool)
+    at_last[last] = True
+    i1 = np.where(at_last[i0], i0, i0 + 1)
+    w = np.where(i1 == i0, 0.0, np.clip(w, 0.0, 1.0))
+    _interpolate(todo, i0, i1, w, np.add.reduceat(per, starts), starts)
 
 
 def rebuild_many(strokes, seg, w, counts):
@@ -128,6 +105,30 @@ def rebuild_many(strokes, seg, w, counts):
     i1 = base + np.minimum(local0 + 1, n - 1)
     w = np.where(i1 == i0, 0.0, np.clip(np.asarray(w, float), 0.0, 1.0))
 
+    _interpolate(strokes, i0, i1, w, counts, old_starts)
+
+
+def _interpolate(strokes, i0, i1, w, counts, old_starts):
+    """Give many strokes new samples, as ``shaders._rebuild`` gives one.
+
+    New sample ``j`` (the strokes' new samples concatenated) lies at ``w[j]`` between old
+    samples ``i0[j]`` and ``i1[j]`` (indices into the strokes' old samples concatenated);
+    every per-sample array is interpolated, visibility taken from the nearer sample, the
+    CurvePoint of a sample between two FEdges' SVertices on the FEdge leading on; the first
+    new sample that is exactly an old one keeps that vertex's identity.
+
+    Parameters
+    ----------
+    strokes : list of Stroke
+        With the same per-sample arrays.
+    i0, i1 : ndarray of shape (m,), int
+    w : ndarray of shape (m,), float in [0, 1]
+    counts : ndarray of shape (len(strokes),), int
+        How many new samples each stroke gets.
+    old_starts : ndarray of shape (len(strokes),), int
+        Where each stroke's old samples start.
+    """
+
     def lerp(arr):
         if arr.dtype == bool:
             return np.where(w < 0.5, arr[i0], arr[i1])
@@ -157,9 +158,8 @@ def rebuild_many(strokes, seg, w, counts):
     fresh = uid < 0
     uid[fresh] = _fresh_uids(int(fresh.sum()))
     new_a, new_b = a[near], b[near]
-    ends = np.cumsum(counts).tolist()
     lo = 0
-    for k, (s, hi) in enumerate(zip(strokes, ends, strict=True)):
+    for k, (s, hi) in enumerate(zip(strokes, np.cumsum(counts).tolist(), strict=True)):
         s._arr = {name: new[name][lo:hi] for name in names}
         if s._extra:
             j0, j1 = i0[lo:hi] - old_starts[k], i1[lo:hi] - old_starts[k]
