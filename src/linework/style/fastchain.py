@@ -153,39 +153,31 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
                 found = m
         return None if found < 0 else (ce[found], co[found])
 
+    def walk(start, orient, steps):
+        """The edges a walk from ``start`` takes (leaving by its last vertex when ``orient``),
+        oriented along the walk, and the steps taken so far."""
+        out, cur = [], start
+        while True:
+            nxt = step(cur, orient)
+            if nxt is None or stop_l[nxt[0]]:
+                return out, steps
+            out.append(nxt)
+            cur, orient = nxt
+            taken.add(cur)
+            steps += 1
+            if steps > limit:
+                return out, steps
+
     chains = []
     for e in start_edges:
         if e in taken:
             continue
         taken.add(e)
-        forward = [(e, True)]
-        cur, orient = e, True
-        steps = 0
-        while True:
-            nxt = step(cur, orient)
-            if nxt is None or stop_l[nxt[0]]:
-                break
-            forward.append(nxt)
-            cur, orient = nxt
-            taken.add(cur)
-            steps += 1
-            if steps > limit:
-                break
-        backward = []
-        if bidirectional:
-            cur, orient = e, False
-            while True:
-                nxt = step(cur, orient)
-                if nxt is None or stop_l[nxt[0]]:
-                    break
-                cur, orient = nxt
-                backward.append((cur, not orient))
-                taken.add(cur)
-                steps += 1
-                if steps > limit:
-                    break
+        forward, steps = walk(e, True, 0)
+        # walked backwards, each edge is pushed to the front against the walk's orientation
+        backward = [(x, not o) for x, o in walk(e, False, steps)[0]] if bidirectional else []
         backward.reverse()
-        chains.append((e, backward + forward, len(backward)))
+        chains.append((e, backward + [(e, True)] + forward, len(backward)))
     chained = taken - before
     if chained:
         visited[np.fromiter(chained, np.int64, len(chained))] = ts
@@ -267,41 +259,34 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
                     return e
         return -1
 
+    def walk(start, incrementing, steps):
+        """The edges a walk from ``start`` takes, and the steps taken so far: incrementing,
+        it leaves an edge by its last vertex along the orientation, decrementing by its
+        first."""
+        leave, enter = (last_v, first_v) if incrementing else (first_v, last_v)
+        out, cur, orient = [], start, True
+        while True:
+            vertex = leave[cur] if orient else enter[cur]
+            nxt = step(vertex, cur)
+            if nxt < 0 or stop_l[nxt]:
+                return out, steps
+            orient = enter[nxt] == vertex
+            out.append((nxt, orient))
+            taken.add(nxt)
+            cur = nxt
+            steps += 1
+            if steps > limit:
+                raise ChainTooLong
+
     chains = []
     for e in start_edges:
         if e in taken:
             continue
         taken.add(e)
-        forward = [(e, True)]
-        cur, orient, steps = e, True, 0
-        while True:  # incrementing: leave by the last vertex along the orientation
-            vertex = last_v[cur] if orient else first_v[cur]
-            nxt = step(vertex, cur)
-            if nxt < 0 or stop_l[nxt]:
-                break
-            orient = first_v[nxt] == vertex
-            forward.append((nxt, orient))
-            taken.add(nxt)
-            cur = nxt
-            steps += 1
-            if steps > limit:
-                raise ChainTooLong
-        backward = []
-        cur, orient = e, True
-        while bidirectional:  # decrementing: leave by the first vertex along it
-            vertex = first_v[cur] if orient else last_v[cur]
-            nxt = step(vertex, cur)
-            if nxt < 0 or stop_l[nxt]:
-                break
-            orient = last_v[nxt] == vertex
-            backward.append((nxt, orient))
-            taken.add(nxt)
-            cur = nxt
-            steps += 1
-            if steps > limit:
-                raise ChainTooLong
+        forward, steps = walk(e, True, 0)
+        backward = walk(e, False, steps)[0] if bidirectional else []
         backward.reverse()
-        chains.append((e, backward + forward, len(backward)))
+        chains.append((e, backward + [(e, True)] + forward, len(backward)))
     chained = taken - before
     if chained:
         visited[np.fromiter(chained, np.int64, len(chained))] = ts
