@@ -17,6 +17,7 @@ import numpy as np
 
 from linework.viewmap import nature as N
 
+# the natures in the precedence order of the silhouette iterators (chainingiterators.NATURES)
 NATURE_ORDER = (
     N.SILHOUETTE,
     N.BORDER,
@@ -168,19 +169,35 @@ def chain_silhouettes(vm, start_edges, selected, stop, visited, time_stamp, bidi
             if steps > limit:
                 return out, steps
 
+    # walked backwards, each edge is pushed to the front against the walk's orientation
+    chains = _chains(start_edges, taken, walk, bidirectional, flip_back=True)
+    chained = taken - before
+    if chained:
+        visited[np.fromiter(chained, np.int64, len(chained))] = ts
+    return chains
+
+
+def _chains(start_edges, taken, walk, bidirectional, flip_back):
+    """A chain from each start edge not yet taken: ``walk(start, forward, steps)`` gives the
+    edges after it, then (bidirectional) the edges before it, nearest first; ``flip_back``
+    turns the backward walk's orientations round. Starts and walked edges join ``taken``.
+
+    Returns
+    -------
+    list of (int, list of (int, bool), int)
+        Each chain's start edge, its edges in order, and how many come before the start.
+    """
     chains = []
     for e in start_edges:
         if e in taken:
             continue
         taken.add(e)
         forward, steps = walk(e, True, 0)
-        # walked backwards, each edge is pushed to the front against the walk's orientation
-        backward = [(x, not o) for x, o in walk(e, False, steps)[0]] if bidirectional else []
+        backward = walk(e, False, steps)[0] if bidirectional else []
+        if flip_back:
+            backward = [(x, not o) for x, o in backward]
         backward.reverse()
         chains.append((e, backward + [(e, True)] + forward, len(backward)))
-    chained = taken - before
-    if chained:
-        visited[np.fromiter(chained, np.int64, len(chained))] = ts
     return chains
 
 
@@ -278,15 +295,7 @@ def chain_by_predicate(vm, start_edges, candidate, stop, visited, time_stamp, bi
             if steps > limit:
                 raise ChainTooLong
 
-    chains = []
-    for e in start_edges:
-        if e in taken:
-            continue
-        taken.add(e)
-        forward, steps = walk(e, True, 0)
-        backward = walk(e, False, steps)[0] if bidirectional else []
-        backward.reverse()
-        chains.append((e, backward + [(e, True)] + forward, len(backward)))
+    chains = _chains(start_edges, taken, walk, bidirectional, flip_back=False)
     chained = taken - before
     if chained:
         visited[np.fromiter(chained, np.int64, len(chained))] = ts

@@ -19,19 +19,8 @@ import numpy as np
 from linework.errors import StyleError
 from linework.style.curve import Chain
 from linework.style.elements import Id, TVertex, ViewEdge, ViewVertex
+from linework.style.fastchain import NATURE_ORDER
 from linework.viewmap import nature as N
-
-# the natures in the precedence order of the silhouette iterators (chainingiterators.NATURES)
-NATURE_ORDER = (
-    N.SILHOUETTE,
-    N.BORDER,
-    N.CREASE,
-    N.MATERIAL_BOUNDARY,
-    N.EDGE_MARK,
-    N.SUGGESTIVE_CONTOUR,
-    N.VALLEY,
-    N.RIDGE,
-)
 
 # what the general walk calls on the iterator: a subclass that changes any of them takes it
 WALK_METHODS = ("traverse", "init", "_take", "_chained", "_start_chain", "increment",
